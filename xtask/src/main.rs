@@ -1,6 +1,6 @@
 //! `cargo xtask`: developer tasks for railnoise.
 //!
-//! * `cargo xtask validate [--out DIR]` runs the validation suites and writes
+//! * `cargo xtask validate [--out DIR] [--only SUITE]...` runs the validation suites and writes
 //!   a report with the measured error beside each reference.
 //! * `cargo xtask bench-report` summarises criterion results from `target/criterion`.
 //! * `cargo xtask tidy` checks layout rules (also run as a test).
@@ -33,6 +33,9 @@ enum Cmd {
         /// Output folder for report.md and the CSV tables.
         #[arg(long, default_value = "target/validation")]
         out: std::path::PathBuf,
+        /// Run only these suites (core, post, rolling, helmholtz, fem, flow, mesh, structure).
+        #[arg(long)]
+        only: Vec<String>,
     },
 }
 
@@ -47,15 +50,14 @@ fn main() {
                 .unwrap_or_else(|| root.join("target"));
             bench_report::run(&target, &root.join(out))
         }
-        Cmd::Validate { out } => {
-            validate::run(&tidy::workspace_root().join(out)).and_then(|failures| {
+        Cmd::Validate { out, only } => validate::run(&tidy::workspace_root().join(out), &only)
+            .and_then(|failures| {
                 if failures == 0 {
                     Ok(())
                 } else {
                     Err(format!("{failures} comparison(s) outside tolerance"))
                 }
-            })
-        }
+            }),
     };
     if let Err(e) = result {
         eprintln!("xtask: {e}");

@@ -23,17 +23,30 @@
 //! `results.json`, `summary.json`, SVG plots ([`plots`], plotters) and `report.md`.
 //! A-weighting is `railnoise-post`'s.
 //!
+//! ## Validation: the axle box
+//!
+//! [`axle_box`] computes the seed's validation case (§2.3: 225 km/h, axle-box acceleration,
+//! 152.7 dB measured, 149.8 dB simulated, 40 Hz peak): roughness → force → axle acceleration
+//! `A = −ω² H_axle p`, with the analytic receptances or with the FE wheel and FE slab track
+//! built by [`structures`] (the one scenario → `SeedStructure` mapping). `railnoise axle-box`
+//! runs it; `cargo xtask validate --only structure` reports it beside the seed's figures.
+//!
 //! ## Current limitations
 //!
 //! * The pipeline runs only the stages whose crates have landed; see
 //!   `docs/architecture.md` for the stage list. `railnoise run` runs the analytic rolling
 //!   path only (no FE, no aerodynamic noise yet).
+//! * The axle-box FE path interprets the seed's "unsprung mass 2000 kg" as a point mass on
+//!   the wheel's axle node, on top of the FE wheel's own mass, and holds the 2 m end level of
+//!   the CNOSSOS roughness for longer wavelengths (bands below 31.5 Hz at 225 km/h).
 //! * A rerun recomputes everything: the analytic path takes well under a second, so no
 //!   resume from written stages is implemented.
 
+pub mod axle_box;
 pub mod pipeline;
 pub mod plots;
 pub mod scenario;
+pub mod structures;
 
 mod error;
 

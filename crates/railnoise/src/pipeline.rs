@@ -34,6 +34,9 @@ pub enum PipelineError {
     /// Post-processing failed.
     #[error(transparent)]
     Post(#[from] PostError),
+    /// The FE structure failed.
+    #[error(transparent)]
+    Structure(#[from] railnoise_structure::StructureError),
     /// The core vocabulary rejected a value.
     #[error(transparent)]
     Core(#[from] CoreError),
@@ -304,7 +307,7 @@ pub fn rolling_model(s: &Scenario) -> Result<(RollingModel, HertzContact), Pipel
 }
 
 /// The contact filter in dB for wavelength band w.
-fn contact_filter(
+pub(crate) fn contact_filter(
     s: &Scenario,
     h: &HertzContact,
 ) -> Result<Box<dyn Fn(i32) -> f64>, PipelineError> {

@@ -1,5 +1,6 @@
 //! Command-line parsing and dispatch. One module per command group.
 
+mod axle_box;
 mod bands;
 mod flow;
 mod mesh;
@@ -64,6 +65,8 @@ enum Command {
     Mesh(mesh::MeshCmd),
     /// The wheel–rail LES (seed §3.2.1): probes, VTK snapshots, checkpoint/resume, progress with ETA.
     Flow(flow::FlowArgs),
+    /// Axle-box vibration of the seed's validation case (225 km/h): spectrum and overall level.
+    AxleBox(axle_box::AxleBoxArgs),
 }
 
 /// Parse the command line, run the command, map errors to exit codes.
@@ -81,6 +84,7 @@ pub fn main() -> std::process::ExitCode {
         Command::Run(args) => run::run(args),
         Command::Track(args) => track::run(args),
         Command::Mesh(cmd) => mesh::run(cmd),
+        Command::AxleBox(args) => axle_box::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

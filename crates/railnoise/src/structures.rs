@@ -1,0 +1,90 @@
+//! The seed's FE structures built from a scenario: the 920 mm wheel with its unsprung mass and
+//! the CHN60 rail on fasteners on the CRTS II slab track (or on rigid ground).
+//!
+//! One place for the scenario → `railnoise_structure::SeedStructure` mapping, shared by
+//! `railnoise receptance|modes` and the axle-box validation.
+
+use railnoise_structure::{
+    ElasticMaterial, Foundation, SeedStructure, SlabLayer, StructureError, TrackParameters,
+};
+
+use crate::Scenario;
+
+/// Default wheel element size in the profile, m.
+pub const WHEEL_ELEMENT_SIZE: f64 = 0.04;
+/// Default rail element size along x, m.
+pub const RAIL_ELEMENT_SIZE: f64 = 0.1;
+
+/// What the rail's fasteners stand on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrackFoundation {
+    /// The scenario's slab, CA mortar and base plate.
+    Slab,
+    /// Rigid ground (for comparison with analytic discretely supported rails).
+    Rigid,
+}
+
+/// An elastic material of the scenario (`name` is the scenario key, for errors).
+pub fn material(
+    m: &crate::scenario::Material,
+    name: &str,
+) -> Result<ElasticMaterial, StructureError> {
+    ElasticMaterial::new(
+        name,
+        m.youngs_modulus,
+        m.poisson_ratio,
+        m.density,
+        m.loss_factor,
+    )
+}
+
+fn layer(l: &crate::scenario::Layer, name: &str) -> Result<SlabLayer, StructureError> {
+    Ok(SlabLayer {
+        material: material(&l.material, name)?,
+        width: l.width,
+        thickness: l.thickness,
+    })
+}
+
+/// The FE wheel: element size `h` in the profile (default [`WHEEL_ELEMENT_SIZE`]) and about
+/// two elements of that size around the circumference per `h` (24 to 360 cells).
+pub fn seed_wheel(s: &Scenario, h: Option<f64>) -> Result<SeedStructure, StructureError> {
+    let w = &s.wheel;
+    let h = h.unwrap_or(WHEEL_ELEMENT_SIZE);
+    let n_theta = ((2.0 * std::f64::consts::PI * 0.46 / (2.0 * h)).ceil() as usize).clamp(24, 360);
+    SeedStructure::wheel(
+        material(&w.material, "wheel.material")?,
+        w.unsprung_mass,
+        h,
+        n_theta,
+    )
+}
+
+/// The FE track: rail element size `h` along x (default [`RAIL_ELEMENT_SIZE`]).
+pub fn seed_track(
+    s: &Scenario,
+    h: Option<f64>,
+    foundation: TrackFoundation,
+) -> Result<SeedStructure, StructureError> {
+    let st = &s.slab_track;
+    let foundation = match foundation {
+        TrackFoundation::Rigid => Foundation::Rigid,
+        TrackFoundation::Slab => Foundation::Slab {
+            slab: layer(&st.slab, "slab_track.slab")?,
+            mortar: layer(&st.mortar, "slab_track.mortar")?,
+            base_plate: layer(&st.base_plate, "slab_track.base_plate")?,
+        },
+    };
+    let p = TrackParameters {
+        rail: material(&s.rail.material, "rail.material")?,
+        fastener_stiffness: s.fastener.stiffness,
+        fastener_damping: s.fastener.damping,
+        spacing: s.fastener.spacing,
+        spans: st.spans as usize,
+        foundation,
+        element_size: h.unwrap_or(RAIL_ELEMENT_SIZE),
+        section_element_size: 0.03,
+        slab_element_size: 0.3,
+    };
+    SeedStructure::track(&p)
+}

@@ -1,0 +1,174 @@
+//! Axle-box vibration (`railnoise::axle_box`, `railnoise axle-box`): the P2 resonance against
+//! its closed-form estimate, linearity in the roughness, the energy sum, errors, and the CLI.
+//! RAILNOISE_SLOW_TESTS=1 adds the FE wheel + FE slab track run.
+
+use approx::assert_relative_eq;
+use railnoise::axle_box::{axle_box_vibration, AxleBoxModel, AxleBoxOptions};
+use railnoise::pipeline::PipelineError;
+use railnoise::scenario::RoughnessTable;
+use railnoise::Scenario;
+use railnoise_core::CoreError;
+use std::path::Path;
+
+fn slow() -> bool {
+    std::env::var("RAILNOISE_SLOW_TESTS").is_ok_and(|v| v == "1")
+}
+
+fn run(s: &Scenario, opts: &AxleBoxOptions) -> railnoise::axle_box::AxleBoxResult {
+    axle_box_vibration(s, Path::new("."), opts, |_, _| {}).expect("axle-box run")
+}
+
+/// Continuous Euler–Bernoulli rail on the pads (Winkler): static stiffness 8EIβ³ with
+/// β⁴ = k/(4EI), in series with the contact; P2 ≈ √(K/M)/2π.
+fn p2_estimate_hz(s: &Scenario) -> f64 {
+    let ei = s.rail.material.youngs_modulus * s.rail.second_moment;
+    let k = s.fastener.stiffness / s.fastener.spacing;
+    let beta = (k / (4.0 * ei)).powf(0.25);
+    let k_track = 8.0 * ei * beta.powi(3);
+    let k_eff = 1.0 / (1.0 / k_track + s.contact.receptance);
+    (k_eff / s.wheel.unsprung_mass).sqrt() / (2.0 * std::f64::consts::PI)
+}
+
+#[test]
+fn analytic_peak_is_the_p2_resonance_of_the_unsprung_mass() {
+    let s = Scenario::seed();
+    let r = run(&s, &AxleBoxOptions::default());
+    let f_est = p2_estimate_hz(&s);
+    // the estimate is ≈ 38.9 Hz for the seed; the peak band is within one 1/3 octave of it
+    assert_relative_eq!(f_est, 38.9, max_relative = 0.01);
+    let third = 2f64.powf(1.0 / 3.0);
+    assert!(
+        (r.low_frequency_peak_hz / f_est).ln().abs() < third.ln() * 1.05,
+        "peak {} Hz vs P2 estimate {f_est:.1} Hz",
+        r.low_frequency_peak_hz
+    );
+    // and a heavier unsprung mass lowers it
+    let mut heavy = s.clone();
+    heavy.wheel.unsprung_mass *= 4.0;
+    let rh = run(&heavy, &AxleBoxOptions::default());
+    assert!(rh.low_frequency_peak_hz < r.low_frequency_peak_hz);
+}
+
+#[test]
+fn overall_level_is_the_energy_sum_of_the_bands() {
+    let r = run(&Scenario::seed(), &AxleBoxOptions::default());
+    let sum: f64 = r
+        .bands
+        .iter()
+        .map(|b| 10f64.powf(b.acceleration_db / 10.0))
+        .sum();
+    assert_relative_eq!(r.overall_db, 10.0 * sum.log10(), epsilon = 1e-9);
+    assert_eq!(r.bands.len(), 25); // 20 Hz … 5 kHz
+                                   // the bands needing λ > 2 m at 225 km/h are flagged as held
+    assert!(r.bands[0].roughness_held && r.bands[1].roughness_held);
+    assert!(!r.bands[2].roughness_held);
+}
+
+fn flat_roughness(level_db: f64) -> Scenario {
+    let mut s = Scenario::seed();
+    let wavelengths: Vec<f64> = (-30..=3).map(|w| 10f64.powf(w as f64 / 10.0)).collect();
+    for (name, l) in [("flat-rail", level_db), ("flat-wheel", -200.0)] {
+        s.rolling.roughness_tables.push(RoughnessTable {
+            name: name.into(),
+            wavelengths_m: wavelengths.clone(),
+            levels_db: vec![l; wavelengths.len()],
+        });
+    }
+    s.roughness.rail = "flat-rail".into();
+    s.roughness.wheel = "flat-wheel".into();
+    s.rolling.contact_filter = "none".into();
+    s
+}
+
+#[test]
+fn acceleration_is_linear_in_the_roughness() {
+    let a = run(&flat_roughness(0.0), &AxleBoxOptions::default());
+    let b = run(&flat_roughness(20.0), &AxleBoxOptions::default());
+    for (x, y) in a.bands.iter().zip(&b.bands) {
+        assert_relative_eq!(x.roughness_db, 0.0, epsilon = 1e-9);
+        assert_relative_eq!(y.acceleration_db - x.acceleration_db, 20.0, epsilon = 1e-9);
+        assert_relative_eq!(y.force_db - x.force_db, 20.0, epsilon = 1e-9);
+        // rigid axle: A = p/M exactly, so L_A − L_F = 20 lg(1e6 / M)
+        let m = Scenario::seed().wheel.unsprung_mass;
+        assert_relative_eq!(
+            x.acceleration_db - x.force_db,
+            20.0 * (1e6 / m).log10(),
+            epsilon = 1e-9
+        );
+    }
+}
+
+#[test]
+fn bad_speed_is_an_out_of_range_error() {
+    for v in [0.0, -10.0, f64::NAN, 1e4] {
+        let opts = AxleBoxOptions {
+            speed_kmh: v,
+            ..AxleBoxOptions::default()
+        };
+        let e = axle_box_vibration(&Scenario::seed(), Path::new("."), &opts, |_, _| {});
+        assert!(
+            matches!(e, Err(PipelineError::Core(CoreError::OutOfRange { ref field, .. })) if field == "speed_kmh"),
+            "speed {v}: {e:?}"
+        );
+    }
+}
+
+#[test]
+fn cli_axle_box_json_and_files() {
+    let dir = std::env::temp_dir().join(format!("railnoise-axle-box-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_railnoise"))
+        .args(["axle-box", "--json", "--out"])
+        .arg(&dir)
+        .output()
+        .expect("railnoise runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let overall = v["result"]["overall_db"].as_f64().expect("overall_db");
+    assert_relative_eq!(
+        v["error_vs_measured_db"].as_f64().unwrap(),
+        overall - 152.7,
+        epsilon = 1e-9
+    );
+    assert_eq!(v["seed"]["peak_hz"].as_f64(), Some(40.0));
+    let lib = run(&Scenario::seed(), &AxleBoxOptions::default());
+    assert_relative_eq!(overall, lib.overall_db, epsilon = 1e-9);
+    let csv = std::fs::read_to_string(dir.join("axle_box.csv")).expect("csv");
+    assert_eq!(csv.lines().count(), 26);
+    let svg = std::fs::read_to_string(dir.join("axle_box.svg")).expect("svg");
+    assert!(svg.starts_with("<svg") || svg.contains("<svg"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn fe_axle_box_peak_within_a_band_of_the_p2_estimate() {
+    if !slow() {
+        return;
+    }
+    let s = Scenario::seed();
+    let opts = AxleBoxOptions {
+        model: AxleBoxModel::FiniteElement {
+            wheel_h: None,
+            rail_h: None,
+            per_band: 3,
+        },
+        ..AxleBoxOptions::default()
+    };
+    let fe = run(&s, &opts);
+    let an = run(&s, &AxleBoxOptions::default());
+    // The FE wheel adds its own mass to the unsprung mass and the slab is flexible: P2 is
+    // lower, by at most one band.
+    let third = 2f64.powf(1.0 / 3.0);
+    let ratio = an.low_frequency_peak_hz / fe.low_frequency_peak_hz;
+    assert!((1.0 / 1.05..third * 1.05).contains(&ratio), "{ratio}");
+    assert!(
+        (fe.low_frequency_peak_hz / 40.0).ln().abs() < third.ln() * 1.05,
+        "FE peak {} Hz vs the seed's 40 Hz",
+        fe.low_frequency_peak_hz
+    );
+    assert!(fe.dofs[0] > 1000 && fe.dofs[1] > 10_000, "{:?}", fe.dofs);
+}
