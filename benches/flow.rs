@@ -1,4 +1,5 @@
-//! Flow solver throughput: one RK3 step of the 64³ Taylor–Green vortex (3 Poisson solves).
+//! Flow solver throughput: one RK3 step of the 32³, 64³ and 128³ Taylor–Green vortex
+//! (3 Poisson solves per step), and one 64³ periodic Poisson solve.
 //!
 //! Throughput is reported in cells (cell-steps per second = 262 144 × steps/s).
 
@@ -8,7 +9,7 @@ use railnoise_flow::cases;
 fn taylor_green_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("flow");
     group.sample_size(20);
-    for n in [32usize, 64] {
+    for n in [32usize, 64, 128] {
         let mut s = cases::taylor_green_3d(n, 1600.0, 0.01).expect("valid case");
         group.throughput(Throughput::Elements((n * n * n) as u64));
         group.bench_function(format!("tgv {n}^3 rk3 step"), |b| {

@@ -115,7 +115,21 @@
 //! N log(nx ny) for the transforms, N for the tridiagonal solves); a run to a
 //! fixed time at fixed CFL costs O(N^{4/3} log N). Loops run in parallel over
 //! z-slabs (rayon); a step allocates nothing. Measured with
-//! `cargo bench -p railnoise-benches --bench flow` (64³ Taylor–Green RK3 step).
+//! `cargo bench -p railnoise-benches --bench flow` (Taylor–Green, one RK3 step =
+//! three stages and three Poisson solves) on the 2-core machine with nothing else
+//! running (load average ≈ 1):
+//!
+//! | grid | time per step | cell-steps/s |
+//! |---|---|---|
+//! | 32³ | 3.56 ms | 9.2 M |
+//! | 64³ | 20.7 ms | 12.7 M |
+//! | 64³ Poisson solve alone (periodic) | 2.73 ms | 96 M cells/s |
+//!
+//! The 64³ figure is 32× the OpenFOAM v1912 pimpleFoam peer on the same grid
+//! (0.39 M cell-steps/s on one core); with other jobs on the machine it fell to
+//! 6.5–7.8 M. Throughput rises from 32³ to 64³ because rayon's per-slab overhead
+//! is amortised over more cells; beyond that the stencil passes are memory-bound,
+//! so the step time grows like N with the FFTs' log N on top.
 //!
 //! ## Current limitations
 //!
