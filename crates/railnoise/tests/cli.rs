@@ -246,3 +246,26 @@ fn spectrum_bad_input_is_a_one_line_error() {
     assert_one_line_error(&out, "Nyquist");
     let _ = std::fs::remove_file(short);
 }
+
+/// `railnoise scenario show | head -1` and `railnoise bands | head -1`: a reader that has
+/// closed the pipe is not an error (no broken-pipe panic, exit code 0). The read end is closed
+/// before the child starts, so every write meets EPIPE.
+#[test]
+fn closed_stdout_pipe_is_not_an_error() {
+    for args in [
+        &["scenario", "show"][..],
+        &["bands", "--from", "10", "--to", "20000"][..],
+        &["axle-box"][..],
+    ] {
+        let (reader, writer) = std::io::pipe().expect("pipe");
+        drop(reader);
+        let out = Command::new(env!("CARGO_BIN_EXE_railnoise"))
+            .args(args)
+            .stdout(writer)
+            .output()
+            .expect("the railnoise binary runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}

@@ -43,19 +43,19 @@ pub fn run(a: BandsArgs) -> CliResult {
             .collect();
         super::print_json(&serde_json::json!({ "fraction": fraction.name(), "bands": bands }))
     } else {
-        println!(
-            "{:>8} {:>12} {:>12} {:>12}",
+        let mut text = format!(
+            "{:>8} {:>12} {:>12} {:>12}\n",
             "nominal", "centre_hz", "lower_hz", "upper_hz"
         );
         for b in set.iter() {
-            println!(
-                "{:>8} {:>12.4} {:>12.4} {:>12.4}",
+            text += &format!(
+                "{:>8} {:>12.4} {:>12.4} {:>12.4}\n",
                 b.label(),
                 b.centre_hz,
                 b.lower_hz,
                 b.upper_hz
             );
         }
-        Ok(())
+        super::print_text(&text)
     }
 }

@@ -114,3 +114,12 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> CliResult {
         other => Ok(other?),
     }
 }
+
+/// Print text on stdout. A closed pipe (`railnoise ... | head`) is not an error.
+pub fn print_text(text: &str) -> CliResult {
+    use std::io::Write as _;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => Ok(other?),
+    }
+}

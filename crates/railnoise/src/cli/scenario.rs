@@ -21,10 +21,7 @@ pub enum ScenarioCmd {
 
 pub fn run(cmd: ScenarioCmd) -> CliResult {
     match cmd {
-        ScenarioCmd::Show => {
-            print!("{}", Scenario::seed().to_toml_string());
-            Ok(())
-        }
+        ScenarioCmd::Show => super::print_text(&Scenario::seed().to_toml_string()),
         ScenarioCmd::Check { file, json } => {
             let s = Scenario::from_file(&file)?;
             if json {
@@ -34,8 +31,7 @@ pub fn run(cmd: ScenarioCmd) -> CliResult {
                     "title": s.title,
                 }))
             } else {
-                println!("{}: valid ({})", file.display(), s.title);
-                Ok(())
+                super::print_text(&format!("{}: valid ({})\n", file.display(), s.title))
             }
         }
     }
