@@ -158,7 +158,7 @@ impl FeSpace {
 
     fn check_connectivity(&self, element: ElementType, conn: &[usize]) -> Result<(), FemError> {
         let nn = element.n_nodes();
-        if conn.len() % nn != 0 {
+        if !conn.len().is_multiple_of(nn) {
             return Err(FemError::SizeMismatch {
                 what: format!("{element} connectivity length (a multiple of {nn})"),
                 expected: (conn.len() / nn + 1) * nn,

@@ -190,7 +190,7 @@ pub fn run_cavity(
     t_max: f64,
     mut progress: impl FnMut(f64, f64),
 ) -> Result<CavityResult, FlowError> {
-    if n % 2 != 0 {
+    if !n.is_multiple_of(2) {
         return Err(FlowError::OutOfRange {
             field: "n".into(),
             value: n as f64,

@@ -203,7 +203,7 @@ pub fn write_vtr(path: &Path, s: &Snapshot<'_>) -> Result<(), FlowError> {
 impl FlowObserver for VtrWriter {
     fn observe(&mut self, s: &Snapshot<'_>) -> Result<(), FlowError> {
         self.count += 1;
-        if (self.count - 1) % self.every != 0 {
+        if !(self.count - 1).is_multiple_of(self.every) {
             return Ok(());
         }
         let name = format!("{}_{:07}.vtr", self.prefix, s.step);

@@ -259,7 +259,7 @@ impl InfiniteElements {
     ) -> Result<Self, HelmholtzError> {
         let basis = RadialBasis::new(order, envelope.decay_exponent())?;
         let nf = interp.n_nodes();
-        if nf == 0 || nf > MAX_FACE_NODES || faces.len() % nf != 0 {
+        if nf == 0 || nf > MAX_FACE_NODES || !faces.len().is_multiple_of(nf) {
             return Err(HelmholtzError::OutOfRange {
                 field: "infinite-element face connectivity length".into(),
                 value: faces.len() as f64,

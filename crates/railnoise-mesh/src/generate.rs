@@ -354,7 +354,7 @@ pub fn spherical_shell(
         });
     }
     count("n_quarter", n_quarter, 2, 2000)?;
-    if n_quarter % 2 != 0 {
+    if !n_quarter.is_multiple_of(2) {
         return Err(MeshError::OutOfRange {
             field: "n_quarter".into(),
             value: n_quarter as f64,

@@ -186,7 +186,7 @@ pub fn welch(
     }
     let scale = 1.0 / (sample_rate_hz * u * segments as f64);
     for (k, a) in acc.iter_mut().enumerate() {
-        let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) {
+        let one_sided = if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
             1.0
         } else {
             2.0

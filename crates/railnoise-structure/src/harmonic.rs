@@ -169,7 +169,7 @@ impl HarmonicSystem {
                 allowed: "[0, inf)".into(),
             });
         }
-        if self.n == 0 || rhs.len() % self.n != 0 {
+        if self.n == 0 || !rhs.len().is_multiple_of(self.n) {
             return Err(StructureError::DimensionMismatch {
                 what: "harmonic right-hand side (n × r, column-major)".into(),
                 expected: self.n,
@@ -222,7 +222,7 @@ impl HarmonicSystem {
         extract: impl Fn(f64, &[c64]) -> T + Sync,
         done: impl Fn(usize, f64, &T) + Sync,
     ) -> Result<Vec<T>, StructureError> {
-        if self.n == 0 || rhs.len() % self.n != 0 || rhs.is_empty() {
+        if self.n == 0 || !rhs.len().is_multiple_of(self.n) || rhs.is_empty() {
             check_len("harmonic right-hand side", self.n, rhs.len())?;
         }
         frequencies_hz

@@ -372,7 +372,7 @@ impl SeedStructure {
         check_positive("fastener.stiffness", params.fastener_stiffness)?;
         crate::error::check_non_negative("fastener.damping", params.fastener_damping)?;
         check_positive("fastener.spacing", params.spacing)?;
-        if params.spans < 2 || params.spans % 2 != 0 || params.spans > 64 {
+        if params.spans < 2 || !params.spans.is_multiple_of(2) || params.spans > 64 {
             return Err(StructureError::OutOfRange {
                 field: "slab_track.spans".into(),
                 value: params.spans as f64,
