@@ -28,7 +28,7 @@ use std::path::Path;
 
 use railnoise_core::{BandSet, Quantity, Spectrum};
 use railnoise_rolling::roughness::{energy_sum, to_frequency_bands};
-use railnoise_structure::SeedStructure;
+use railnoise_structure::{SeedStructure, SweepStore};
 use serde::Serialize;
 
 use crate::pipeline::{contact_filter, resolve_roughness, rolling_model, PipelineError};
@@ -69,6 +69,9 @@ pub struct AxleBoxOptions {
     pub to_hz: f64,
     /// The receptance model.
     pub model: AxleBoxModel,
+    /// FE only: keep each finished frequency of the wheel and track sweeps in
+    /// `wheel_sweep.jsonl` / `track_sweep.jsonl` here, and resume from them.
+    pub store_dir: Option<std::path::PathBuf>,
 }
 
 impl Default for AxleBoxOptions {
@@ -78,6 +81,7 @@ impl Default for AxleBoxOptions {
             from_hz: 20.0,
             to_hz: 5000.0,
             model: AxleBoxModel::Analytic,
+            store_dir: None,
         }
     }
 }
@@ -172,13 +176,29 @@ pub fn axle_box_vibration(
                 let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(k, total);
             };
+            let store =
+                |name: &str, st: &SeedStructure| -> Result<Option<SweepStore>, PipelineError> {
+                    let Some(dir) = &opts.store_dir else {
+                        return Ok(None);
+                    };
+                    let key = format!(
+                        "axle-box {name}: {} DOFs, wheel h {wheel_h:?}, rail h {rail_h:?}",
+                        st.n_dofs()
+                    );
+                    Ok(Some(SweepStore::open(
+                        &dir.join(format!("{name}_sweep.jsonl")),
+                        &key,
+                    )?))
+                };
             let wheel = seed_wheel(s, wheel_h)?;
             let axle = axle_dof(&wheel)?;
-            let w = wheel.transfer(&freqs, &[wheel.contact_dof, axle], None, tick)?;
+            let ws = store("wheel", &wheel)?;
+            let w = wheel.transfer(&freqs, &[wheel.contact_dof, axle], ws.as_ref(), tick)?;
             let wheel_dofs = wheel.n_dofs();
             drop(wheel); // before the larger track model is built
             let track = seed_track(s, rail_h, TrackFoundation::Slab)?;
-            let r = track.transfer(&freqs, &[track.contact_dof], None, tick)?;
+            let ts = store("track", &track)?;
+            let r = track.transfer(&freqs, &[track.contact_dof], ts.as_ref(), tick)?;
             let a_c = model.contact_receptance;
             let mut f = vec![0.0; bands.len()];
             let mut a = vec![0.0; bands.len()];

@@ -150,15 +150,26 @@ fn fe_axle_box_peak_within_a_band_of_the_p2_estimate() {
         return;
     }
     let s = Scenario::seed();
+    let dir = std::env::temp_dir().join(format!("railnoise-axle-box-fe-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
     let opts = AxleBoxOptions {
         model: AxleBoxModel::FiniteElement {
             wheel_h: None,
             rail_h: None,
             per_band: 3,
         },
+        store_dir: Some(dir.clone()),
         ..AxleBoxOptions::default()
     };
     let fe = run(&s, &opts);
+    // every frequency is on disk (header + 75 lines each), and a rerun reads them back
+    for name in ["wheel_sweep.jsonl", "track_sweep.jsonl"] {
+        let text = std::fs::read_to_string(dir.join(name)).expect("store");
+        assert_eq!(text.lines().count(), 1 + 25 * 3, "{name}");
+    }
+    let again = run(&s, &opts);
+    assert_relative_eq!(again.overall_db, fe.overall_db, epsilon = 1e-9);
+    let _ = std::fs::remove_dir_all(&dir);
     let an = run(&s, &AxleBoxOptions::default());
     // The FE wheel adds its own mass to the unsprung mass and the slab is flexible: P2 is
     // lower, by at most one band.

@@ -52,7 +52,8 @@ pub struct AxleBoxArgs {
     /// FE rail element size along x, m.
     #[arg(long = "rail-h")]
     rail_h: Option<f64>,
-    /// Write axle_box.csv, axle_box.json and axle_box.svg here.
+    /// Write axle_box.csv, axle_box.json and axle_box.svg here (and, for the FE model, each
+    /// finished frequency of the wheel and track sweeps, which a rerun resumes from).
     #[arg(long)]
     out: Option<PathBuf>,
     /// JSON output.
@@ -83,6 +84,7 @@ pub fn run(a: AxleBoxArgs) -> CliResult {
         from_hz: a.from,
         to_hz: a.to,
         model,
+        store_dir: a.out.clone(),
     };
     let bar = indicatif::ProgressBar::hidden();
     if a.model == Model::Fe {
@@ -141,8 +143,6 @@ pub fn run(a: AxleBoxArgs) -> CliResult {
     if a.json {
         return super::print_json(&report);
     }
-    use std::io::Write as _;
-    let mut out = std::io::stdout().lock();
     let mut text = format!(
         "{:>8} {:>12} {:>10} {:>14}\n",
         "band_hz", "roughness_db", "force_db", "accel_db"
@@ -158,8 +158,5 @@ pub fn run(a: AxleBoxArgs) -> CliResult {
          peak {} Hz, below 200 Hz {} Hz (seed: {SEED_PEAK_HZ} Hz)\n",
         r.overall_db, r.peak_hz, r.low_frequency_peak_hz
     );
-    match out.write_all(text.as_bytes()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        other => Ok(other?),
-    }
+    super::print_text(&text)
 }
