@@ -908,6 +908,34 @@ pub fn summary(r: &RollingResults, elapsed_s: f64, files: &[PathBuf]) -> Summary
     }
 }
 
+/// One SVG of labelled spectra into `dir/name`, recorded in the writer's file list.
+fn spectra_plot(
+    writer: &mut Writer,
+    dir: &Path,
+    name: &str,
+    title: &str,
+    y_label: &str,
+    bands_hz: &[f64],
+    spectra: &[LabelledSpectrum],
+) -> Result<(), PipelineError> {
+    let curves: Vec<crate::plots::Curve<'_>> = spectra
+        .iter()
+        .map(|s| crate::plots::Curve {
+            name: &s.name,
+            levels: &s.levels_db,
+        })
+        .collect();
+    let p = dir.join(name);
+    crate::plots::spectra_svg(&p, title, y_label, bands_hz, &curves).map_err(|m| {
+        PipelineError::Io {
+            file: p.display().to_string(),
+            message: m,
+        }
+    })?;
+    writer.files.push(p);
+    Ok(())
+}
+
 /// Write the JSON tables, the SVG plots and `report.md` after [`run_rolling`].
 pub fn write_reports(
     r: &RollingResults,
@@ -916,48 +944,24 @@ pub fn write_reports(
 ) -> Result<(), PipelineError> {
     writer.write("results.json", &json(r))?;
     if let Some(dir) = writer.dir().map(Path::to_path_buf) {
-        let curves: Vec<crate::plots::Curve<'_>> = r
-            .sound_power
-            .iter()
-            .map(|s| crate::plots::Curve {
-                name: &s.name,
-                levels: &s.levels_db,
-            })
-            .collect();
-        let p = dir.join("spectra.svg");
-        crate::plots::spectra_svg(
-            &p,
+        spectra_plot(
+            writer,
+            &dir,
+            "spectra.svg",
             "Sound power of one wheel–rail contact",
             "L_W, dB re 1 pW",
             &r.bands_hz,
-            &curves,
-        )
-        .map_err(|m| PipelineError::Io {
-            file: p.display().to_string(),
-            message: m,
-        })?;
-        writer.files.push(p);
-        let curves: Vec<crate::plots::Curve<'_>> = r
-            .passby
-            .iter()
-            .map(|s| crate::plots::Curve {
-                name: &s.name,
-                levels: &s.levels_db,
-            })
-            .collect();
-        let p = dir.join("passby.svg");
-        crate::plots::spectra_svg(
-            &p,
+            &r.sound_power,
+        )?;
+        spectra_plot(
+            writer,
+            &dir,
+            "passby.svg",
             "ISO 3095 pass-by L_pAeq,Tp at 7.5 m, 1.2 m",
             "L_p, dB re 20 µPa",
             &r.bands_hz,
-            &curves,
-        )
-        .map_err(|m| PipelineError::Io {
-            file: p.display().to_string(),
-            message: m,
-        })?;
-        writer.files.push(p);
+            &r.passby,
+        )?;
         // Shares per band of the sound power.
         let e: Vec<Vec<f64>> = r.sound_power[..3]
             .iter()

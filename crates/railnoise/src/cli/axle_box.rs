@@ -8,7 +8,6 @@ use railnoise::axle_box::{
     SEED_SIMULATED_DB,
 };
 use railnoise::plots::{spectra_svg, Curve};
-use railnoise::Scenario;
 
 use super::CliResult;
 
@@ -62,15 +61,7 @@ pub struct AxleBoxArgs {
 }
 
 pub fn run(a: AxleBoxArgs) -> CliResult {
-    let (scenario, base) = match &a.scenario {
-        Some(p) => (
-            Scenario::from_file(p)?,
-            p.parent()
-                .map(PathBuf::from)
-                .unwrap_or_else(|| PathBuf::from(".")),
-        ),
-        None => (Scenario::seed(), PathBuf::from(".")),
-    };
+    let (scenario, base) = super::load_scenario(a.scenario.as_deref())?;
     let model = match a.model {
         Model::Analytic => AxleBoxModel::Analytic,
         Model::Fe => AxleBoxModel::FiniteElement {

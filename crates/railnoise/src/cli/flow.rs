@@ -60,10 +60,7 @@ pub fn case_of(s: &Scenario) -> WheelRailCase {
 }
 
 pub fn run(a: FlowArgs) -> CliResult {
-    let scenario = match &a.scenario {
-        Some(p) => Scenario::from_file(p)?,
-        None => Scenario::seed(),
-    };
+    let (scenario, _) = super::load_scenario(a.scenario.as_deref())?;
     let case = case_of(&scenario);
     let g = &scenario.les.grid;
     let total = a

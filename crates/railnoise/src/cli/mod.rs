@@ -123,3 +123,19 @@ pub fn print_text(text: &str) -> CliResult {
         other => Ok(other?),
     }
 }
+
+/// The scenario at `path` (the built-in seed when `None`) and the folder its relative file
+/// names (roughness CSVs) are read from.
+pub fn load_scenario(
+    path: Option<&std::path::Path>,
+) -> Result<(railnoise::Scenario, std::path::PathBuf), CliError> {
+    Ok(match path {
+        Some(p) => (
+            railnoise::Scenario::from_file(p)?,
+            p.parent()
+                .map(std::path::PathBuf::from)
+                .unwrap_or_else(|| std::path::PathBuf::from(".")),
+        ),
+        None => (railnoise::Scenario::seed(), std::path::PathBuf::from(".")),
+    })
+}

@@ -5,7 +5,6 @@ use std::time::Instant;
 
 use clap::Args;
 use railnoise::pipeline::{run_rolling, write_reports, Writer};
-use railnoise::Scenario;
 
 use super::CliResult;
 
@@ -30,15 +29,7 @@ pub struct RunArgs {
 
 pub fn run(a: RunArgs) -> CliResult {
     let start = Instant::now();
-    let (scenario, base) = match &a.scenario {
-        Some(p) => (
-            Scenario::from_file(p)?,
-            p.parent()
-                .map(PathBuf::from)
-                .unwrap_or_else(|| PathBuf::from(".")),
-        ),
-        None => (Scenario::seed(), PathBuf::from(".")),
-    };
+    let (scenario, base) = super::load_scenario(a.scenario.as_deref())?;
     let mut writer = Writer::new(Some(&a.out))?;
     let results = run_rolling(&scenario, &base, &mut writer)?;
     write_reports(&results, &mut writer, start.elapsed().as_secs_f64())?;
