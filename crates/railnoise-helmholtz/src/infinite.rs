@@ -683,36 +683,13 @@ fn apply(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     ]
 }
 
-/// Gauss–Legendre rule on (0, 1).
-// TODO(fem): use railnoise_fem::gauss_legendre once it is on main.
+/// Gauss–Legendre rule on (0, 1): fem's rule on [−1, 1], mapped.
 fn gauss_legendre_unit(n: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut x = Vec::with_capacity(n);
-    let mut w = Vec::with_capacity(n);
-    for i in 0..n {
-        // Newton from the Tricomi initial guess
-        let mut t = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        let mut dp = 1.0;
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, t);
-            for m in 1..n {
-                let mf = m as f64;
-                let p2 = ((2.0 * mf + 1.0) * t * p1 - mf * p0) / (mf + 1.0);
-                p0 = p1;
-                p1 = p2;
-            }
-            let pn = if n == 0 { 1.0 } else { p1 };
-            let pnm1 = p0;
-            dp = n as f64 * (t * pn - pnm1) / (t * t - 1.0);
-            let dt = pn / dp;
-            t -= dt;
-            if dt.abs() < 1e-15 {
-                break;
-            }
-        }
-        x.push(0.5 * (1.0 - t));
-        w.push(1.0 / ((1.0 - t * t) * dp * dp));
-    }
-    (x, w)
+    let (x, w) = railnoise_fem::gauss_legendre(n);
+    (
+        x.iter().map(|t| 0.5 * (1.0 + t)).collect(),
+        w.iter().map(|w| 0.5 * w).collect(),
+    )
 }
 
 #[cfg(test)]
