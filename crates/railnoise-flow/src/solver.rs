@@ -1041,6 +1041,42 @@ fn metrics<const C: usize>(g: &Grid, k: usize) -> Metrics {
     }
 }
 
+/// `len` values of `a` from `start`: row slices, so that the bounds checks vanish.
+#[inline(always)]
+fn row_slice(a: &[f64], start: usize, len: usize) -> &[f64] {
+    &a[start..start + len]
+}
+
+/// The velocity rows a face-C momentum stencil reads along one grid row from padded index
+/// `base`: u_C at the face and its ±d neighbours, and the advecting u_d at the four edge
+/// corners (d ≠ C), interpolated there by the kernels.
+struct VelocityRows<'a> {
+    c0: &'a [f64],
+    up: [&'a [f64]; 3],
+    dn: [&'a [f64]; 3],
+    a0: [&'a [f64]; 3],
+    ac: [&'a [f64]; 3],
+    am: [&'a [f64]; 3],
+    amc: [&'a [f64]; 3],
+}
+
+impl<'a> VelocityRows<'a> {
+    #[inline(always)]
+    fn new<const C: usize>(vel: &[&'a [f64]; 3], base: usize, len: usize, s: [usize; 3]) -> Self {
+        let row = |a: &'a [f64], plus: usize, minus: usize| row_slice(a, base + plus - minus, len);
+        let (uc, sc) = (vel[C], s[C]);
+        VelocityRows {
+            c0: row(uc, 0, 0),
+            up: std::array::from_fn(|d| row(uc, s[d], 0)),
+            dn: std::array::from_fn(|d| row(uc, 0, s[d])),
+            a0: std::array::from_fn(|d| row(vel[d], 0, 0)),
+            ac: std::array::from_fn(|d| row(vel[d], sc, 0)),
+            am: std::array::from_fn(|d| row(vel[d], 0, s[d])),
+            amc: std::array::from_fn(|d| row(vel[d], sc, s[d])),
+        }
+    }
+}
+
 /// [`laplace_rhs`] along one grid row `lo..=hi` starting at padded index `base`:
 /// the same arithmetic on row slices, so that the bounds checks vanish and the loop vectorises.
 #[inline(always)]
@@ -1055,20 +1091,15 @@ fn laplace_row<const C: usize>(
     out: &mut [f64],
 ) {
     let len = hi + 1;
-    fn slice(a: &[f64], st: usize, len: usize) -> &[f64] {
-        &a[st..st + len]
-    }
-    let row = |a, plus: usize, minus: usize| slice(a, base + plus - minus, len);
-    let uc = vel[C];
-    let sc = s[C];
-    let c0 = row(uc, 0, 0);
-    let up: [&[f64]; 3] = std::array::from_fn(|d| row(uc, s[d], 0));
-    let dn: [&[f64]; 3] = std::array::from_fn(|d| row(uc, 0, s[d]));
-    // Advecting velocity u_d interpolated to the edges, for d ≠ C.
-    let a0: [&[f64]; 3] = std::array::from_fn(|d| row(vel[d], 0, 0));
-    let ac: [&[f64]; 3] = std::array::from_fn(|d| row(vel[d], sc, 0));
-    let am: [&[f64]; 3] = std::array::from_fn(|d| row(vel[d], 0, s[d]));
-    let amc: [&[f64]; 3] = std::array::from_fn(|d| row(vel[d], sc, s[d]));
+    let VelocityRows {
+        c0,
+        up,
+        dn,
+        a0,
+        ac,
+        am,
+        amc,
+    } = VelocityRows::new::<C>(vel, base, len, s);
     let out = &mut out[..len];
     for i in lo..len {
         let c = c0[i];
@@ -1137,25 +1168,23 @@ fn stress_row<const C: usize>(
     out: &mut [f64],
 ) {
     let len = hi + 1;
-    fn slice(a: &[f64], st: usize, len: usize) -> &[f64] {
-        &a[st..st + len]
-    }
-    let row = |a, plus: usize, minus: usize| slice(a, base + plus - minus, len);
-    let uc = vel[C];
+    let VelocityRows {
+        c0,
+        up,
+        dn,
+        a0,
+        ac,
+        am,
+        amc,
+    } = VelocityRows::new::<C>(vel, base, len, s);
     let sc = s[C];
-    let c0 = row(uc, 0, 0);
-    let up: [&[f64]; 3] = std::array::from_fn(|d| row(uc, s[d], 0));
-    let dn: [&[f64]; 3] = std::array::from_fn(|d| row(uc, 0, s[d]));
-    let a0: [&[f64]; 3] = std::array::from_fn(|d| row(vel[d], 0, 0));
-    let ac: [&[f64]; 3] = std::array::from_fn(|d| row(vel[d], sc, 0));
-    let am: [&[f64]; 3] = std::array::from_fn(|d| row(vel[d], 0, s[d]));
-    let amc: [&[f64]; 3] = std::array::from_fn(|d| row(vel[d], sc, s[d]));
-    let n0 = row(nut, 0, 0);
-    let nc = row(nut, sc, 0);
-    let nd: [&[f64]; 3] = std::array::from_fn(|d| row(nut, s[d], 0));
-    let ncd: [&[f64]; 3] = std::array::from_fn(|d| row(nut, sc + s[d], 0));
-    let nmd: [&[f64]; 3] = std::array::from_fn(|d| row(nut, 0, s[d]));
-    let nmdc: [&[f64]; 3] = std::array::from_fn(|d| row(nut, sc, s[d]));
+    let nut_row = |plus: usize, minus: usize| row_slice(nut, base + plus - minus, len);
+    let n0 = nut_row(0, 0);
+    let nc = nut_row(sc, 0);
+    let nd: [&[f64]; 3] = std::array::from_fn(|d| nut_row(s[d], 0));
+    let ncd: [&[f64]; 3] = std::array::from_fn(|d| nut_row(sc + s[d], 0));
+    let nmd: [&[f64]; 3] = std::array::from_fn(|d| nut_row(0, s[d]));
+    let nmdc: [&[f64]; 3] = std::array::from_fn(|d| nut_row(sc, s[d]));
     let out = &mut out[..len];
     for i in lo..len {
         let c = c0[i];
