@@ -15,7 +15,7 @@
 
 use faer::sparse::SparseColMatRef;
 
-use crate::linalg::{check_square, linear_combination, mul_add, LuFactor};
+use crate::linalg::{check_square, linear_combination, lu_factor, mul_add};
 use crate::StructureError;
 
 /// A natural mode.
@@ -69,7 +69,7 @@ pub fn lowest_modes(
         });
     }
     let shifted = linear_combination(&[(1.0, k), (-options.shift, m)])?;
-    let factor = LuFactor::new(shifted.as_ref(), "shifted stiffness K − σM")?;
+    let factor = lu_factor(shifted.as_ref(), "shifted stiffness K − σM")?;
     let max_dim = options.max_dimension.min(n).max(count);
     let mut q: Vec<Vec<f64>> = Vec::new();
     let mut alpha: Vec<f64> = Vec::new();

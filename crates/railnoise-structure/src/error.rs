@@ -73,6 +73,19 @@ pub enum StructureError {
         /// Jacobian determinant found.
         det_j: f64,
     },
+    /// A fastener spring count the pad's footprint cannot host.
+    #[error(
+        "fastener.springs = {count} cannot be placed on the pad footprint's {vertices} vertices: \
+         {reason}; allowed [1, {vertices}] on distinct vertices"
+    )]
+    FastenerSprings {
+        /// The springs asked for.
+        count: usize,
+        /// Vertices of one pad's footprint.
+        vertices: usize,
+        /// Why they do not fit.
+        reason: String,
+    },
     /// Reading or writing a file failed.
     #[error("{file}: {message}")]
     Io {

@@ -3,7 +3,8 @@
 //! Under e^{+iωt} a hysteretic material contributes `K_η = Σ_e η_e K_e` (its
 //! modulus is `E(1 + iη)`), viscous dashpots and Rayleigh damping contribute
 //! `iωC`, and inertia `−ω²M`. The four real matrices are assembled once; their
-//! patterns are merged into one, whose symbolic LU (COLAMD ordering,
+//! patterns are merged into one, whose symbolic LU (`railnoise-fem`'s
+//! [`SparseLu`](railnoise_fem::SparseLu): COLAMD ordering,
 //! supernodal when it pays) is computed once. Each frequency then only
 //! refills the values (no allocation of structure) and runs a numeric
 //! factorisation and a solve. Frequencies are distributed over rayon's
@@ -11,14 +12,16 @@
 //! parallel factorisation of one matrix at a time; every finished frequency
 //! is handed to a callback (e.g. a [`crate::SweepStore`] writing to disk).
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
-use faer::{Conj, Par};
+use std::sync::Arc;
+
+use faer::sparse::SparseColMatRef;
+use faer::Par;
+use railnoise_fem::{LinearSolver, SparseLu, SparsityPattern};
 use rayon::prelude::*;
 
 use crate::error::check_len;
-use crate::linalg::{check_square, SparseMatrix};
+use crate::linalg::{check_square, solver_err, SparseMatrix};
+use crate::model::fem;
 use crate::StructureError;
 use railnoise_core::c64;
 
@@ -42,34 +45,38 @@ impl StructuralMatrices {
     }
 }
 
-/// A structure prepared for repeated harmonic solves.
+/// A structure prepared for repeated harmonic solves: the merged pattern and
+/// `railnoise-fem`'s sparse LU analysed on it once.
 pub struct HarmonicSystem {
     n: usize,
-    pattern: SymbolicSparseColMat<usize>,
+    pattern: Arc<SparsityPattern>,
     k: Vec<f64>,
     kh: Vec<f64>,
     c: Vec<f64>,
     m: Vec<f64>,
-    symbolic: SymbolicLu<usize>,
+    solver: SparseLu<c64>,
 }
 
 fn scatter(
-    pattern: &SymbolicSparseColMat<usize>,
+    pattern: &SparsityPattern,
     a: SparseColMatRef<'_, usize, f64>,
     out: &mut [f64],
-) {
-    let (pc, pr) = (pattern.col_ptr(), pattern.row_idx());
+) -> Result<(), StructureError> {
     let (cp, ri, v) = (a.col_ptr(), a.row_idx(), a.val());
     for j in 0..a.ncols() {
-        let rows = &pr[pc[j]..pc[j + 1]];
         for p in cp[j]..cp[j + 1] {
-            // the union pattern contains every entry and its rows are sorted
-            let q = rows
-                .binary_search(&ri[p])
-                .expect("entry in the union pattern");
-            out[pc[j] + q] += v[p];
+            // the union pattern contains every entry
+            let q = pattern
+                .position(ri[p], j)
+                .ok_or_else(|| StructureError::BadIndex {
+                    what: "matrix entry in the union pattern".into(),
+                    index: ri[p],
+                    count: pattern.n(),
+                })?;
+            out[q] += v[p];
         }
     }
+    Ok(())
 }
 
 impl HarmonicSystem {
@@ -95,18 +102,12 @@ impl HarmonicSystem {
             let (cp, ri) = (a.col_ptr(), a.row_idx());
             for j in 0..n {
                 for p in cp[j]..cp[j + 1] {
-                    entries.push(faer::sparse::Pair { row: ri[p], col: j });
+                    entries.push((ri[p], j));
                 }
             }
         }
-        let (pattern, _) =
-            SymbolicSparseColMat::try_new_from_indices(n, n, &entries).map_err(|e| {
-                StructureError::Singular {
-                    what: "union sparsity pattern".into(),
-                    detail: format!("{e:?}"),
-                }
-            })?;
-        let nnz = pattern.row_idx().len();
+        let pattern = Arc::new(SparsityPattern::from_entries(n, &entries).map_err(fem)?);
+        let nnz = pattern.nnz();
         let mut vals = [
             vec![0.0; nnz],
             vec![0.0; nnz],
@@ -114,15 +115,12 @@ impl HarmonicSystem {
             vec![0.0; nnz],
         ];
         for ((_, a), out) in parts.iter().zip(vals.iter_mut()) {
-            scatter(&pattern, *a, out);
+            scatter(&pattern, *a, out)?;
         }
-        let symbolic =
-            factorize_symbolic_lu(pattern.as_ref(), Default::default()).map_err(|e| {
-                StructureError::Singular {
-                    what: "dynamic stiffness (symbolic LU)".into(),
-                    detail: format!("{e:?}"),
-                }
-            })?;
+        let mut solver = SparseLu::new();
+        solver
+            .analyse(&pattern)
+            .map_err(|e| solver_err("dynamic stiffness (symbolic LU)", e))?;
         let [k, kh, c, m] = vals;
         Ok(Self {
             n,
@@ -131,7 +129,7 @@ impl HarmonicSystem {
             kh,
             c,
             m,
-            symbolic,
+            solver,
         })
     }
 
@@ -180,34 +178,14 @@ impl HarmonicSystem {
         let omega = 2.0 * std::f64::consts::PI * frequency_hz;
         let mut vals = vec![c64::new(0.0, 0.0); self.nnz()];
         self.fill(omega, &mut vals);
-        let a = SparseColMatRef::new(self.pattern.as_ref(), &vals);
-        let req = StackReq::any_of(&[
-            self.symbolic
-                .factorize_numeric_lu_scratch::<c64>(par, Default::default()),
-            self.symbolic.solve_in_place_scratch::<c64>(r, par),
-        ]);
-        let mut mem = MemBuffer::try_new(req).map_err(|_| StructureError::Singular {
-            what: "dynamic stiffness".into(),
-            detail: "out of memory for the factorisation workspace".into(),
-        })?;
-        let stack = MemStack::new(&mut mem);
-        let mut numeric = NumericLu::<usize, c64>::new();
-        let lu = self
-            .symbolic
-            .factorize_numeric_lu(&mut numeric, a, par, stack, Default::default())
-            .map_err(|e| StructureError::Singular {
-                what: format!("dynamic stiffness at {frequency_hz} Hz"),
-                detail: format!("{e:?}"),
-            })?;
-        let mat = faer::MatMut::from_column_major_slice_mut(rhs, self.n, r);
-        lu.solve_in_place_with_conj(Conj::No, mat, par, MemStack::new(&mut mem));
-        if rhs.iter().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
-            return Err(StructureError::Singular {
-                what: format!("dynamic stiffness at {frequency_hz} Hz"),
-                detail: "solution is not finite".into(),
-            });
-        }
-        Ok(())
+        let a =
+            railnoise_fem::SparseMatrix::from_values(self.pattern.clone(), vals).map_err(fem)?;
+        // the symbolic part is shared (Arc); only the numeric factor is new
+        let mut lu = self.solver.clone().with_parallelism(par);
+        let what = format!("dynamic stiffness at {frequency_hz} Hz");
+        lu.factorise(&a).map_err(|e| solver_err(&what, e))?;
+        lu.solve_many_in_place(rhs, r)
+            .map_err(|e| solver_err(&what, e))
     }
 
     /// Sweep `frequencies_hz`: for each, solve with `rhs` (column-major

@@ -112,6 +112,9 @@ pub use model::{AssembledModel, Rayleigh, Reduction, Spring, StructuralModel};
 pub use newmark::{EnergyRecord, NewmarkScheme, NewmarkSolver, NewmarkState};
 pub use receptance::{log_frequencies, ReceptancePoint, ReceptanceTable};
 pub use sdof::Sdof;
-pub use seed::{FaceVelocity, Foundation, SeedStructure, SlabLayer, SweepMethod, TrackParameters};
+pub use seed::{
+    FaceVelocity, FastenerLayout, Foundation, SeedStructure, SlabLayer, SweepMethod,
+    TrackParameters,
+};
 pub use store::SweepStore;
 pub use timoshenko::{BeamSupport, TimoshenkoBeam};

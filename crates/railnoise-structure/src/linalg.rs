@@ -1,13 +1,13 @@
-//! Small sparse helpers on faer matrices.
-//!
-//! `SpdFactor` is a thin wrapper of faer's sparse Cholesky used by Newmark and
-//! the eigensolver until `railnoise-fem`'s `LinearSolver` is wired in; it adds
-//! the checks (finite solution, named matrix) the library promises.
+//! Small sparse helpers on faer matrices, and the bridge to `railnoise-fem`'s
+//! solver layer ([`LinearSolver`]: symbolic analysis once, numeric
+//! factorisation, a conditioning probe), which every factorisation of this
+//! crate goes through. [`Factored`] only adds the name of the matrix to the
+//! errors, so a singular system reports which one and its likely cause.
 
-use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
-use faer::Side;
+use railnoise_fem::{FemError, LinearSolver, SparseCholesky, SparseLu};
 
+use crate::model::fem;
 use crate::StructureError;
 
 /// Real sparse matrix in compressed-column form, the type the solvers take.
@@ -111,16 +111,53 @@ pub(crate) fn check_square(
     Ok(())
 }
 
-/// Sparse Cholesky factorisation of a symmetric positive definite matrix.
-pub struct SpdFactor {
-    llt: faer::sparse::linalg::solvers::Llt<usize, f64>,
-    n: usize,
+/// fem's matrix type (its pattern: ours plus the diagonal) for fem's solvers.
+pub fn to_fem(
+    a: SparseColMatRef<'_, usize, f64>,
+) -> Result<railnoise_fem::SparseMatrix<f64>, StructureError> {
+    let n = a.nrows();
+    check_square("matrix", a, n)?;
+    let (cp, ri, v) = (a.col_ptr(), a.row_idx(), a.val());
+    let entries: Vec<(usize, usize)> = (0..n)
+        .flat_map(|j| (cp[j]..cp[j + 1]).map(move |p| (ri[p], j)))
+        .collect();
+    let pattern = railnoise_fem::SparsityPattern::from_entries(n, &entries).map_err(fem)?;
+    let mut m = railnoise_fem::SparseMatrix::zeros(std::sync::Arc::new(pattern));
+    for j in 0..n {
+        for p in cp[j]..cp[j + 1] {
+            m.add(ri[p], j, v[p]).map_err(fem)?;
+        }
+    }
+    Ok(m)
+}
+
+/// A failure of fem's solver layer on the matrix `what`: singular, not
+/// positive definite and non-finite systems become [`StructureError::Singular`].
+pub(crate) fn solver_err(what: &str, e: FemError) -> StructureError {
+    match e {
+        FemError::SingularSystem { .. }
+        | FemError::NotPositiveDefinite { .. }
+        | FemError::NonFinite { .. } => StructureError::Singular {
+            what: what.into(),
+            detail: e.to_string(),
+        },
+        other => fem(other),
+    }
+}
+
+/// A matrix factorised by one of fem's [`LinearSolver`]s, named for errors.
+pub struct Factored<S> {
+    solver: S,
     what: String,
 }
 
-impl SpdFactor {
-    /// Factorise `a`; `what` names the matrix in errors.
-    pub fn new(a: SparseColMatRef<'_, usize, f64>, what: &str) -> Result<Self, StructureError> {
+impl<S: LinearSolver<f64>> Factored<S> {
+    /// Analyse and factorise `a` with `solver`; `what` names the matrix in errors.
+    pub fn new(
+        mut solver: S,
+        a: SparseColMatRef<'_, usize, f64>,
+        what: &str,
+    ) -> Result<Self, StructureError> {
         check_square(what, a, a.nrows())?;
         if a.val().iter().any(|v| !v.is_finite()) {
             return Err(StructureError::Singular {
@@ -128,75 +165,53 @@ impl SpdFactor {
                 detail: "matrix has non-finite entries".into(),
             });
         }
-        let llt = a
-            .sp_cholesky(Side::Lower)
-            .map_err(|e| StructureError::Singular {
-                what: what.into(),
-                detail: format!("Cholesky: {e:?}"),
-            })?;
+        let m = to_fem(a)?;
+        solver
+            .analyse(m.pattern())
+            .and_then(|_| solver.factorise(&m))
+            .map_err(|e| solver_err(what, e))?;
         Ok(Self {
-            llt,
-            n: a.nrows(),
+            solver,
             what: what.into(),
         })
     }
 
     /// Solve `A x = b` in place (`x` holds `b` on entry).
     pub fn solve_in_place(&self, x: &mut [f64]) -> Result<(), StructureError> {
-        check_len(&self.what, self.n, x.len())?;
-        self.llt.solve_in_place(faer::ColMut::from_slice_mut(x));
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(StructureError::Singular {
-                what: self.what.clone(),
-                detail: "solution is not finite".into(),
-            });
-        }
-        Ok(())
+        crate::error::check_len(
+            &format!("right-hand side of {}", self.what),
+            self.solver.n(),
+            x.len(),
+        )?;
+        self.solver
+            .solve_in_place(x)
+            .map_err(|e| solver_err(&self.what, e))
+    }
+
+    /// Dimension.
+    pub fn n(&self) -> usize {
+        self.solver.n()
     }
 }
 
-fn check_len(what: &str, n: usize, got: usize) -> Result<(), StructureError> {
-    crate::error::check_len(&format!("right-hand side of {what}"), n, got)
+/// Sparse Cholesky (fem's [`SparseCholesky`]) of a symmetric positive definite matrix.
+pub type SpdFactor = Factored<SparseCholesky<f64>>;
+
+/// Sparse LU with partial pivoting (fem's [`SparseLu`]) of a general real matrix.
+pub type LuFactor = Factored<SparseLu<f64>>;
+
+/// Factorise a symmetric positive definite `a` by sparse Cholesky.
+pub fn spd_factor(
+    a: SparseColMatRef<'_, usize, f64>,
+    what: &str,
+) -> Result<SpdFactor, StructureError> {
+    Factored::new(SparseCholesky::new(), a, what)
 }
 
-/// Sparse LU factorisation (partial pivoting) of a general real matrix.
-pub struct LuFactor {
-    lu: faer::sparse::linalg::solvers::Lu<usize, f64>,
-    n: usize,
-    what: String,
-}
-
-impl LuFactor {
-    /// Factorise `a`; `what` names the matrix in errors.
-    pub fn new(a: SparseColMatRef<'_, usize, f64>, what: &str) -> Result<Self, StructureError> {
-        check_square(what, a, a.nrows())?;
-        if a.val().iter().any(|v| !v.is_finite()) {
-            return Err(StructureError::Singular {
-                what: what.into(),
-                detail: "matrix has non-finite entries".into(),
-            });
-        }
-        let lu = a.sp_lu().map_err(|e| StructureError::Singular {
-            what: what.into(),
-            detail: format!("LU: {e:?}"),
-        })?;
-        Ok(Self {
-            lu,
-            n: a.nrows(),
-            what: what.into(),
-        })
-    }
-
-    /// Solve `A x = b` in place (`x` holds `b` on entry).
-    pub fn solve_in_place(&self, x: &mut [f64]) -> Result<(), StructureError> {
-        check_len(&self.what, self.n, x.len())?;
-        self.lu.solve_in_place(faer::ColMut::from_slice_mut(x));
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(StructureError::Singular {
-                what: self.what.clone(),
-                detail: "solution is not finite".into(),
-            });
-        }
-        Ok(())
-    }
+/// Factorise a general `a` by sparse LU.
+pub fn lu_factor(
+    a: SparseColMatRef<'_, usize, f64>,
+    what: &str,
+) -> Result<LuFactor, StructureError> {
+    Factored::new(SparseLu::new(), a, what)
 }

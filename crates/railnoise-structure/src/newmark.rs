@@ -17,7 +17,7 @@
 use faer::sparse::SparseColMatRef;
 
 use crate::error::{check_len, check_positive};
-use crate::linalg::{check_square, linear_combination, mul_add, quad_form, SpdFactor};
+use crate::linalg::{check_square, linear_combination, mul_add, quad_form, spd_factor, SpdFactor};
 use crate::StructureError;
 
 /// The Newmark parameters β and γ.
@@ -149,10 +149,10 @@ impl<'a> NewmarkSolver<'a> {
         let mut a0 = f0.to_vec();
         mul_add(c, &v0, -1.0, &mut a0);
         mul_add(k, &u0, -1.0, &mut a0);
-        SpdFactor::new(m, "mass matrix (initial acceleration)")?.solve_in_place(&mut a0)?;
+        spd_factor(m, "mass matrix (initial acceleration)")?.solve_in_place(&mut a0)?;
         let (b, g) = (scheme.beta, scheme.gamma);
         let k_eff = linear_combination(&[(1.0, k), (g / (b * dt), c), (1.0 / (b * dt * dt), m)])?;
-        let factor = SpdFactor::new(k_eff.as_ref(), "Newmark effective stiffness")?;
+        let factor = spd_factor(k_eff.as_ref(), "Newmark effective stiffness")?;
         let e0 = 0.5 * quad_form(m, &v0, &v0) + 0.5 * quad_form(k, &u0, &u0);
         let state = NewmarkState {
             t: 0.0,

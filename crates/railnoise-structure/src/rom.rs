@@ -13,17 +13,19 @@
 //! converges outward from ω² = σ, so m is chosen to cover the band
 //! (tests compare against the direct solve).
 
+use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::Solve;
-use faer::Mat;
+use faer::{Accum, Mat, Par};
 
 use crate::harmonic::StructuralMatrices;
-use crate::linalg::{linear_combination, mul_add, SpdFactor};
+use crate::linalg::{linear_combination, mul_add, spd_factor};
 use crate::StructureError;
 use railnoise_core::c64;
 
 /// A structure reduced onto a Krylov basis for one load vector.
 pub struct ReducedModel {
-    q: Vec<Vec<f64>>,
+    /// The M-orthonormal basis, n × m (column j is q_j).
+    q: Mat<f64>,
     k: Mat<f64>,
     kh: Mat<f64>,
     c: Mat<f64>,
@@ -31,16 +33,34 @@ pub struct ReducedModel {
     f: Vec<f64>,
 }
 
-fn project(a: faer::sparse::SparseColMatRef<'_, usize, f64>, q: &[Vec<f64>]) -> Mat<f64> {
-    let m = q.len();
-    let n = a.nrows();
-    let mut out = Mat::<f64>::zeros(m, m);
-    let mut aq = vec![0.0; n];
+/// `Qᵀ A Q`: the sparse products column by column, then one dense product.
+fn project(a: faer::sparse::SparseColMatRef<'_, usize, f64>, q: faer::MatRef<'_, f64>) -> Mat<f64> {
+    let (n, m) = (q.nrows(), q.ncols());
+    let mut aq = Mat::<f64>::zeros(n, m);
     for j in 0..m {
-        aq.iter_mut().for_each(|x| *x = 0.0);
-        mul_add(a, &q[j], 1.0, &mut aq);
-        for i in 0..m {
-            out[(i, j)] = q[i].iter().zip(&aq).map(|(x, y)| x * y).sum();
+        let col = aq
+            .col_mut(j)
+            .try_as_col_major_mut()
+            .map(|c| c.as_slice_mut());
+        if let (Some(out), Some(x)) = (col, q.col(j).try_as_col_major().map(|c| c.as_slice())) {
+            mul_add(a, x, 1.0, out);
+        }
+    }
+    let mut out = Mat::<f64>::zeros(m, m);
+    matmul(
+        out.as_mut(),
+        Accum::Replace,
+        q.transpose(),
+        aq.as_ref(),
+        1.0,
+        Par::rayon(0),
+    );
+    // symmetrise the rounding
+    for j in 0..m {
+        for i in 0..j {
+            let v = 0.5 * (out[(i, j)] + out[(j, i)]);
+            out[(i, j)] = v;
+            out[(j, i)] = v;
         }
     }
     out
@@ -68,57 +88,77 @@ impl ReducedModel {
         let sigma = -(2.0 * std::f64::consts::PI * shift_hz).powi(2);
         let a =
             linear_combination(&[(1.0, mats.stiffness.as_ref()), (-sigma, mats.mass.as_ref())])?;
-        let factor = SpdFactor::new(a.as_ref(), "shifted stiffness K + |σ|M (Krylov reduction)")?;
+        let factor = spd_factor(a.as_ref(), "shifted stiffness K + |σ|M (Krylov reduction)")?;
         let mm = mats.mass.as_ref();
+        let mut q = Mat::<f64>::zeros(n, size);
         let mut mq = vec![0.0; n];
-        let m_norm = |x: &[f64], mq: &mut Vec<f64>| {
-            mq.iter_mut().for_each(|v| *v = 0.0);
-            mul_add(mm, x, 1.0, mq);
-            x.iter()
-                .zip(mq.iter())
+        let mut coef = Mat::<f64>::zeros(size, 1);
+        let mut v = load.to_vec();
+        factor.solve_in_place(&mut v)?;
+        let mut used = 0;
+        let mut scale0 = 0.0;
+        while used < size {
+            // M-orthogonalise against the basis, twice (classical Gram–Schmidt
+            // as two dense products: c = Qᵀ(Mv), v −= Q c)
+            for _ in 0..2 {
+                if used == 0 {
+                    break;
+                }
+                mq.iter_mut().for_each(|x| *x = 0.0);
+                mul_add(mm, &v, 1.0, &mut mq);
+                let basis = q.as_ref().subcols(0, used);
+                let mut c = coef.as_mut().subrows_mut(0, used);
+                matmul(
+                    c.as_mut(),
+                    Accum::Replace,
+                    basis.transpose(),
+                    faer::ColRef::from_slice(&mq).as_mat(),
+                    1.0,
+                    Par::Seq,
+                );
+                matmul(
+                    faer::ColMut::from_slice_mut(&mut v).as_mat_mut(),
+                    Accum::Add,
+                    basis,
+                    c.as_ref(),
+                    -1.0,
+                    Par::Seq,
+                );
+            }
+            mq.iter_mut().for_each(|x| *x = 0.0);
+            mul_add(mm, &v, 1.0, &mut mq);
+            let nv = v
+                .iter()
+                .zip(&mq)
                 .map(|(a, b)| a * b)
                 .sum::<f64>()
                 .max(0.0)
-                .sqrt()
-        };
-        let mut v = load.to_vec();
-        factor.solve_in_place(&mut v)?;
-        let mut q: Vec<Vec<f64>> = Vec::with_capacity(size);
-        let mut scale0 = 0.0;
-        while q.len() < size {
-            // M-orthogonalise against the basis, twice
-            for _ in 0..2 {
-                mq.iter_mut().for_each(|x| *x = 0.0);
-                mul_add(mm, &v, 1.0, &mut mq);
-                for qi in &q {
-                    let c: f64 = qi.iter().zip(&mq).map(|(a, b)| a * b).sum();
-                    v.iter_mut().zip(qi).for_each(|(x, y)| *x -= c * y);
-                }
-            }
-            let nv = m_norm(&v, &mut mq);
-            if q.is_empty() {
+                .sqrt();
+            if used == 0 {
                 scale0 = nv;
             }
             if nv.partial_cmp(&(1e-13 * scale0)) != Some(std::cmp::Ordering::Greater) {
                 break; // the Krylov space is exhausted (invariant subspace)
             }
             v.iter_mut().for_each(|x| *x /= nv);
-            q.push(v.clone());
+            mq.iter_mut().for_each(|x| *x /= nv);
+            for (i, x) in v.iter().enumerate() {
+                q[(i, used)] = *x;
+            }
+            used += 1;
             // next: A⁻¹ M q_j
-            mq.iter_mut().for_each(|x| *x = 0.0);
-            mul_add(mm, &v, 1.0, &mut mq);
             v.copy_from_slice(&mq);
             factor.solve_in_place(&mut v)?;
         }
-        let f: Vec<f64> = q
-            .iter()
-            .map(|qi| qi.iter().zip(load).map(|(a, b)| a * b).sum())
+        let q = q.subcols(0, used).to_owned();
+        let f: Vec<f64> = (0..used)
+            .map(|j| (0..n).map(|i| q[(i, j)] * load[i]).sum())
             .collect();
         Ok(Self {
-            k: project(mats.stiffness.as_ref(), &q),
-            kh: project(mats.hysteretic.as_ref(), &q),
-            c: project(mats.damping.as_ref(), &q),
-            m: project(mm, &q),
+            k: project(mats.stiffness.as_ref(), q.as_ref()),
+            kh: project(mats.hysteretic.as_ref(), q.as_ref()),
+            c: project(mats.damping.as_ref(), q.as_ref()),
+            m: project(mm, q.as_ref()),
             f,
             q,
         })
@@ -126,9 +166,8 @@ impl ReducedModel {
 
     /// Basis size.
     pub fn size(&self) -> usize {
-        self.q.len()
+        self.q.ncols()
     }
-
     /// Generalised coordinates at `frequency_hz` (a dense complex solve).
     pub fn solve(&self, frequency_hz: f64) -> Result<Vec<c64>, StructureError> {
         if !frequency_hz.is_finite() || frequency_hz < 0.0 {
@@ -160,15 +199,18 @@ impl ReducedModel {
 
     /// The response at reduced DOF `r` from generalised coordinates `y`.
     pub fn at(&self, r: usize, y: &[c64]) -> c64 {
-        self.q.iter().zip(y).map(|(qi, yi)| *yi * qi[r]).sum()
+        (0..self.size()).map(|j| y[j] * self.q[(r, j)]).sum()
     }
 
     /// The full reduced-DOF response from generalised coordinates `y`.
     pub fn expand(&self, y: &[c64]) -> Vec<c64> {
-        let n = self.q.first().map_or(0, |q| q.len());
+        let n = self.q.nrows();
         let mut u = vec![c64::new(0.0, 0.0); n];
-        for (qi, yi) in self.q.iter().zip(y) {
-            u.iter_mut().zip(qi).for_each(|(x, v)| *x += *yi * *v);
+        for (j, yj) in y.iter().enumerate().take(self.size()) {
+            let col = self.q.col(j);
+            u.iter_mut()
+                .enumerate()
+                .for_each(|(i, x)| *x += *yj * col[i]);
         }
         u
     }

@@ -24,7 +24,10 @@ use crate::elasticity::ElasticMaterial;
 use crate::error::check_positive;
 use crate::harmonic::HarmonicSystem;
 use crate::model::{fem, AssembledModel, StructuralModel};
+use std::sync::{Arc, Mutex};
+
 use crate::receptance::ReceptanceTable;
+use crate::rom::ReducedModel;
 use crate::{StructureError, SweepStore};
 
 fn mesh_err(e: railnoise_mesh::MeshError) -> StructureError {
@@ -259,6 +262,79 @@ fn footprint(mesh: &Mesh, name: &str) -> Result<Vec<(usize, f64)>, StructureErro
     Ok(w.into_iter().collect())
 }
 
+/// How a fastener's pad stiffness and damping are spread over the rail foot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FastenerLayout {
+    /// One spring per vertex of the pad's footprint, weighted by tributary
+    /// area (the finest spread the mesh allows).
+    #[default]
+    FootprintVertices,
+    /// `n` equal parallel springs (each k/n, c/n) on an `n_y × n_x` grid over
+    /// the footprint (n_y across the foot, the largest divisor of n not above
+    /// √n; n_x along the rail), each at the footprint vertex nearest its
+    /// grid cell's centre: the scenario's `fastener.springs`.
+    Springs(usize),
+}
+
+/// `n` footprint vertices for [`FastenerLayout::Springs`], equal weights.
+fn spring_grid(
+    mesh: &Mesh,
+    foot: &[(usize, f64)],
+    n: usize,
+) -> Result<Vec<(usize, f64)>, StructureError> {
+    let err = |reason: String| StructureError::FastenerSprings {
+        count: n,
+        vertices: foot.len(),
+        reason,
+    };
+    if n == 0 {
+        return Err(err("a fastener needs at least one spring".into()));
+    }
+    if n > foot.len() {
+        return Err(err(
+            "more springs than footprint vertices; refine the rail mesh or use fewer springs"
+                .into(),
+        ));
+    }
+    let ny = (1..=n)
+        .filter(|d| n % d == 0 && d * d <= n)
+        .max()
+        .unwrap_or(1);
+    let nx = n / ny;
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for &(v, _) in foot {
+        for k in 0..2 {
+            lo[k] = lo[k].min(mesh.nodes[v][k]);
+            hi[k] = hi[k].max(mesh.nodes[v][k]);
+        }
+    }
+    let mut chosen: Vec<(usize, f64)> = Vec::with_capacity(n);
+    for i in 0..nx {
+        for j in 0..ny {
+            let c = [
+                lo[0] + (i as f64 + 0.5) * (hi[0] - lo[0]) / nx as f64,
+                lo[1] + (j as f64 + 0.5) * (hi[1] - lo[1]) / ny as f64,
+            ];
+            let d =
+                |v: usize| (mesh.nodes[v][0] - c[0]).powi(2) + (mesh.nodes[v][1] - c[1]).powi(2);
+            let v = foot
+                .iter()
+                .map(|&(v, _)| v)
+                .min_by(|&a, &b| d(a).total_cmp(&d(b)))
+                .ok_or_else(|| err("the footprint has no vertices".into()))?;
+            if chosen.iter().any(|&(u, _)| u == v) {
+                return Err(err(format!(
+                    "a {ny} × {nx} grid puts two springs on footprint vertex {v} \
+                     (at x = {:.4} m, y = {:.4} m); refine the rail mesh (h) or use fewer springs",
+                    mesh.nodes[v][0], mesh.nodes[v][1]
+                )));
+            }
+            chosen.push((v, 1.0));
+        }
+    }
+    Ok(chosen)
+}
+
 fn nodes_of_set(mesh: &Mesh, name: &str) -> Result<Vec<usize>, StructureError> {
     let set = mesh.face_set(name).map_err(mesh_err)?;
     let mut v: Vec<usize> = set
@@ -339,6 +415,18 @@ pub struct SeedStructure {
     pub radiating: Vec<String>,
     /// How sweeps are solved.
     pub method: SweepMethod,
+    /// The Krylov model of the last [`SweepMethod::Krylov`] sweep, reused
+    /// while the method and the load DOF stay the same.
+    rom_cache: Mutex<Option<(RomKey, Arc<ReducedModel>)>>,
+}
+
+/// What a cached Krylov model was built for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct RomKey {
+    size: usize,
+    shift_hz: f64,
+    load_dof: usize,
+    n: usize,
 }
 
 /// How a [`SeedStructure`] solves a frequency sweep.
@@ -366,8 +454,19 @@ impl Default for SweepMethod {
 }
 
 impl SeedStructure {
-    /// The CHN60 track: rail on discrete fasteners on `params.foundation`.
+    /// The CHN60 track: rail on discrete fasteners on `params.foundation`,
+    /// each pad spread over its footprint's vertices
+    /// ([`FastenerLayout::FootprintVertices`]).
     pub fn track(params: &TrackParameters) -> Result<Self, StructureError> {
+        Self::track_with_layout(params, FastenerLayout::FootprintVertices)
+    }
+
+    /// [`SeedStructure::track`] with the pads spread as `layout` says (e.g.
+    /// the scenario's `fastener.springs` parallel springs).
+    pub fn track_with_layout(
+        params: &TrackParameters,
+        layout: FastenerLayout,
+    ) -> Result<Self, StructureError> {
         params.rail.validate("rail")?;
         check_positive("fastener.stiffness", params.fastener_stiffness)?;
         crate::error::check_non_negative("fastener.damping", params.fastener_damping)?;
@@ -422,7 +521,10 @@ impl SeedStructure {
         let mut model = StructuralModel::new(space, materials)?;
         // fasteners
         for k in 1..=params.spans {
-            let foot = footprint(&rail_mesh, &format!("fastener_{k}_rail"))?;
+            let mut foot = footprint(&rail_mesh, &format!("fastener_{k}_rail"))?;
+            if let FastenerLayout::Springs(n) = layout {
+                foot = spring_grid(&rail_mesh, &foot, n)?;
+            }
             let targets: Option<Vec<usize>> = match &slab_mesh {
                 None => None,
                 Some(sm) => {
@@ -545,6 +647,7 @@ impl SeedStructure {
             axle_dof,
             radiating,
             method: SweepMethod::default(),
+            rom_cache: Mutex::new(None),
         })
     }
 
@@ -553,16 +656,60 @@ impl SeedStructure {
         self.assembled.reduction.n_reduced()
     }
 
-    fn unit_load(&self) -> Result<Vec<c64>, StructureError> {
-        let r = self
-            .assembled
+    /// The Krylov model of the current [`SweepMethod::Krylov`] method for the
+    /// unit contact load: built (one real sparse Cholesky and the basis) on
+    /// the first call, then shared by every later sweep, receptance and
+    /// surface velocity until the method changes. `None` for
+    /// [`SweepMethod::Direct`].
+    pub fn krylov_model(&self) -> Result<Option<Arc<ReducedModel>>, StructureError> {
+        let SweepMethod::Krylov { size, shift_hz } = self.method else {
+            return Ok(None);
+        };
+        let key = RomKey {
+            size: size.min(self.n_dofs()),
+            shift_hz,
+            load_dof: self.contact_dof,
+            n: self.n_dofs(),
+        };
+        // a poisoned lock only means another sweep panicked: rebuild
+        let mut slot = self.rom_cache.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((k, rom)) = slot.as_ref() {
+            if *k == key {
+                return Ok(Some(rom.clone()));
+            }
+        }
+        let load: Vec<f64> = self.unit_load()?.iter().map(|v| v.re).collect();
+        let rom = Arc::new(ReducedModel::new(
+            &self.assembled.matrices,
+            &load,
+            shift_hz,
+            key.size,
+        )?);
+        *slot = Some((key, rom.clone()));
+        Ok(Some(rom))
+    }
+
+    /// Drop the cached Krylov model (the next Krylov sweep rebuilds it);
+    /// needed only after changing `assembled` by hand.
+    pub fn clear_krylov_model(&self) {
+        *self.rom_cache.lock().unwrap_or_else(|e| e.into_inner()) = None;
+    }
+
+    /// Reduced index of the contact DOF (the row of the unit load).
+    pub fn contact_reduced_dof(&self) -> Result<usize, StructureError> {
+        self.assembled
             .reduction
             .reduced(self.contact_dof)
             .ok_or_else(|| StructureError::BadIndex {
                 what: "contact DOF (it is constrained)".into(),
                 index: self.contact_dof,
                 count: self.assembled.reduction.n_full(),
-            })?;
+            })
+    }
+
+    /// The unit vertical contact force on the reduced DOFs.
+    pub fn unit_load(&self) -> Result<Vec<c64>, StructureError> {
+        let r = self.contact_reduced_dof()?;
         let mut f = vec![c64::new(0.0, 0.0); self.n_dofs()];
         f[r] = c64::new(1.0, 0.0);
         Ok(f)
@@ -611,14 +758,10 @@ impl SeedStructure {
                 self.system
                     .sweep(&todo, &f, |_, u| extract(u), |_, fr, v| done(fr, v))?
             }
-            SweepMethod::Krylov { size, shift_hz } if !todo.is_empty() => {
-                let load: Vec<f64> = f.iter().map(|v| v.re).collect();
-                let rom = crate::rom::ReducedModel::new(
-                    &self.assembled.matrices,
-                    &load,
-                    shift_hz,
-                    size.min(self.n_dofs()),
-                )?;
+            SweepMethod::Krylov { .. } if !todo.is_empty() => {
+                let rom = self.krylov_model()?.ok_or_else(|| {
+                    StructureError::Fem("Krylov method without a Krylov model".into())
+                })?;
                 use rayon::prelude::*;
                 todo.par_iter()
                     .map(|&fr| {
@@ -667,19 +810,49 @@ impl SeedStructure {
         ReceptanceTable::new(&format!("{} FE", self.name), &pts)
     }
 
-    /// The lowest `count` natural modes above `min_hz` (the shift sits just below it).
+    /// The lowest `count` natural modes at or above `min_hz`. The shift sits
+    /// below `min_hz` (at 0.9·min_hz, or −(2π·1 Hz)² for min_hz < 1 Hz, so a
+    /// free body's rigid modes at 0 Hz never make `K − σM` singular); modes
+    /// below `min_hz` that Lanczos also finds are dropped and more are asked
+    /// for until `count` remain.
     pub fn modes(&self, count: usize, min_hz: f64) -> Result<Vec<Mode>, StructureError> {
+        crate::error::check_non_negative("min_hz", min_hz)?;
+        let n = self.n_dofs();
+        if count == 0 || count > n {
+            return Err(StructureError::OutOfRange {
+                field: "mode count".into(),
+                value: count as f64,
+                allowed: format!("[1, {n}]"),
+            });
+        }
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let shift = if min_hz >= 1.0 {
+            (two_pi * 0.9 * min_hz).powi(2)
+        } else {
+            -(two_pi).powi(2)
+        };
         let m = &self.assembled.matrices;
-        lowest_modes(
-            m.stiffness.as_ref(),
-            m.mass.as_ref(),
-            count,
-            LanczosOptions {
-                shift: (2.0 * std::f64::consts::PI * min_hz).powi(2)
-                    - (2.0 * std::f64::consts::PI).powi(2),
-                ..Default::default()
-            },
-        )
+        let mut ask = count + 6;
+        loop {
+            let all = lowest_modes(
+                m.stiffness.as_ref(),
+                m.mass.as_ref(),
+                ask.min(n),
+                LanczosOptions {
+                    shift,
+                    max_dimension: 600.max(3 * ask),
+                    ..Default::default()
+                },
+            )?;
+            let above: Vec<Mode> = all
+                .into_iter()
+                .filter(|md| md.frequency_hz >= min_hz)
+                .collect();
+            if above.len() >= count || ask >= n {
+                return Ok(above.into_iter().take(count).collect());
+            }
+            ask = (2 * ask).min(n);
+        }
     }
 
     /// Normal velocity `v_n = iω u·n` at the centroid of every face of the
@@ -698,10 +871,16 @@ impl SeedStructure {
                 available: self.radiating.join(", "),
             });
         }
-        let mut u = self.unit_load()?;
+        let mut u = match self.krylov_model()? {
+            Some(rom) => rom.expand(&rom.solve(frequency_hz)?),
+            None => {
+                let mut u = self.unit_load()?;
+                self.system
+                    .solve_in_place(frequency_hz, &mut u, faer::Par::rayon(0))?;
+                u
+            }
+        };
         u.iter_mut().for_each(|x| *x *= force);
-        self.system
-            .solve_in_place(frequency_hz, &mut u, faer::Par::rayon(0))?;
         let full = self.assembled.reduction.expand(&u);
         let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * frequency_hz);
         let mut out = Vec::new();
