@@ -297,7 +297,7 @@ fn spring_grid(
         ));
     }
     let ny = (1..=n)
-        .filter(|d| n % d == 0 && d * d <= n)
+        .filter(|d| n.is_multiple_of(*d) && d * d <= n)
         .max()
         .unwrap_or(1);
     let nx = n / ny;
