@@ -871,6 +871,18 @@ impl SeedStructure {
                 available: self.radiating.join(", "),
             });
         }
+        let full = self.harmonic_displacement(frequency_hz, force)?;
+        self.face_normal_velocities(set, frequency_hz, &full)
+    }
+
+    /// Full nodal displacement (3 per node, m; constrained DOFs expanded) for a vertical
+    /// contact force `force` (N) at `frequency_hz`: the Krylov model when the sweep method
+    /// is Krylov, else one direct solve.
+    pub fn harmonic_displacement(
+        &self,
+        frequency_hz: f64,
+        force: c64,
+    ) -> Result<Vec<c64>, StructureError> {
         let mut u = match self.krylov_model()? {
             Some(rom) => rom.expand(&rom.solve(frequency_hz)?),
             None => {
@@ -881,7 +893,25 @@ impl SeedStructure {
             }
         };
         u.iter_mut().for_each(|x| *x *= force);
-        let full = self.assembled.reduction.expand(&u);
+        Ok(self.assembled.reduction.expand(&u))
+    }
+
+    /// Normal velocity `v_n = iω u·n` of every face of face set `set` (faces of zero area
+    /// skipped) for the full displacement `full` at `frequency_hz`.
+    pub fn face_normal_velocities(
+        &self,
+        set: &str,
+        frequency_hz: f64,
+        full: &[c64],
+    ) -> Result<Vec<FaceVelocity>, StructureError> {
+        let n_full = self.assembled.reduction.n_full();
+        if full.len() != n_full {
+            return Err(StructureError::BadIndex {
+                what: "full displacement length".into(),
+                index: full.len(),
+                count: n_full,
+            });
+        }
         let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * frequency_hz);
         let mut out = Vec::new();
         for fb in self.model.space.face_set(set).map_err(fem)? {

@@ -27,11 +27,10 @@
 use std::path::Path;
 
 use railnoise_core::{BandSet, Quantity, Spectrum};
-use railnoise_rolling::roughness::{energy_sum, to_frequency_bands};
 use railnoise_structure::{SeedStructure, SweepStore};
 use serde::Serialize;
 
-use crate::pipeline::{contact_filter, resolve_roughness, rolling_model, PipelineError};
+use crate::pipeline::{effective_roughness_bands, rolling_model, PipelineError};
 use crate::structures::{seed_track, seed_wheel, TrackFoundation};
 use crate::Scenario;
 
@@ -145,13 +144,8 @@ pub fn axle_box_vibration(
     railnoise_core::check_range("speed_kmh", opts.speed_kmh, 1.0, 600.0)?;
     let bands = BandSet::thirds(opts.from_hz, opts.to_hz)?;
     let v = opts.speed_kmh / 3.6;
-    let (model, h) = rolling_model(s)?;
-
-    let rail_r = resolve_roughness(s, &s.roughness.rail, true, base_dir)?;
-    let wheel_r = resolve_roughness(s, &s.roughness.wheel, false, base_dir)?;
-    let filter = contact_filter(s, &h)?;
-    let effective = energy_sum("combined", &rail_r, &wheel_r).with_offsets("effective", &filter);
-    let rf = to_frequency_bands(&effective, v, &bands, s.rolling.band_conversion)?;
+    let (model, _) = rolling_model(s)?;
+    let rf = effective_roughness_bands(s, base_dir, v, &bands)?;
     let ms_r: Vec<f64> = rf.spectrum.energies();
 
     // Per band: mean-square force and axle acceleration per unit mean-square roughness.

@@ -322,6 +322,26 @@ pub(crate) fn contact_filter(
     })
 }
 
+/// The scenario's effective roughness on frequency bands at `speed_m_per_s`: rail and wheel
+/// roughness summed by energy, the contact filter applied, f = v/λ by the scenario's rule.
+pub fn effective_roughness_bands(
+    s: &Scenario,
+    base_dir: &Path,
+    speed_m_per_s: f64,
+    bands: &BandSet,
+) -> Result<railnoise_rolling::roughness::FrequencyRoughness, PipelineError> {
+    let rail_r = resolve_roughness(s, &s.roughness.rail, true, base_dir)?;
+    let wheel_r = resolve_roughness(s, &s.roughness.wheel, false, base_dir)?;
+    let filter = contact_filter(s, &hertz_contact(s)?)?;
+    let effective = energy_sum("combined", &rail_r, &wheel_r).with_offsets("effective", &filter);
+    Ok(to_frequency_bands(
+        &effective,
+        speed_m_per_s,
+        bands,
+        s.rolling.band_conversion,
+    )?)
+}
+
 fn labelled(name: &str, s: &Spectrum, sound: bool) -> Result<LabelledSpectrum, PipelineError> {
     let overall_dba = if sound {
         Some(railnoise_post::overall_db(s, Weighting::A)?)
