@@ -31,6 +31,13 @@
 //! built by [`structures`] (the one scenario → `SeedStructure` mapping). `railnoise axle-box`
 //! runs it; `cargo xtask validate --only structure` reports it beside the seed's figures.
 //!
+//! ## Surface vibration
+//!
+//! [`surface_velocity`] gives, per band, the FE wheel's or track's surface-averaged normal
+//! velocity on each radiating face set and a VTU field for ParaView, for the analytic
+//! contact-force spectrum of the scenario or any other (`railnoise surface-velocity`); each
+//! band is kept on disk as it finishes and a rerun resumes.
+//!
 //! ## Current limitations
 //!
 //! * The pipeline runs only the stages whose crates have landed; see
@@ -39,7 +46,9 @@
 //! * The axle-box FE path interprets the seed's "unsprung mass 2000 kg" as a point mass on
 //!   the wheel's axle node, on top of the FE wheel's own mass, and holds the 2 m end level of
 //!   the CNOSSOS roughness for longer wavelengths (bands below 31.5 Hz at 225 km/h).
-//! * A rerun recomputes everything: the analytic path takes well under a second, so no
+//! * The surface-velocity bands are solved at the band centre only (no in-band average), and
+//!   the force spectrum comes from the analytic receptances, not the FE ones.
+//! * A rerun of `railnoise run` recomputes everything: the analytic path takes well under a second, so no
 //!   resume from written stages is implemented.
 
 pub mod axle_box;
@@ -47,6 +56,7 @@ pub mod pipeline;
 pub mod plots;
 pub mod scenario;
 pub mod structures;
+pub mod surface_velocity;
 
 mod error;
 

@@ -8,6 +8,7 @@ mod run;
 mod scenario;
 mod spectrum;
 mod structure;
+mod surface;
 mod track;
 mod verify;
 mod verify_acoustic;
@@ -67,6 +68,8 @@ enum Command {
     Flow(flow::FlowArgs),
     /// Axle-box vibration of the seed's validation case (225 km/h): spectrum and overall level.
     AxleBox(axle_box::AxleBoxArgs),
+    /// Surface vibration of the FE wheel or track for a contact-force spectrum (tables, VTU).
+    SurfaceVelocity(surface::SurfaceArgs),
 }
 
 /// Parse the command line, run the command, map errors to exit codes.
@@ -85,6 +88,7 @@ pub fn main() -> std::process::ExitCode {
         Command::Track(args) => track::run(args),
         Command::Mesh(cmd) => mesh::run(cmd),
         Command::AxleBox(args) => axle_box::run(args),
+        Command::SurfaceVelocity(args) => surface::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

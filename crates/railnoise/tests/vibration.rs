@@ -1,6 +1,10 @@
-//! Axle-box vibration (`railnoise::axle_box`, `railnoise axle-box`): the P2 resonance against
-//! its closed-form estimate, linearity in the roughness, the energy sum, errors, and the CLI.
-//! RAILNOISE_SLOW_TESTS=1 adds the FE wheel + FE slab track run.
+//! Vibration outputs of the FE structures through the `railnoise` crate.
+//!
+//! * Axle box (`railnoise::axle_box`, `railnoise axle-box`): the P2 resonance against its
+//!   closed-form estimate, linearity in the roughness, the energy sum, errors, and the CLI.
+//!   RAILNOISE_SLOW_TESTS=1 adds the FE wheel + FE slab track run.
+//! * Surface velocity (`railnoise::surface_velocity`, `railnoise surface-velocity`): the rigid
+//!   wheel limit, linearity, resume from the per-band table, VTU output, errors.
 
 use approx::assert_relative_eq;
 use railnoise::axle_box::{axle_box_vibration, AxleBoxModel, AxleBoxOptions};
@@ -182,4 +186,118 @@ fn fe_axle_box_peak_within_a_band_of_the_p2_estimate() {
         fe.low_frequency_peak_hz
     );
     assert!(fe.dofs[0] > 1000 && fe.dofs[1] > 10_000, "{:?}", fe.dofs);
+}
+
+#[test]
+fn wheel_surface_velocity_rigid_limit_linearity_resume_and_errors() {
+    use railnoise::structures::seed_wheel;
+    use railnoise::surface_velocity::surface_velocity_bands;
+    use railnoise_core::{c64, BandSet};
+    use railnoise_structure::StructureError;
+
+    let s = Scenario::seed();
+    let wheel = seed_wheel(&s, Some(0.1)).expect("coarse FE wheel");
+    // 10 and 12.5 Hz: the wheel's elastic deflection relative to its rigid motion scales as
+    // f² (measured 3.4 % face-wise at 50 Hz), so here it is ~0.1 %.
+    let bands = BandSet::thirds(10.0, 12.5).unwrap();
+    let f = bands.iter().next().unwrap().centre_hz;
+
+    // Rigid limit: well below the first elastic mode the wheel translates with the axle, so
+    // ⟨v_n²⟩ = |iω u_axle|² Σ n_z² A / Σ A.
+    let r = surface_velocity_bands(&wheel, &bands, &[1.0, 1.0], None, |_, _| {}).unwrap();
+    let axle = wheel.axle_dof.expect("axle DOF");
+    let u = wheel.transfer(&[f], &[axle], None, || {}).unwrap()[0][0];
+    let v2 = (2.0 * std::f64::consts::PI * f * u.norm()).powi(2);
+    let full = wheel.harmonic_displacement(f, c64::new(1.0, 0.0)).unwrap();
+    let faces = wheel
+        .face_normal_velocities("wheel_surface", f, &full)
+        .unwrap();
+    let area: f64 = faces.iter().map(|x| x.area).sum();
+    let nz2: f64 = faces
+        .iter()
+        .map(|x| x.normal[2].powi(2) * x.area)
+        .sum::<f64>()
+        / area;
+    // Face by face away from the contact (the point force deforms the mesh locally):
+    let c = wheel.model.space.nodes()[wheel.contact_dof / 3];
+    let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * f);
+    let mut worst: f64 = 0.0;
+    for x in &faces {
+        let d = (0..3)
+            .map(|k| (x.centroid[k] - c[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if d > 0.15 {
+            let rigid = iw * u * x.normal[2];
+            worst = worst.max((x.normal_velocity - rigid).norm() / (iw * u).norm());
+        }
+    }
+    assert!(
+        worst < 5e-3,
+        "far faces deviate from the rigid motion by {worst:.2e}"
+    );
+    // and over the whole surface, the contact's local deformation included
+    let ms = r[0].sets[0].mean_square_normal_velocity;
+    assert_relative_eq!(ms, v2 * nz2, max_relative = 3e-3);
+    assert_relative_eq!(r[0].sets[0].area_m2, area, max_relative = 1e-12);
+    // the rigid wheel + unsprung mass: |u| = 1/(M_total ω²) with M_total ≥ the unsprung mass
+    let m_total = 1.0 / (u.norm() * (2.0 * std::f64::consts::PI * f).powi(2));
+    assert!(
+        m_total > s.wheel.unsprung_mass && m_total < s.wheel.unsprung_mass + 800.0,
+        "{m_total}"
+    );
+
+    // Linearity: 10× the force is +20 dB.
+    let r10 = surface_velocity_bands(&wheel, &bands, &[10.0, 10.0], None, |_, _| {}).unwrap();
+    for (a, b) in r.iter().zip(&r10) {
+        assert_relative_eq!(
+            b.sets[0].level_db - a.sets[0].level_db,
+            20.0,
+            epsilon = 1e-9
+        );
+    }
+
+    // Resume: each band's VTU and table line are written; a rerun reads them back.
+    let dir = std::env::temp_dir().join(format!("railnoise-surface-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let first = surface_velocity_bands(&wheel, &bands, &[1.0, 1.0], Some(&dir), |_, _| {}).unwrap();
+    let table = std::fs::read_to_string(dir.join("surface_velocity.jsonl")).unwrap();
+    assert_eq!(table.lines().count(), 3);
+    for label in ["10", "12.5"] {
+        let vtu =
+            std::fs::read_to_string(dir.join(format!("surface_velocity_{label}.vtu"))).unwrap();
+        assert!(
+            vtu.contains("Name=\"velocity_re\"") && vtu.contains("Name=\"normal_velocity_abs\"")
+        );
+    }
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let second = surface_velocity_bands(&wheel, &bands, &[1.0, 1.0], Some(&dir), |_, _| {
+        calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    })
+    .unwrap();
+    assert_eq!(first, second);
+    assert_eq!(calls.into_inner(), 2);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("surface_velocity.jsonl")).unwrap(),
+        table,
+        "nothing recomputed, nothing appended"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+
+    // Errors name what is wrong.
+    let e = surface_velocity_bands(&wheel, &bands, &[1.0], None, |_, _| {});
+    assert!(matches!(
+        e,
+        Err(PipelineError::Structure(StructureError::BadIndex {
+            index: 1,
+            count: 2,
+            ..
+        }))
+    ));
+    let e = surface_velocity_bands(&wheel, &bands, &[1.0, f64::NAN], None, |_, _| {});
+    assert!(
+        matches!(e, Err(PipelineError::Core(CoreError::OutOfRange { ref field, .. })) if field == "force_rms[1]")
+    );
+    let e = wheel.face_normal_velocities("wheel_surface", f, &full[..10]);
+    assert!(matches!(e, Err(StructureError::BadIndex { .. })));
 }

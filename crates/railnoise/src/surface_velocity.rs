@@ -1,0 +1,245 @@
+//! Surface vibration of the FE wheel and track for a contact-force spectrum: the input of the
+//! rolling-noise radiation (seed §3.1: "the vibration results at the solid boundary surface
+//! output by the vibration model are considered the input").
+//!
+//! Per band, at the band's exact centre frequency, the structure's response to a vertical
+//! contact force of the band's rms amplitude F gives the nodal velocity `v = iωu` (complex rms
+//! phasors, m/s) and the normal velocity `v_n` of every face of each radiating face set. The
+//! surface-averaged mean-square normal velocity of a set is
+//!
+//! `⟨v_n²⟩ = Σ_faces |v_n|² A / Σ_faces A`,
+//!
+//! reported as a level in dB re 1e-9 m/s. The force spectrum is either the analytic rolling
+//! model's contact force for the scenario's roughness and speed ([`analytic_force_spectrum`])
+//! or any spectrum the caller gives.
+//!
+//! With an output folder, every band writes `surface_velocity_<band>.vtu` (the radiating
+//! surfaces with point field `velocity` and cell field `normal_velocity`, complex) and one
+//! line of `surface_velocity.jsonl` as soon as it is finished; a rerun reads the finished
+//! bands back instead of recomputing them.
+
+use std::io::Write as _;
+use std::path::Path;
+
+use railnoise_core::{c64, BandSet, Quantity};
+use railnoise_mesh::{CellBlock, CellType, Mesh, VtuWriter};
+use railnoise_structure::{SeedStructure, StructureError};
+use serde::{Deserialize, Serialize};
+
+use crate::pipeline::{effective_roughness_bands, rolling_model, PipelineError};
+use crate::Scenario;
+
+/// One radiating face set in one band.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SurfaceSetBand {
+    /// Face set name.
+    pub set: String,
+    /// Total area, m².
+    pub area_m2: f64,
+    /// Surface-averaged mean-square normal velocity, (m/s)².
+    pub mean_square_normal_velocity: f64,
+    /// Its level, dB re 1e-9 m/s.
+    pub level_db: f64,
+}
+
+/// The surface vibration in one band.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SurfaceBand {
+    /// Nominal band centre, Hz.
+    pub nominal_hz: f64,
+    /// Frequency solved (exact band centre), Hz.
+    pub frequency_hz: f64,
+    /// rms contact force, N.
+    pub force_rms: f64,
+    /// The radiating face sets.
+    pub sets: Vec<SurfaceSetBand>,
+}
+
+/// The analytic rolling model's rms contact force per band (N) for the scenario's roughness,
+/// contact filter and speed: `F² = R² ⟨1/|a_w + a_r + a_c|²⟩_band`.
+pub fn analytic_force_spectrum(
+    s: &Scenario,
+    base_dir: &Path,
+    bands: &BandSet,
+) -> Result<Vec<f64>, PipelineError> {
+    s.validate()?;
+    let (model, _) = rolling_model(s)?;
+    let rf = effective_roughness_bands(s, base_dir, s.operation.speed_m_per_s(), bands)?;
+    let t = model.band_transfers(bands, &[], None)?;
+    Ok(t.iter()
+        .zip(rf.spectrum.energies())
+        .map(|(b, r2)| (b.force * r2).sqrt())
+        .collect())
+}
+
+fn cell_type(e: railnoise_fem::ElementType) -> Option<CellType> {
+    use railnoise_fem::ElementType as E;
+    Some(match e {
+        E::Tri3 => CellType::Tri3,
+        E::Tri6 => CellType::Tri6,
+        E::Quad4 => CellType::Quad4,
+        E::Quad8 => CellType::Quad8,
+        E::Quad9 => CellType::Quad9,
+        _ => return None,
+    })
+}
+
+/// The surface vibration of `structure` in each band of `bands` for the rms contact forces
+/// `force_rms` (N, one per band). `out`: where the per-band VTU files and the resume table go.
+/// `progress(done, total)` is called after each band.
+pub fn surface_velocity_bands(
+    structure: &SeedStructure,
+    bands: &BandSet,
+    force_rms: &[f64],
+    out: Option<&Path>,
+    progress: impl Fn(usize, usize),
+) -> Result<Vec<SurfaceBand>, PipelineError> {
+    if force_rms.len() != bands.len() {
+        return Err(PipelineError::Structure(StructureError::BadIndex {
+            what: "force spectrum length (one rms force per band)".into(),
+            index: force_rms.len(),
+            count: bands.len(),
+        }));
+    }
+    if let Some((i, f)) = force_rms
+        .iter()
+        .enumerate()
+        .find(|(_, f)| !f.is_finite() || **f < 0.0)
+    {
+        return Err(PipelineError::Core(railnoise_core::CoreError::OutOfRange {
+            field: format!("force_rms[{i}]"),
+            value: *f,
+            allowed: "[0, ∞) N".into(),
+        }));
+    }
+    let io = |p: &Path, e: &dyn std::fmt::Display| PipelineError::Io {
+        file: p.display().to_string(),
+        message: e.to_string(),
+    };
+    // Bands already finished by an earlier run, keyed by the model size.
+    let key = format!("{} {} DOFs", structure.name, structure.n_dofs());
+    let mut done: Vec<SurfaceBand> = Vec::new();
+    let mut table = None;
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).map_err(|e| io(dir, &e))?;
+        let path = dir.join("surface_velocity.jsonl");
+        let old = std::fs::read_to_string(&path).unwrap_or_default();
+        let mut lines = old.lines();
+        let same_model = lines.next() == Some(key.as_str());
+        if same_model {
+            // a line cut by an interrupt does not parse and is recomputed
+            done = lines
+                .filter_map(|l| serde_json::from_str::<SurfaceBand>(l).ok())
+                .collect();
+        }
+        let mut file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(same_model)
+            .write(true)
+            .truncate(!same_model)
+            .open(&path)
+            .map_err(|e| io(&path, &e))?;
+        if !same_model {
+            writeln!(file, "{key}").map_err(|e| io(&path, &e))?;
+        } else if !old.is_empty() && !old.ends_with('\n') {
+            writeln!(file).map_err(|e| io(&path, &e))?;
+        }
+        table = Some((path, file));
+    }
+
+    let space = &structure.model.space;
+    let mut results = Vec::with_capacity(bands.len());
+    for (i, band) in bands.iter().enumerate() {
+        let f = band.centre_hz;
+        let vtu = out.map(|d| d.join(format!("surface_velocity_{}.vtu", band.label())));
+        let again = done.iter().find(|b| {
+            (b.frequency_hz / f - 1.0).abs() < 1e-12
+                && (b.force_rms - force_rms[i]).abs() <= 1e-12 * force_rms[i]
+        });
+        if let (Some(b), true) = (again, vtu.as_ref().is_none_or(|p| p.exists())) {
+            results.push(b.clone());
+            progress(i + 1, bands.len());
+            continue;
+        }
+        let full = structure.harmonic_displacement(f, c64::new(force_rms[i], 0.0))?;
+        let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * f);
+        let mut sets = Vec::new();
+        let mut surface = Mesh::new();
+        surface.nodes = space.nodes().to_vec();
+        let mut vn_cells: Vec<c64> = Vec::new();
+        let mut cell_field_ok = true;
+        for set in &structure.radiating {
+            let faces = structure.face_normal_velocities(set, f, &full)?;
+            let area: f64 = faces.iter().map(|x| x.area).sum();
+            let ms = if area > 0.0 {
+                faces
+                    .iter()
+                    .map(|x| x.normal_velocity.norm_sqr() * x.area)
+                    .sum::<f64>()
+                    / area
+            } else {
+                0.0
+            };
+            let r = Quantity::Velocity.reference();
+            sets.push(SurfaceSetBand {
+                set: set.clone(),
+                area_m2: area,
+                mean_square_normal_velocity: ms,
+                level_db: 10.0 * (ms / (r * r)).log10(),
+            });
+            if vtu.is_some() {
+                let mut blocks = Vec::new();
+                let mut n_faces = 0;
+                for fb in space
+                    .face_set(set)
+                    .map_err(|e| StructureError::Fem(e.to_string()))?
+                {
+                    let Some(ct) = cell_type(fb.element()) else {
+                        continue;
+                    };
+                    let conn: Vec<usize> = (0..fb.len())
+                        .flat_map(|k| fb.nodes(k).iter().copied())
+                        .collect();
+                    n_faces += fb.len();
+                    blocks.push(CellBlock::new(ct, conn));
+                }
+                cell_field_ok &= n_faces == faces.len();
+                vn_cells.extend(faces.iter().map(|x| x.normal_velocity));
+                surface
+                    .add_region(set, blocks)
+                    .map_err(|e| io(Path::new(set), &e))?;
+            }
+        }
+        if let Some(path) = &vtu {
+            let velocity: Vec<[c64; 3]> = full
+                .chunks_exact(3)
+                .map(|u| [iw * u[0], iw * u[1], iw * u[2]])
+                .collect();
+            let mut w = VtuWriter::new(&surface);
+            w.point_field("velocity", railnoise_mesh::Field::ComplexVector(&velocity))
+                .map_err(|e| io(path, &e))?;
+            if cell_field_ok {
+                w.cell_field(
+                    "normal_velocity",
+                    railnoise_mesh::Field::ComplexScalar(&vn_cells),
+                )
+                .map_err(|e| io(path, &e))?;
+            }
+            w.write(path).map_err(|e| io(path, &e))?;
+        }
+        let row = SurfaceBand {
+            nominal_hz: band.nominal_hz,
+            frequency_hz: f,
+            force_rms: force_rms[i],
+            sets,
+        };
+        if let Some((path, file)) = table.as_mut() {
+            let line = serde_json::to_string(&row).map_err(|e| io(path, &e))?;
+            writeln!(file, "{line}").map_err(|e| io(path, &e))?;
+            file.flush().map_err(|e| io(path, &e))?;
+        }
+        results.push(row);
+        progress(i + 1, bands.len());
+    }
+    Ok(results)
+}
