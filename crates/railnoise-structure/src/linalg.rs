@@ -13,20 +13,17 @@ use crate::StructureError;
 /// Real sparse matrix in compressed-column form, the type the solvers take.
 pub type SparseMatrix = SparseColMat<usize, f64>;
 
-/// `y += alpha · A x` for a CSC matrix; no allocation.
+/// `y += alpha · A x` for a CSC matrix; no allocation (faer's sparse × dense
+/// kernel, optimised even in the dev profile).
 pub fn mul_add(a: SparseColMatRef<'_, usize, f64>, x: &[f64], alpha: f64, y: &mut [f64]) {
-    let cp = a.col_ptr();
-    let ri = a.row_idx();
-    let v = a.val();
-    for j in 0..a.ncols() {
-        let xj = alpha * x[j];
-        if xj == 0.0 {
-            continue;
-        }
-        for p in cp[j]..cp[j + 1] {
-            y[ri[p]] += v[p] * xj;
-        }
-    }
+    faer::sparse::linalg::matmul::sparse_dense_matmul(
+        faer::ColMut::from_slice_mut(y).as_mat_mut(),
+        faer::Accum::Add,
+        a,
+        faer::ColRef::from_slice(x).as_mat(),
+        alpha,
+        faer::Par::Seq,
+    );
 }
 
 /// `xᵀ A y` for a CSC matrix.

@@ -33,19 +33,18 @@ pub struct ReducedModel {
     f: Vec<f64>,
 }
 
-/// `Qᵀ A Q`: the sparse products column by column, then one dense product.
+/// `Qᵀ A Q`: one sparse × dense and one dense product.
 fn project(a: faer::sparse::SparseColMatRef<'_, usize, f64>, q: faer::MatRef<'_, f64>) -> Mat<f64> {
     let (n, m) = (q.nrows(), q.ncols());
     let mut aq = Mat::<f64>::zeros(n, m);
-    for j in 0..m {
-        let col = aq
-            .col_mut(j)
-            .try_as_col_major_mut()
-            .map(|c| c.as_slice_mut());
-        if let (Some(out), Some(x)) = (col, q.col(j).try_as_col_major().map(|c| c.as_slice())) {
-            mul_add(a, x, 1.0, out);
-        }
-    }
+    faer::sparse::linalg::matmul::sparse_dense_matmul(
+        aq.as_mut(),
+        Accum::Replace,
+        a,
+        q,
+        1.0,
+        Par::rayon(0),
+    );
     let mut out = Mat::<f64>::zeros(m, m);
     matmul(
         out.as_mut(),
@@ -91,69 +90,67 @@ impl ReducedModel {
         let factor = spd_factor(a.as_ref(), "shifted stiffness K + |σ|M (Krylov reduction)")?;
         let mm = mats.mass.as_ref();
         let mut q = Mat::<f64>::zeros(n, size);
-        let mut mq = vec![0.0; n];
+        // M q_j alongside q_j: the Gram–Schmidt coefficients Qᵀ(Mv) = (MQ)ᵀv
+        // are then dense products only
+        let mut mq = Mat::<f64>::zeros(n, size);
+        let mut mv = vec![0.0; n];
         let mut coef = Mat::<f64>::zeros(size, 1);
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let mut v = load.to_vec();
         factor.solve_in_place(&mut v)?;
+        mul_add(mm, &v, 1.0, &mut mv);
+        let mut nv = dot(&v, &mv).max(0.0).sqrt();
+        let scale0 = nv;
         let mut used = 0;
-        let mut scale0 = 0.0;
         while used < size {
-            // M-orthogonalise against the basis, twice (classical Gram–Schmidt
-            // as two dense products: c = Qᵀ(Mv), v −= Q c)
+            // classical Gram–Schmidt in the M inner product, repeated once
+            // when the norm drops by more than 1/√2 (the DGKS criterion)
             for _ in 0..2 {
                 if used == 0 {
                     break;
                 }
-                mq.iter_mut().for_each(|x| *x = 0.0);
-                mul_add(mm, &v, 1.0, &mut mq);
-                let basis = q.as_ref().subcols(0, used);
+                let before = nv;
                 let mut c = coef.as_mut().subrows_mut(0, used);
                 matmul(
                     c.as_mut(),
                     Accum::Replace,
-                    basis.transpose(),
-                    faer::ColRef::from_slice(&mq).as_mat(),
+                    mq.as_ref().subcols(0, used).transpose(),
+                    faer::ColRef::from_slice(&v).as_mat(),
                     1.0,
                     Par::Seq,
                 );
-                matmul(
-                    faer::ColMut::from_slice_mut(&mut v).as_mat_mut(),
-                    Accum::Add,
-                    basis,
-                    c.as_ref(),
-                    -1.0,
-                    Par::Seq,
-                );
-            }
-            mq.iter_mut().for_each(|x| *x = 0.0);
-            mul_add(mm, &v, 1.0, &mut mq);
-            let nv = v
-                .iter()
-                .zip(&mq)
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
-                .max(0.0)
-                .sqrt();
-            if used == 0 {
-                scale0 = nv;
+                for (basis, out) in [(&q, &mut v), (&mq, &mut mv)] {
+                    matmul(
+                        faer::ColMut::from_slice_mut(out).as_mat_mut(),
+                        Accum::Add,
+                        basis.as_ref().subcols(0, used),
+                        c.as_ref(),
+                        -1.0,
+                        Par::Seq,
+                    );
+                }
+                nv = dot(&v, &mv).max(0.0).sqrt();
+                if nv > std::f64::consts::FRAC_1_SQRT_2 * before {
+                    break;
+                }
             }
             if nv.partial_cmp(&(1e-13 * scale0)) != Some(std::cmp::Ordering::Greater) {
                 break; // the Krylov space is exhausted (invariant subspace)
             }
-            v.iter_mut().for_each(|x| *x /= nv);
-            mq.iter_mut().for_each(|x| *x /= nv);
-            for (i, x) in v.iter().enumerate() {
-                q[(i, used)] = *x;
-            }
-            used += 1;
+            let qj = q.col_as_slice_mut(used);
+            qj.iter_mut().zip(&v).for_each(|(a, b)| *a = b / nv);
+            let mqj = mq.col_as_slice_mut(used);
+            mqj.iter_mut().zip(&mv).for_each(|(a, b)| *a = b / nv);
             // next: A⁻¹ M q_j
-            v.copy_from_slice(&mq);
+            v.copy_from_slice(mqj);
+            used += 1;
             factor.solve_in_place(&mut v)?;
+            mv.iter_mut().for_each(|x| *x = 0.0);
+            mul_add(mm, &v, 1.0, &mut mv);
+            nv = dot(&v, &mv).max(0.0).sqrt();
         }
         let q = q.subcols(0, used).to_owned();
-        let f: Vec<f64> = (0..used)
-            .map(|j| (0..n).map(|i| q[(i, j)] * load[i]).sum())
-            .collect();
+        let f: Vec<f64> = (0..used).map(|j| dot(q.col_as_slice(j), load)).collect();
         Ok(Self {
             k: project(mats.stiffness.as_ref(), q.as_ref()),
             kh: project(mats.hysteretic.as_ref(), q.as_ref()),
@@ -199,7 +196,9 @@ impl ReducedModel {
 
     /// The response at reduced DOF `r` from generalised coordinates `y`.
     pub fn at(&self, r: usize, y: &[c64]) -> c64 {
-        (0..self.size()).map(|j| y[j] * self.q[(r, j)]).sum()
+        (0..self.size())
+            .map(|j| y[j] * self.q.col_as_slice(j)[r])
+            .sum()
     }
 
     /// The full reduced-DOF response from generalised coordinates `y`.
@@ -207,10 +206,9 @@ impl ReducedModel {
         let n = self.q.nrows();
         let mut u = vec![c64::new(0.0, 0.0); n];
         for (j, yj) in y.iter().enumerate().take(self.size()) {
-            let col = self.q.col(j);
             u.iter_mut()
-                .enumerate()
-                .for_each(|(i, x)| *x += *yj * col[i]);
+                .zip(self.q.col_as_slice(j))
+                .for_each(|(x, v)| *x += *yj * *v);
         }
         u
     }
