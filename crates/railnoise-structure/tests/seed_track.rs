@@ -1,10 +1,11 @@
 //! The seed's FE rail against Timoshenko theory (RAILNOISE_SLOW_TESTS=1: a
-//! 39k-DOF quadratic model, a few minutes in the dev profile).
+//! 39k-DOF quadratic model), and fast checks on a small rail: the fastener
+//! spring layouts and the surface normal velocity.
 
 use railnoise_core::{c64, Receptance};
 use railnoise_structure::{
-    log_frequencies, ElasticMaterial, Foundation, SeedStructure, SweepMethod, TimoshenkoBeam,
-    TrackParameters,
+    log_frequencies, ElasticMaterial, FastenerLayout, Foundation, SeedStructure, StructureError,
+    SweepMethod, TimoshenkoBeam, TrackParameters,
 };
 
 fn slow() -> bool {
@@ -115,4 +116,184 @@ fn fe_rail_pinned_pinned_and_band_receptance_against_timoshenko() {
         "max |ΔL|: {worst_images:.2} dB (same ends), {worst_infinite:.2} dB (infinite track)"
     );
     assert!(worst_images < 2.0, "{worst_images} dB");
+}
+
+/// A small rail on rigid ground (2 spans, h 0.2 m, section h 0.05 m) for
+/// the fast tests.
+fn small_rail(layout: FastenerLayout) -> Result<SeedStructure, StructureError> {
+    small_rail_h(layout, 0.2)
+}
+
+fn small_rail_h(layout: FastenerLayout, h: f64) -> Result<SeedStructure, StructureError> {
+    let rail = ElasticMaterial::new("rail", 2.1e11, 0.3, 7850.0, 0.02).unwrap();
+    let p = TrackParameters {
+        rail,
+        fastener_stiffness: 6e7,
+        fastener_damping: 1e4,
+        spacing: 0.65,
+        spans: 2,
+        foundation: Foundation::Rigid,
+        element_size: h,
+        section_element_size: 0.05,
+        slab_element_size: 0.3,
+    };
+    SeedStructure::track_with_layout(&p, layout)
+}
+
+/// e_zᵀ K e_z for the uniform vertical translation e_z: the elastic part
+/// vanishes, leaving the sum of the springs to ground.
+fn vertical_spring_sum(s: &SeedStructure) -> f64 {
+    let red = &s.assembled.reduction;
+    let mut e = vec![0.0; s.n_dofs()];
+    for node in 0..s.model.space.n_nodes() {
+        if let Some(r) = red.reduced(s.model.dof(node, 2)) {
+            e[r] = 1.0;
+        }
+    }
+    railnoise_structure::linalg::quad_form(s.assembled.matrices.stiffness.as_ref(), &e, &e)
+}
+
+#[test]
+fn fastener_springs_keep_the_pad_total_and_reject_what_the_footprint_cannot_host() {
+    for layout in [
+        FastenerLayout::FootprintVertices,
+        FastenerLayout::Springs(1),
+        FastenerLayout::Springs(4),
+    ] {
+        let s = small_rail(layout).unwrap();
+        approx::assert_relative_eq!(vertical_spring_sum(&s), 2.0 * 6e7, max_relative = 1e-9);
+    }
+    // 4 springs vs the full footprint spread: the same pad, nearly the same rail
+    let f = [50.0, 200.0];
+    let a4 = small_rail(FastenerLayout::Springs(4))
+        .unwrap()
+        .point_receptance(&f, None, || {})
+        .unwrap();
+    let av = small_rail(FastenerLayout::FootprintVertices)
+        .unwrap()
+        .point_receptance(&f, None, || {})
+        .unwrap();
+    for (p, q) in a4.points.iter().zip(&av.points) {
+        assert!(
+            (p.magnitude / q.magnitude - 1.0).abs() < 0.05,
+            "{} Hz: {} vs {}",
+            p.frequency_hz,
+            p.magnitude,
+            q.magnitude
+        );
+    }
+    for n in [0, 1000] {
+        let r = small_rail(FastenerLayout::Springs(n));
+        assert!(
+            matches!(r, Err(StructureError::FastenerSprings { count, vertices, .. })
+                if count == n && vertices > 0),
+            "{n}: {:?}",
+            r.err()
+        );
+    }
+    // the 2-vertex-row pad (h 0.2 m > pad length) cannot take 3 rows along the rail
+    let r = small_rail(FastenerLayout::Springs(6));
+    assert!(
+        matches!(r, Err(StructureError::FastenerSprings { count: 6, ref reason, .. })
+            if reason.contains("two springs")),
+        "{:?}",
+        r.err()
+    );
+}
+
+/// Nodes of the face of `set` whose vertex centroid is `c`.
+fn face_nodes(s: &SeedStructure, set: &str, c: [f64; 3]) -> Vec<usize> {
+    let space = &s.model.space;
+    for fb in space.face_set(set).unwrap() {
+        let nv = fb.element().n_vertices();
+        for k in 0..fb.len() {
+            let nodes = fb.nodes(k);
+            let mut m = [0.0; 3];
+            for &n in &nodes[..nv] {
+                (0..3).for_each(|d| m[d] += space.nodes()[n][d] / nv as f64);
+            }
+            if (0..3).all(|d| (m[d] - c[d]).abs() < 1e-12) {
+                return nodes.to_vec();
+            }
+        }
+    }
+    panic!("no face at {c:?}");
+}
+
+#[test]
+fn rail_head_normal_velocity_near_the_contact_is_i_omega_times_the_contact_displacement() {
+    let mut s = small_rail(FastenerLayout::Springs(4)).unwrap();
+    let rail_y = railnoise_mesh::TrackSpec::default().rail_y;
+    for f in [100.0, 800.0] {
+        let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * f);
+        let a = s.point_receptance(&[f], None, || {}).unwrap().points[0];
+        let v = s
+            .surface_normal_velocity("rail_surface", f, c64::new(1.0, 0.0))
+            .unwrap();
+        // the head-top face nearest the contact point (0, rail_y, 0)
+        let top = v
+            .iter()
+            .filter(|x| x.normal[2] > 0.99)
+            .min_by(|p, q| {
+                let d = |x: &railnoise_structure::FaceVelocity| {
+                    x.centroid[0].powi(2) + (x.centroid[1] - rail_y).powi(2)
+                };
+                d(p).total_cmp(&d(q))
+            })
+            .unwrap();
+        // v_n is iω times the face's mean normal displacement …
+        let nodes = face_nodes(&s, "rail_surface", top.centroid);
+        let dofs: Vec<usize> = nodes
+            .iter()
+            .flat_map(|&n| (0..3).map(move |d| (n, d)))
+            .map(|(n, d)| s.model.dof(n, d))
+            .collect();
+        let u = s.transfer(&[f], &dofs, None, || {}).unwrap();
+        let mean: c64 = u[0]
+            .iter()
+            .enumerate()
+            .map(|(k, x)| *x * top.normal[k % 3])
+            .sum::<c64>()
+            / nodes.len() as f64;
+        let e_face = (top.normal_velocity - iw * mean).norm() / top.normal_velocity.norm();
+        // … which near the contact is the contact displacement, up to the local
+        // indentation under the nodal point force (~4e-10 m/N at this mesh,
+        // the same at both frequencies),
+        // small against the rail-on-pad compliance at 100 Hz
+        let want = iw * c64::new(a.re, a.im);
+        let e_contact = (top.normal_velocity - want).norm() / want.norm();
+        eprintln!(
+            "{f} Hz: head-top v_n {:.3e} vs iω·mean u_n {e_face:.1e}, vs iω a {e_contact:.2e}",
+            top.normal_velocity
+        );
+        assert!(e_face < 1e-9, "{f} Hz: {e_face}");
+        assert!(top.normal_velocity.re * want.re + top.normal_velocity.im * want.im > 0.0);
+        if f < 200.0 {
+            assert!(e_contact < 0.05, "{f} Hz: {e_contact}");
+        }
+        // the Krylov field against the direct solve
+        s.method = SweepMethod::Direct;
+        let d = s
+            .surface_normal_velocity("rail_surface", f, c64::new(1.0, 0.0))
+            .unwrap();
+        s.method = SweepMethod::default();
+        let vmax = d
+            .iter()
+            .map(|x| x.normal_velocity.norm())
+            .fold(0.0, f64::max);
+        let diff = v
+            .iter()
+            .zip(&d)
+            .map(|(x, y)| (x.normal_velocity - y.normal_velocity).norm())
+            .fold(0.0, f64::max);
+        assert!(
+            diff < 1e-3 * vmax,
+            "{f} Hz: Krylov − direct {diff:e} of {vmax:e}"
+        );
+    }
+    let r = s.surface_normal_velocity("wheel_surface", 100.0, c64::new(1.0, 0.0));
+    assert!(
+        matches!(r, Err(StructureError::MissingName { ref name, .. }) if name == "wheel_surface"),
+        "{r:?}"
+    );
 }
