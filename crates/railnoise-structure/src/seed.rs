@@ -855,6 +855,77 @@ impl SeedStructure {
         }
     }
 
+    /// Write the solved system to `dir` (created if missing) in Matrix
+    /// Market (`railnoise-fem`'s writer): `K.mtx`, `K_eta.mtx`, `C.mtx`,
+    /// `M.mtx` (coordinate, real, general, 1-based, on the reduced DOFs:
+    /// fixed DOFs eliminated, tied ones merged), the unit contact load
+    /// `f.mtx` (array) and `manifest.json` (what each file is, the DOF
+    /// count, the contact DOF, the sign convention). Returns the manifest.
+    pub fn export_matrix_market(
+        &self,
+        dir: &std::path::Path,
+    ) -> Result<serde_json::Value, StructureError> {
+        let io = |file: &std::path::Path, e: &dyn std::fmt::Display| StructureError::Io {
+            file: file.display().to_string(),
+            message: e.to_string(),
+        };
+        std::fs::create_dir_all(dir).map_err(|e| io(dir, &e))?;
+        let fem_io = |e: railnoise_fem::FemError| match e {
+            railnoise_fem::FemError::Io { path, message } => StructureError::Io {
+                file: path,
+                message,
+            },
+            other => fem(other),
+        };
+        let m = &self.assembled.matrices;
+        let files = [
+            ("K.mtx", &m.stiffness, "stiffness K, N/m"),
+            (
+                "K_eta.mtx",
+                &m.hysteretic,
+                "hysteretic (loss) stiffness K_η = Σ η_e K_e, N/m",
+            ),
+            (
+                "C.mtx",
+                &m.damping,
+                "viscous damping C (dashpots, Rayleigh), N·s/m",
+            ),
+            (
+                "M.mtx",
+                &m.mass,
+                "mass M (consistent, plus point masses), kg",
+            ),
+        ];
+        let mut listing = serde_json::Map::new();
+        for (name, a, what) in files {
+            let a = crate::linalg::to_fem(a.as_ref())?;
+            railnoise_fem::write_matrix_market(&dir.join(name), &a).map_err(fem_io)?;
+            listing.insert(name.into(), what.into());
+        }
+        let f: Vec<f64> = self.unit_load()?.iter().map(|v| v.re).collect();
+        railnoise_fem::write_vector_market(&dir.join("f.mtx"), &f).map_err(fem_io)?;
+        listing.insert(
+            "f.mtx".into(),
+            "unit vertical force (1 N) at the contact point, N".into(),
+        );
+        let manifest = serde_json::json!({
+            "model": self.name,
+            "dofs": self.n_dofs(),
+            "contact_dof": self.contact_reduced_dof()?,
+            "contact_dof_full": self.contact_dof,
+            "axle_dof_full": self.axle_dof,
+            "files": listing,
+            "indexing": "Matrix Market, 1-based; contact_dof is 0-based (row contact_dof + 1 of f.mtx)",
+            "dofs_meaning": "reduced unknowns: fixed DOFs eliminated, rigidly tied DOFs merged",
+            "sign_convention": "time dependence e^{+iωt}; A(ω) = K + iK_η + iωC − ω²M; A(ω) u = f, u in m; the point receptance is u[contact_dof]",
+            "units": "SI",
+        });
+        let path = dir.join("manifest.json");
+        let text = serde_json::to_string_pretty(&manifest).map_err(|e| io(&path, &e))?;
+        std::fs::write(&path, text).map_err(|e| io(&path, &e))?;
+        Ok(manifest)
+    }
+
     /// Normal velocity `v_n = iω u·n` at the centroid of every face of the
     /// radiating face set `set`, for a vertical contact force `force` (N) at
     /// `frequency_hz`, with the face's centroid, unit outward normal and area.

@@ -155,6 +155,7 @@ fn vertical_spring_sum(s: &SeedStructure) -> f64 {
 
 #[test]
 fn fastener_springs_keep_the_pad_total_and_reject_what_the_footprint_cannot_host() {
+    let mut built = Vec::new();
     for layout in [
         FastenerLayout::FootprintVertices,
         FastenerLayout::Springs(1),
@@ -162,17 +163,12 @@ fn fastener_springs_keep_the_pad_total_and_reject_what_the_footprint_cannot_host
     ] {
         let s = small_rail(layout).unwrap();
         approx::assert_relative_eq!(vertical_spring_sum(&s), 2.0 * 6e7, max_relative = 1e-9);
+        built.push(s);
     }
     // 4 springs vs the full footprint spread: the same pad, nearly the same rail
     let f = [50.0, 200.0];
-    let a4 = small_rail(FastenerLayout::Springs(4))
-        .unwrap()
-        .point_receptance(&f, None, || {})
-        .unwrap();
-    let av = small_rail(FastenerLayout::FootprintVertices)
-        .unwrap()
-        .point_receptance(&f, None, || {})
-        .unwrap();
+    let av = built[0].point_receptance(&f, None, || {}).unwrap();
+    let a4 = built[2].point_receptance(&f, None, || {}).unwrap();
     for (p, q) in a4.points.iter().zip(&av.points) {
         assert!(
             (p.magnitude / q.magnitude - 1.0).abs() < 0.05,

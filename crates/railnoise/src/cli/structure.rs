@@ -3,8 +3,8 @@
 use clap::{Args, ValueEnum};
 use railnoise::Scenario;
 use railnoise_structure::{
-    log_frequencies, ElasticMaterial, Foundation, SeedStructure, SlabLayer, SweepStore,
-    TrackParameters,
+    log_frequencies, ElasticMaterial, FastenerLayout, Foundation, SeedStructure, SlabLayer,
+    SweepStore, TrackParameters,
 };
 
 use super::CliResult;
@@ -47,6 +47,10 @@ pub struct ReceptanceArgs {
     /// JSON output.
     #[arg(long)]
     json: bool,
+    /// Also write K, K_η, C, M, the unit contact load (Matrix Market) and a
+    /// manifest.json to this directory.
+    #[arg(long = "export-matrix", value_name = "DIR")]
+    export_matrix: Option<std::path::PathBuf>,
 }
 
 #[derive(Args)]
@@ -68,6 +72,10 @@ pub struct ModesArgs {
     /// JSON output.
     #[arg(long)]
     json: bool,
+    /// Also write K, K_η, C, M, the unit contact load (Matrix Market) and a
+    /// manifest.json to this directory.
+    #[arg(long = "export-matrix", value_name = "DIR")]
+    export_matrix: Option<std::path::PathBuf>,
 }
 
 fn material(
@@ -130,7 +138,9 @@ pub fn build(
         section_element_size: 0.03,
         slab_element_size: 0.3,
     };
-    Ok(SeedStructure::track(&p)?)
+    // the pad spread over the scenario's `fastener.springs` parallel springs
+    let layout = FastenerLayout::Springs(scenario.fastener.springs as usize);
+    Ok(SeedStructure::track_with_layout(&p, layout)?)
 }
 
 fn load(path: &Option<std::path::PathBuf>) -> Result<Scenario, super::CliError> {
@@ -150,6 +160,7 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
         s.n_dofs(),
         freqs.len()
     );
+    export(&s, &a.export_matrix)?;
     let store = match &a.store {
         Some(p) => Some(SweepStore::open(
             p,
@@ -186,6 +197,18 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
     }
 }
 
+fn export(s: &SeedStructure, dir: &Option<std::path::PathBuf>) -> CliResult {
+    if let Some(d) = dir {
+        s.export_matrix_market(d)?;
+        eprintln!(
+            "railnoise: wrote K, K_eta, C, M, f ({} DOFs) and manifest.json to {}",
+            s.n_dofs(),
+            d.display()
+        );
+    }
+    Ok(())
+}
+
 fn name(w: Which) -> &'static str {
     match w {
         Which::Rail => "rail (track)",
@@ -198,6 +221,7 @@ fn name(w: Which) -> &'static str {
 pub fn modes(a: ModesArgs) -> CliResult {
     let scenario = load(&a.scenario)?;
     let s = build(a.which, &scenario, a.h)?;
+    export(&s, &a.export_matrix)?;
     let modes = s.modes(a.count, a.min_hz)?;
     if a.json {
         let list: Vec<_> = modes
