@@ -5,7 +5,8 @@
 //! `railnoise receptance|modes` and the axle-box validation.
 
 use railnoise_structure::{
-    ElasticMaterial, Foundation, SeedStructure, SlabLayer, StructureError, TrackParameters,
+    ElasticMaterial, FastenerLayout, Foundation, SeedStructure, SlabLayer, StructureError,
+    TrackParameters,
 };
 
 use crate::Scenario;
@@ -86,5 +87,7 @@ pub fn seed_track(
         section_element_size: 0.03,
         slab_element_size: 0.3,
     };
-    SeedStructure::track(&p)
+    // the pad spread over the scenario's `fastener.springs` parallel springs
+    let layout = FastenerLayout::Springs(s.fastener.springs as usize);
+    SeedStructure::track_with_layout(&p, layout)
 }

@@ -1,11 +1,9 @@
 //! `railnoise receptance` and `railnoise modes`: the FE wheel and track of the seed.
 
 use clap::{Args, ValueEnum};
+use railnoise::structures::{seed_track, seed_wheel, TrackFoundation};
 use railnoise::Scenario;
-use railnoise_structure::{
-    log_frequencies, ElasticMaterial, FastenerLayout, Foundation, SeedStructure, SlabLayer,
-    SweepStore, TrackParameters,
-};
+use railnoise_structure::{log_frequencies, SeedStructure, SweepStore};
 
 use super::CliResult;
 
@@ -78,80 +76,21 @@ pub struct ModesArgs {
     export_matrix: Option<std::path::PathBuf>,
 }
 
-fn material(
-    m: &railnoise::scenario::Material,
-    name: &str,
-) -> Result<ElasticMaterial, super::CliError> {
-    Ok(ElasticMaterial::new(
-        name,
-        m.youngs_modulus,
-        m.poisson_ratio,
-        m.density,
-        m.loss_factor,
-    )?)
-}
-
-fn layer(l: &railnoise::scenario::Layer, name: &str) -> Result<SlabLayer, super::CliError> {
-    Ok(SlabLayer {
-        material: material(&l.material, name)?,
-        width: l.width,
-        thickness: l.thickness,
-    })
-}
-
 /// Build the structure from the scenario.
 pub fn build(
     which: Which,
     scenario: &Scenario,
     h: Option<f64>,
 ) -> Result<SeedStructure, super::CliError> {
-    if which == Which::Wheel {
-        let w = &scenario.wheel;
-        let h = h.unwrap_or(0.04);
-        let n_theta =
-            ((2.0 * std::f64::consts::PI * 0.46 / (2.0 * h)).ceil() as usize).clamp(24, 360);
-        return Ok(SeedStructure::wheel(
-            material(&w.material, "wheel.material")?,
-            w.unsprung_mass,
-            h,
-            n_theta,
-        )?);
-    }
-    let st = &scenario.slab_track;
-    let foundation = if which == Which::RigidRail {
-        Foundation::Rigid
-    } else {
-        Foundation::Slab {
-            slab: layer(&st.slab, "slab_track.slab")?,
-            mortar: layer(&st.mortar, "slab_track.mortar")?,
-            base_plate: layer(&st.base_plate, "slab_track.base_plate")?,
-        }
-    };
-    let p = TrackParameters {
-        rail: material(&scenario.rail.material, "rail.material")?,
-        fastener_stiffness: scenario.fastener.stiffness,
-        fastener_damping: scenario.fastener.damping,
-        spacing: scenario.fastener.spacing,
-        spans: st.spans as usize,
-        foundation,
-        element_size: h.unwrap_or(0.1),
-        section_element_size: 0.03,
-        slab_element_size: 0.3,
-    };
-    // the pad spread over the scenario's `fastener.springs` parallel springs
-    let layout = FastenerLayout::Springs(scenario.fastener.springs as usize);
-    Ok(SeedStructure::track_with_layout(&p, layout)?)
-}
-
-fn load(path: &Option<std::path::PathBuf>) -> Result<Scenario, super::CliError> {
-    Ok(match path {
-        Some(p) => Scenario::from_file(p)?,
-        None => Scenario::seed(),
+    Ok(match which {
+        Which::Wheel => seed_wheel(scenario, h)?,
+        Which::RigidRail => seed_track(scenario, h, TrackFoundation::Rigid)?,
+        Which::Rail | Which::Track => seed_track(scenario, h, TrackFoundation::Slab)?,
     })
 }
 
 pub fn receptance(a: ReceptanceArgs) -> CliResult {
-    let scenario = load(&a.scenario)?;
+    let (scenario, _) = super::load_scenario(a.scenario.as_deref())?;
     let freqs = log_frequencies(a.from, a.to, a.per_band)?;
     eprintln!("railnoise: building the {} model …", name(a.which));
     let s = build(a.which, &scenario, a.h)?;
@@ -219,7 +158,7 @@ fn name(w: Which) -> &'static str {
 }
 
 pub fn modes(a: ModesArgs) -> CliResult {
-    let scenario = load(&a.scenario)?;
+    let (scenario, _) = super::load_scenario(a.scenario.as_deref())?;
     let s = build(a.which, &scenario, a.h)?;
     export(&s, &a.export_matrix)?;
     let modes = s.modes(a.count, a.min_hz)?;
