@@ -93,17 +93,29 @@
 //! `analyse(pattern)` once (fill-reducing ordering + symbolic factorisation),
 //! `factorise(matrix)` per frequency, `solve_in_place` / `solve_many_in_place`
 //! (column-major, many right-hand sides). [`SparseLu`]: faer's sparse LU with
-//! partial pivoting and COLAMD column ordering (supernodal for 3-D FE
-//! matrices) — general, unsymmetric and complex-symmetric systems, real or
-//! complex. [`SparseCholesky`]: faer's LLᴴ with AMD ordering for SPD systems.
-//! [`SparseLblt`]: faer's supernodal LBLᵀ with intranode Bunch–Kaufman
-//! pivoting and AMD ordering, for symmetric systems — real indefinite ones
-//! (K − ω²M) directly, complex-symmetric ones (damped Helmholtz K − k²M,
+//! partial pivoting (supernodal for 3-D FE matrices) — general, unsymmetric
+//! and complex-symmetric systems, real or complex. [`SparseCholesky`]:
+//! faer's LLᴴ for SPD systems. [`SparseLblt`]: faer's supernodal LBLᵀ with
+//! intranode Bunch–Kaufman pivoting, for symmetric systems — real indefinite
+//! ones (K − ω²M) directly, complex-symmetric ones (damped Helmholtz K − k²M,
 //! impedance boundaries; Aᵀ = A but not Hermitian) through the real
 //! equivalent [[B, C], [C, −B]][x; −y] = [f; g] of (B + iC)(x + iy) = f + ig,
 //! interleaved per DOF. Its fill follows the pattern of A, whereas the
 //! column-pivoted LU's follows AᵀA; on P2-tet Helmholtz matrices it is much
 //! faster (numbers below). Unsymmetric systems (infinite elements) need the LU.
+//!
+//! **Fill-reducing ordering** ([`FillOrdering`], `.with_ordering(..)` on each
+//! solver): the default is railnoise's pure-Rust [`nested_dissection`]
+//! (recursive level-structure vertex separators of the graph, separators
+//! last, AMD on pieces of ≤ [`ND_LEAF_SIZE`] vertices, postordered). The
+//! Cholesky and LBLᵀ pass it to faer as `SymmetricOrdering::Custom` (for the
+//! complex LBLᵀ, each DOF's real and imaginary rows stay adjacent); the LU
+//! orders the graph of AᵀA and goes through faer's lower-level supernodal LU
+//! (column etree, postorder, column counts, symbolic and numeric
+//! factorisation with our column permutation). [`FillOrdering::Faer`] keeps
+//! faer's own (COLAMD for the LU, AMD otherwise); [`FillOrdering::Metis`]
+//! calls `METIS_NodeND` when railnoise-fem is built with the off-by-default
+//! `metis` feature (vendored METIS C sources; needs a C compiler).
 //! After each factorisation a probe solve with a known solution (one product
 //! and one solve) turns a singular or numerically singular matrix into
 //! [`FemError::SingularSystem`], whose message names the likely cause (a
@@ -122,22 +134,31 @@
 //!   (ranges: quiet vs loaded machine). Assembling a 10⁵-DOF P2 system takes
 //!   seconds; factorisation dominates.
 //! * Direct factorisation of the 3-D complex Helmholtz matrix K − (100 − i)M,
-//!   P2 tetrahedra on the unit cube (`RAILNOISE_BENCH_SCALING=1 cargo bench -p
-//!   railnoise-benches --bench fem`), seconds on 2 shared cores:
+//!   P2 tetrahedra on the unit cube, by ordering (`RAILNOISE_BENCH_SCALING=1
+//!   RAILNOISE_BENCH_LU_MAX_DOFS=110000 cargo bench -p railnoise-benches
+//!   --bench fem`; one shot each, release build, 2 cores shared with other
+//!   jobs at load ≈ 8, so times are ±30 %; fills are exact). "fill" is
+//!   nnz(L) of the LBLᵀ factor of the 2N real system, and for the LU the
+//!   nnz of chol(AᵀA) under its column ordering (the bound on its factors):
 //!
-//!   | DOFs | nnz(A) | LU factorise | LU solve | LBLᵀ factorise | LBLᵀ solve | nnz(L) LBLᵀ (2N real) |
-//!   |---|---|---|---|---|---|---|
-//!   | 12 167 | 3.2e5 | 1.8–2.6 | 0.05 | 2.8 | 0.06 | 1.9e7 |
-//!   | 24 389 | 6.6e5 | 14.8–16.4 | 0.13–0.18 | 8.5 | 0.19 | 5.9e7 |
-//!   | 50 653 | 1.4e6 | 72–96 | 0.45–0.61 | 35 | 0.38 | 1.7e8 |
-//!   | 103 823 | 2.9e6 | (not run) | | 190 | 1.7 | 5.0e8 (4 GB) |
+//!   | DOFs | nnz(A) | LBLᵀ AMD fill / factorise s | LBLᵀ ND fill / factorise s / solve s | LU COLAMD bound / factorise s | LU ND bound / factorise s / solve s |
+//!   |---|---|---|---|---|---|
+//!   | 12 167 | 3.2e5 | 1.9e7 / 2.0 | 1.2e7 / 0.88 / 0.03 | 1.3e7 / 2.4 | 1.3e7 / 1.5 / 0.03 |
+//!   | 24 389 | 6.6e5 | 5.9e7 / 6.1 | 3.2e7 / 1.8 / 0.06 | 4.4e7 / 12.1 | 3.8e7 / 7.2 / 0.15 |
+//!   | 50 653 | 1.4e6 | 1.7e8 / 35 | 8.8e7 / 9.7 / 0.16 | (72–96) | 1.1e8 / 20 / 0.39 |
+//!   | 103 823 | 2.9e6 | 5.0e8 / 190 | 2.4e8 / 36 / 0.73 | (not run) | 3.2e8 / 255 / 2.4 |
+//!   | 205 379 | 5.8e6 | (not run: ≈ 12 GB) | 6.0e8 / 237 / 4.6 (6.3 GB peak) | | |
 //!
-//!   Fitted growth: LU factorisation ~ N^2.3–2.8, LBLᵀ factorisation ~ N^2.0
-//!   (N^2.15 over the three largest), LBLᵀ solve ~ N^1.5, fill ~ N^1.5 (the
-//!   nested-dissection bounds are N² work and N^{4/3} fill; AMD on 3-D grids
-//!   does somewhat worse). Both solvers agree to 2e-13. Memory, not time,
-//!   ends the range: about 10⁵ P2 DOFs per 4 GB of factor; 2·10⁵ would need
-//!   ≈ 12 GB and was not run on the shared machine.
+//!   (AMD at 5·10⁴–10⁵ and COLAMD at 5·10⁴: session-1 figures on the same
+//!   machine.) Growth with nested dissection, LBLᵀ: fill ~ N^1.39, factorise
+//!   ~ N^1.85, solve ~ N^1.5 (12k–205k); with AMD: fill ~ N^1.6, factorise
+//!   ~ N^2.1. Nested dissection's asymptotic bounds on 3-D meshes are
+//!   N^{4/3} fill and N² work: the measured fill is at the bound, the work
+//!   below it in this range (supernodal dense kernels gain efficiency with
+//!   size). Dissection halves the fill and cuts the LBLᵀ time 2.3–5× (the
+//!   gap widens with N), and the LU time 1.6–4×; all orderings' solutions
+//!   agree to 1e-12. Memory ends the range: 2·10⁵ P2 DOFs need 4.8 GB of
+//!   LBLᵀ factor; ≈ 5·10⁵ would fit in 24 GB.
 
 //! ## Other pieces
 //!
@@ -145,7 +166,11 @@
 //! [`FeSpace::boundary_faces`] / [`FeSpace::add_boundary_face_set`],
 //! [`error_norms`] (L2 and H1-seminorm errors against an
 //! [`railnoise_core::ExactSolution`]), [`interpolate`], [`write_matrix_market`]
-//! / [`read_matrix_market`] / [`write_vector_market`], and the
+//! / [`read_matrix_market`] / [`write_vector_market`] / [`read_vector_market`],
+//! [`write_system_export`] (a named set of matrices and vectors plus a
+//! `manifest.json` with the DOF count, sign convention and the
+//! per-frequency composition A(f) = Σ c_i(f) M_i, so peers can re-solve;
+//! the solver CLIs' `--export-matrix DIR`), and the
 //! [`verification`] module (unit-cube meshes of every 3-D type, a
 //! manufactured solution, the model problem used by the tests, `cargo xtask
 //! validate` and the benches).
@@ -180,18 +205,20 @@
 //! * Parallel assembly keeps one value array per thread (threads × nnz
 //!   memory); no graph colouring. Scatter positions are found by binary
 //!   search per entry, not cached.
-//! * The fill of faer's LU is not exposed by faer (only LBLᵀ/Cholesky fill
-//!   is reported).
 //! * [`SparseLblt`] pivots only inside supernodes (faer's intranode
 //!   Bunch–Kaufman); a badly scaled indefinite system can lose accuracy
 //!   there, which the conditioning probe reports as
 //!   [`FemError::SingularSystem`] — fall back to [`SparseLu`] then. The
 //!   complex-symmetric path doubles the real dimension (a native complex
 //!   LDLᵀ would halve the work; faer only factors Hermitian matrices).
-//! * No METIS / nested-dissection ordering: only faer's orderings (COLAMD for
-//!   the LU, AMD for Cholesky/LBLᵀ) were measured; no iterative solvers or
-//!   preconditioners, so very large 3-D systems are limited by direct-solver
-//!   fill.
+//! * The nested dissection takes its separators from BFS level structures
+//!   (no multilevel refinement as in METIS): separators are thicker than
+//!   METIS's on irregular meshes. The LU's dissection orders the graph of
+//!   AᵀA (≈ 4× the entries of A for P2), costing 0.3–10 s of analysis.
+//!   No iterative solvers or preconditioners, so very large 3-D systems are
+//!   limited by direct-solver fill (memory) and pivoting stays faer's.
+//! * The LU's fill is reported as the chol(AᵀA) bound (faer does not expose
+//!   the supernodal LU's own nnz).
 //! * Face-set assembly runs on one thread (surfaces are small next to the
 //!   volume).
 //! * Multipoint constraint weights are real; inhomogeneities may be complex.
@@ -206,6 +233,7 @@ mod error;
 mod kernels;
 mod mtx;
 mod norms;
+mod ordering;
 mod quadrature;
 mod solver;
 mod source;
@@ -219,8 +247,15 @@ pub use constraints::Constraints;
 pub use element::{ElementType, Shape, MAX_NODES};
 pub use error::FemError;
 pub use kernels::{BodyLoad, FaceFluxLoad, FaceMass, Laplace, Mass};
-pub use mtx::{read_matrix_market, write_matrix_market, write_vector_market};
+pub use mtx::{
+    read_matrix_market, read_vector_market, write_matrix_market, write_system_export,
+    write_vector_market, ExportData, ExportEntry, ExportFrequency,
+};
 pub use norms::{error_norms, interpolate, rate, ErrorNorms};
+pub use ordering::{
+    check_permutation, metis_ordering, nested_dissection, nested_dissection_csc, FillOrdering,
+    ND_LEAF_SIZE,
+};
 pub use quadrature::{gauss_legendre, QuadratureRule, MAX_DEGREE};
 pub use railnoise_core::c64;
 pub use solver::{

@@ -6,12 +6,15 @@
 use std::sync::Arc;
 use std::time::Instant;
 
+use faer::dyn_stack::StackReq;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
 use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
 };
+use faer::sparse::linalg::lu::supernodal::{SupernodalLu, SymbolicSupernodalLu};
 use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, NumericLu, SymbolicLu};
 use faer::sparse::linalg::LuError;
 use faer::{Conj, MatMut, Side};
@@ -19,6 +22,7 @@ use faer::{Conj, MatMut, Side};
 pub use faer::Par;
 
 use crate::error::FemError;
+use crate::ordering::{self, FillOrdering};
 use crate::sparse::{Scalar, SparseMatrix, SparsityPattern};
 
 /// Sizes and timings of the last analysis and factorisation.
@@ -28,8 +32,9 @@ pub struct SolverStats {
     pub n: usize,
     /// Stored entries of A.
     pub nnz_a: usize,
-    /// Stored entries of the factor(s), where the backend exposes it (the
-    /// Cholesky factor L; not available for faer's LU).
+    /// Stored entries of the factor: the Cholesky / LBLᵀ factor L; for the
+    /// LU, nnz of the Cholesky factor of AᵀA under the column ordering
+    /// (the George–Ng bound on the structure of U and of L).
     pub nnz_factor: Option<usize>,
     /// Seconds in the symbolic analysis.
     pub analyse_s: f64,
@@ -149,14 +154,161 @@ fn probe<T: Scalar>(
     Ok(())
 }
 
+/// Symbolic supernodal LU with our own column ordering (faer's
+/// lower-level API).
+struct CustomLu {
+    symbolic: SymbolicSupernodalLu<usize>,
+    col_fwd: Vec<usize>,
+    col_inv: Vec<usize>,
+}
+
+/// The transpose of a pattern as (col_ptr, row_idx).
+fn transpose_pattern(n: usize, cp: &[usize], ri: &[usize]) -> (Vec<usize>, Vec<usize>) {
+    let mut count = vec![0usize; n + 1];
+    for &i in &ri[..cp[n]] {
+        count[i + 1] += 1;
+    }
+    for i in 0..n {
+        count[i + 1] += count[i];
+    }
+    let mut next = count[..n].to_vec();
+    let mut out = vec![0usize; cp[n]];
+    for j in 0..n {
+        for &i in &ri[cp[j]..cp[j + 1]] {
+            out[next[i]] = j;
+            next[i] += 1;
+        }
+    }
+    (count, out)
+}
+
+/// Column elimination tree of A (= etree of AᵀA) under `perm`, its
+/// postorder and the column counts of chol(AᵀA) (faer's lower-level sparse
+/// QR helpers); then `then(etree, post, col_counts, min_col)`.
+fn ata_analysis<R>(
+    pattern: &SparsityPattern,
+    at: (&[usize], &[usize]),
+    fwd: &[usize],
+    inv: &[usize],
+    then: impl FnOnce(
+        faer::sparse::linalg::cholesky::simplicial::EliminationTreeRef<'_, usize>,
+        &[usize],
+        &[usize],
+        &[usize],
+    ) -> Result<R, FemError>,
+) -> Result<R, FemError> {
+    use faer::sparse::linalg::qr;
+    let n = pattern.n();
+    let a = pattern.symbolic();
+    let at = faer::sparse::SymbolicSparseColMatRef::new_checked(n, n, at.0, None, at.1);
+    let perm = PermRef::new_checked(fwd, inv, n);
+    let req = StackReq::any_of(&[
+        qr::col_etree_scratch::<usize>(n, n),
+        qr::postorder_scratch::<usize>(n),
+        StackReq::new::<usize>(6 * n + 8),
+    ]);
+    let mut mem = MemBuffer::try_new(req)
+        .map_err(|_| FemError::Backend("out of memory for the LU analysis".into()))?;
+    let stack = MemStack::new(&mut mem);
+    let mut etree = vec![0usize; n];
+    let mut post = vec![0usize; n];
+    let mut col_counts = vec![0usize; n];
+    let mut min_col = vec![0usize; n];
+    let et = qr::col_etree(a, Some(perm), &mut etree, stack);
+    qr::postorder(&mut post, et, stack);
+    qr::column_counts_ata(
+        &mut col_counts,
+        &mut min_col,
+        at,
+        Some(perm),
+        et,
+        &post,
+        stack,
+    );
+    then(et, &post, &col_counts, &min_col)
+}
+
+fn invert(fwd: &[usize]) -> Vec<usize> {
+    let mut inv = vec![0usize; fwd.len()];
+    for (k, &p) in fwd.iter().enumerate() {
+        inv[p] = k;
+    }
+    inv
+}
+
+/// nnz of chol(AᵀA) under the column ordering `fwd` (see
+/// [`SolverStats::nnz_factor`]).
+fn ata_fill(pattern: &SparsityPattern, fwd: &[usize]) -> Result<usize, FemError> {
+    let n = pattern.n();
+    let (tcp, tri) = transpose_pattern(n, pattern.col_ptr(), pattern.row_idx());
+    ata_analysis(pattern, (&tcp, &tri), fwd, &invert(fwd), |_, _, c, _| {
+        Ok(c.iter().sum())
+    })
+}
+
+impl CustomLu {
+    fn new(pattern: &SparsityPattern, perm: Vec<usize>) -> Result<(CustomLu, usize), FemError> {
+        use faer::sparse::linalg::lu::supernodal as sn;
+        let n = pattern.n();
+        let (tcp, tri) = transpose_pattern(n, pattern.col_ptr(), pattern.row_idx());
+        // postorder along the column elimination tree, then analyse again
+        let post = ata_analysis(
+            pattern,
+            (&tcp, &tri),
+            &perm,
+            &invert(&perm),
+            |_, p, _, _| Ok(p.to_vec()),
+        )?;
+        let fwd: Vec<usize> = post.iter().map(|&k| perm[k]).collect();
+        let inv = invert(&fwd);
+        let (symbolic, fill) = ata_analysis(
+            pattern,
+            (&tcp, &tri),
+            &fwd,
+            &inv,
+            |et, _, counts, min_col| {
+                let mut mem = MemBuffer::try_new(sn::factorize_supernodal_symbolic_lu_scratch::<
+                    usize,
+                >(n, n))
+                .map_err(|_| FemError::Backend("out of memory for the LU analysis".into()))?;
+                let s = sn::factorize_supernodal_symbolic_lu::<usize>(
+                    pattern.symbolic(),
+                    Some(PermRef::new_checked(&fwd, &inv, n)),
+                    min_col,
+                    et,
+                    counts,
+                    MemStack::new(&mut mem),
+                    Default::default(),
+                )
+                .map_err(|e| FemError::Backend(format!("{e:?}")))?;
+                Ok((s, counts.iter().sum()))
+            },
+        )?;
+        Ok((
+            CustomLu {
+                symbolic,
+                col_fwd: fwd,
+                col_inv: inv,
+            },
+            fill,
+        ))
+    }
+}
+
 /// Sparse LU with partial pivoting (faer): general, unsymmetric and
-/// complex-symmetric systems, real or complex.
+/// complex-symmetric systems, real or complex. Column ordering by
+/// [`FillOrdering`] ([`SparseLu::with_ordering`]).
 pub struct SparseLu<T: Scalar> {
     par: Par,
     probe_tol: Option<f64>,
+    ordering: FillOrdering,
     pattern: Option<Arc<SparsityPattern>>,
     symbolic: Option<Arc<SymbolicLu<usize>>>,
     numeric: NumericLu<usize, T>,
+    custom: Option<Arc<CustomLu>>,
+    sn: SupernodalLu<usize, T>,
+    row_fwd: Vec<usize>,
+    row_inv: Vec<usize>,
     factorised: bool,
     stats: SolverStats,
 }
@@ -166,9 +318,14 @@ impl<T: Scalar> Clone for SparseLu<T> {
         SparseLu {
             par: self.par,
             probe_tol: self.probe_tol,
+            ordering: self.ordering,
             pattern: self.pattern.clone(),
             symbolic: self.symbolic.clone(),
             numeric: self.numeric.clone(),
+            custom: self.custom.clone(),
+            sn: self.sn.clone(),
+            row_fwd: self.row_fwd.clone(),
+            row_inv: self.row_inv.clone(),
             factorised: self.factorised,
             stats: self.stats,
         }
@@ -187,12 +344,24 @@ impl<T: Scalar> SparseLu<T> {
         SparseLu {
             par: faer::get_global_parallelism(),
             probe_tol: Some(DEFAULT_PROBE_TOLERANCE),
+            ordering: FillOrdering::default(),
             pattern: None,
             symbolic: None,
             numeric: NumericLu::new(),
+            custom: None,
+            sn: SupernodalLu::new(),
+            row_fwd: Vec::new(),
+            row_inv: Vec::new(),
             factorised: false,
             stats: SolverStats::default(),
         }
+    }
+    /// The fill-reducing column ordering computed by `analyse`
+    /// ([`FillOrdering::Faer`] = faer's COLAMD; the others go through
+    /// faer's lower-level supernodal LU with our permutation).
+    pub fn with_ordering(mut self, ordering: FillOrdering) -> Self {
+        self.ordering = ordering;
+        self
     }
     /// Set faer's parallelism (use [`Par::Seq`] inside a parallel sweep).
     pub fn with_parallelism(mut self, par: Par) -> Self {
@@ -207,12 +376,30 @@ impl<T: Scalar> SparseLu<T> {
         self
     }
     fn solve_raw(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
-        let symbolic = self.symbolic.as_ref().ok_or(FemError::NotFactorised)?;
         if !self.factorised {
             return Err(FemError::NotFactorised);
         }
         let n = self.stats.n;
         check_rhs(n, b.len(), n_rhs)?;
+        if let Some(c) = &self.custom {
+            use faer::sparse::linalg::lu::supernodal as sn;
+            let mut mem =
+                MemBuffer::try_new(sn::solve_in_place_scratch::<usize, T>(n, n_rhs, self.par))
+                    .map_err(|_| {
+                        FemError::Backend("out of memory for the solve workspace".into())
+                    })?;
+            let rhs = MatMut::from_column_major_slice_mut(b, n, n_rhs);
+            self.sn.solve_in_place_with_conj(
+                PermRef::new_checked(&self.row_fwd, &self.row_inv, n),
+                PermRef::new_checked(&c.col_fwd, &c.col_inv, n),
+                Conj::No,
+                rhs,
+                self.par,
+                MemStack::new(&mut mem),
+            );
+            return Ok(());
+        }
+        let symbolic = self.symbolic.as_ref().ok_or(FemError::NotFactorised)?;
         let lu = LuRef::<usize, T>::new_unchecked(symbolic, &self.numeric);
         let mut mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<T>(n_rhs, self.par))
             .map_err(|_| FemError::Backend("out of memory for the solve workspace".into()))?;
@@ -225,15 +412,30 @@ impl<T: Scalar> SparseLu<T> {
 impl<T: Scalar> LinearSolver<T> for SparseLu<T> {
     fn analyse(&mut self, pattern: &SparsityPattern) -> Result<(), FemError> {
         let t = Instant::now();
-        let symbolic = factorize_symbolic_lu(pattern.symbolic(), Default::default())
-            .map_err(|e| FemError::Backend(format!("{e:?}")))?;
-        self.symbolic = Some(Arc::new(symbolic));
-        self.pattern = Some(Arc::new(pattern.clone()));
         self.factorised = false;
+        self.symbolic = None;
+        self.custom = None;
+        let fill = match ordering::compute(self.ordering, pattern, true)? {
+            Some(perm) if pattern.n() > 1 => {
+                let (c, fill) = CustomLu::new(pattern, perm)?;
+                self.custom = Some(Arc::new(c));
+                self.row_fwd = vec![0; pattern.n()];
+                self.row_inv = vec![0; pattern.n()];
+                fill
+            }
+            _ => {
+                let symbolic = factorize_symbolic_lu(pattern.symbolic(), Default::default())
+                    .map_err(|e| FemError::Backend(format!("{e:?}")))?;
+                let fill = ata_fill(pattern, symbolic.col_perm().arrays().0)?;
+                self.symbolic = Some(Arc::new(symbolic));
+                fill
+            }
+        };
+        self.pattern = Some(Arc::new(pattern.clone()));
         self.stats = SolverStats {
             n: pattern.n(),
             nnz_a: pattern.nnz(),
-            nnz_factor: None,
+            nnz_factor: Some(fill),
             analyse_s: t.elapsed().as_secs_f64(),
             factorise_s: 0.0,
         };
@@ -242,19 +444,49 @@ impl<T: Scalar> LinearSolver<T> for SparseLu<T> {
 
     fn factorise(&mut self, a: &SparseMatrix<T>) -> Result<(), FemError> {
         check_pattern(&self.pattern, a)?;
-        let symbolic = self.symbolic.clone().ok_or(FemError::NotFactorised)?;
         let t = Instant::now();
         self.factorised = false;
-        let req = symbolic.factorize_numeric_lu_scratch::<T>(self.par, Default::default());
-        let mut mem = MemBuffer::try_new(req)
-            .map_err(|_| FemError::Backend("out of memory for the LU workspace".into()))?;
-        let res = symbolic.factorize_numeric_lu::<T>(
-            &mut self.numeric,
-            a.as_faer(),
-            self.par,
-            MemStack::new(&mut mem),
-            Default::default(),
-        );
+        let res = if let Some(c) = self.custom.clone() {
+            use faer::sparse::linalg::lu::supernodal as sn;
+            let n = a.n();
+            let at = a
+                .as_faer()
+                .transpose()
+                .to_col_major()
+                .map_err(|e| FemError::Backend(format!("{e:?}")))?;
+            let req = sn::factorize_supernodal_numeric_lu_scratch::<usize, T>(
+                &c.symbolic,
+                Default::default(),
+            );
+            let mut mem = MemBuffer::try_new(req)
+                .map_err(|_| FemError::Backend("out of memory for the LU workspace".into()))?;
+            sn::factorize_supernodal_numeric_lu::<usize, T>(
+                &mut self.row_fwd,
+                &mut self.row_inv,
+                &mut self.sn,
+                a.as_faer(),
+                at.as_ref(),
+                PermRef::new_checked(&c.col_fwd, &c.col_inv, n),
+                &c.symbolic,
+                self.par,
+                MemStack::new(&mut mem),
+                Default::default(),
+            )
+        } else {
+            let symbolic = self.symbolic.clone().ok_or(FemError::NotFactorised)?;
+            let req = symbolic.factorize_numeric_lu_scratch::<T>(self.par, Default::default());
+            let mut mem = MemBuffer::try_new(req)
+                .map_err(|_| FemError::Backend("out of memory for the LU workspace".into()))?;
+            symbolic
+                .factorize_numeric_lu::<T>(
+                    &mut self.numeric,
+                    a.as_faer(),
+                    self.par,
+                    MemStack::new(&mut mem),
+                    Default::default(),
+                )
+                .map(|_| ())
+        };
         match res {
             Ok(_) => {}
             Err(LuError::SymbolicSingular { index }) => {
@@ -295,8 +527,28 @@ impl<T: Scalar> LinearSolver<T> for SparseLu<T> {
         self.stats
     }
     fn name(&self) -> &'static str {
-        "faer sparse LU (COLAMD)"
+        match self.ordering {
+            FillOrdering::Faer => "faer sparse LU (COLAMD)",
+            FillOrdering::NestedDissection => "faer sparse LU (nested dissection)",
+            FillOrdering::Metis => "faer sparse LU (METIS)",
+        }
     }
+}
+
+/// faer's symbolic Cholesky with AMD (`perm == None`) or our permutation.
+fn symbolic_cholesky(
+    a: faer::sparse::SymbolicSparseColMatRef<'_, usize>,
+    perm: Option<Vec<usize>>,
+) -> Result<SymbolicCholesky<usize>, FemError> {
+    let inv = perm.as_deref().map(invert);
+    let ord = match (&perm, &inv) {
+        (Some(p), Some(i)) if p.len() > 1 => {
+            SymmetricOrdering::Custom(PermRef::new_checked(p, i, p.len()))
+        }
+        _ => SymmetricOrdering::Amd,
+    };
+    factorize_symbolic_cholesky(a, Side::Lower, ord, Default::default())
+        .map_err(|e| FemError::Backend(format!("{e:?}")))
 }
 
 /// Sparse Cholesky LLᴴ (faer, AMD ordering) for symmetric (Hermitian)
@@ -304,6 +556,7 @@ impl<T: Scalar> LinearSolver<T> for SparseLu<T> {
 pub struct SparseCholesky<T: Scalar> {
     par: Par,
     probe_tol: Option<f64>,
+    ordering: FillOrdering,
     pattern: Option<Arc<SparsityPattern>>,
     symbolic: Option<Arc<SymbolicCholesky<usize>>>,
     values: Vec<T>,
@@ -316,6 +569,7 @@ impl<T: Scalar> Clone for SparseCholesky<T> {
         SparseCholesky {
             par: self.par,
             probe_tol: self.probe_tol,
+            ordering: self.ordering,
             pattern: self.pattern.clone(),
             symbolic: self.symbolic.clone(),
             values: self.values.clone(),
@@ -337,6 +591,7 @@ impl<T: Scalar> SparseCholesky<T> {
         SparseCholesky {
             par: faer::get_global_parallelism(),
             probe_tol: Some(DEFAULT_PROBE_TOLERANCE),
+            ordering: FillOrdering::default(),
             pattern: None,
             symbolic: None,
             values: Vec::new(),
@@ -352,6 +607,11 @@ impl<T: Scalar> SparseCholesky<T> {
     /// See [`SparseLu::with_probe`].
     pub fn with_probe(mut self, tol: Option<f64>) -> Self {
         self.probe_tol = tol;
+        self
+    }
+    /// The fill-reducing ordering ([`FillOrdering::Faer`] = faer's AMD).
+    pub fn with_ordering(mut self, ordering: FillOrdering) -> Self {
+        self.ordering = ordering;
         self
     }
     fn solve_raw(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
@@ -373,13 +633,8 @@ impl<T: Scalar> SparseCholesky<T> {
 impl<T: Scalar> LinearSolver<T> for SparseCholesky<T> {
     fn analyse(&mut self, pattern: &SparsityPattern) -> Result<(), FemError> {
         let t = Instant::now();
-        let symbolic = factorize_symbolic_cholesky(
-            pattern.symbolic(),
-            Side::Lower,
-            SymmetricOrdering::Amd,
-            Default::default(),
-        )
-        .map_err(|e| FemError::Backend(format!("{e:?}")))?;
+        let perm = ordering::compute(self.ordering, pattern, false)?;
+        let symbolic = symbolic_cholesky(pattern.symbolic(), perm)?;
         let len = symbolic.len_val();
         self.values = vec![T::zero(); len];
         self.symbolic = Some(Arc::new(symbolic));
@@ -448,7 +703,11 @@ impl<T: Scalar> LinearSolver<T> for SparseCholesky<T> {
         self.stats
     }
     fn name(&self) -> &'static str {
-        "faer sparse Cholesky (AMD)"
+        match self.ordering {
+            FillOrdering::Faer => "faer sparse Cholesky (AMD)",
+            FillOrdering::NestedDissection => "faer sparse Cholesky (nested dissection)",
+            FillOrdering::Metis => "faer sparse Cholesky (METIS)",
+        }
     }
 }
 
@@ -466,6 +725,7 @@ impl<T: Scalar> LinearSolver<T> for SparseCholesky<T> {
 pub struct SparseLblt<T: Scalar> {
     par: Par,
     probe_tol: Option<f64>,
+    ordering: FillOrdering,
     pattern: Option<Arc<SparsityPattern>>,
     symbolic: Option<Arc<SymbolicCholesky<usize>>>,
     s_col_ptr: Arc<Vec<usize>>,
@@ -485,6 +745,7 @@ impl<T: Scalar> Clone for SparseLblt<T> {
         SparseLblt {
             par: self.par,
             probe_tol: self.probe_tol,
+            ordering: self.ordering,
             pattern: self.pattern.clone(),
             symbolic: self.symbolic.clone(),
             s_col_ptr: self.s_col_ptr.clone(),
@@ -513,6 +774,7 @@ impl<T: Scalar> SparseLblt<T> {
         SparseLblt {
             par: faer::get_global_parallelism(),
             probe_tol: Some(DEFAULT_PROBE_TOLERANCE),
+            ordering: FillOrdering::default(),
             pattern: None,
             symbolic: None,
             s_col_ptr: Arc::new(Vec::new()),
@@ -535,6 +797,13 @@ impl<T: Scalar> SparseLblt<T> {
     /// See [`SparseLu::with_probe`].
     pub fn with_probe(mut self, tol: Option<f64>) -> Self {
         self.probe_tol = tol;
+        self
+    }
+    /// The fill-reducing ordering ([`FillOrdering::Faer`] = faer's AMD on
+    /// the real-equivalent pattern; the others order the DOF graph and keep
+    /// each DOF's real and imaginary rows together).
+    pub fn with_ordering(mut self, ordering: FillOrdering) -> Self {
+        self.ordering = ordering;
         self
     }
     fn width() -> usize {
@@ -610,13 +879,12 @@ impl<T: Scalar> LinearSolver<T> for SparseLblt<T> {
         }
         let ns = n * w;
         let sym = faer::sparse::SymbolicSparseColMatRef::new_checked(ns, ns, &s_cp, None, &s_ri);
-        let symbolic = factorize_symbolic_cholesky(
-            sym,
-            Side::Lower,
-            SymmetricOrdering::Amd,
-            Default::default(),
-        )
-        .map_err(|e| FemError::Backend(format!("{e:?}")))?;
+        let perm = ordering::compute(self.ordering, pattern, false)?.map(|p| {
+            p.iter()
+                .flat_map(|&i| (0..w).map(move |a| w * i + a))
+                .collect::<Vec<usize>>()
+        });
+        let symbolic = symbolic_cholesky(sym, perm)?;
         let len = symbolic.len_val();
         self.values = vec![0.0; len];
         self.subdiag = vec![0.0; ns];
@@ -721,6 +989,12 @@ impl<T: Scalar> LinearSolver<T> for SparseLblt<T> {
         self.stats
     }
     fn name(&self) -> &'static str {
-        "faer sparse LBLT (AMD, intranode Bunch-Kaufman)"
+        match self.ordering {
+            FillOrdering::Faer => "faer sparse LBLT (AMD, intranode Bunch-Kaufman)",
+            FillOrdering::NestedDissection => {
+                "faer sparse LBLT (nested dissection, intranode Bunch-Kaufman)"
+            }
+            FillOrdering::Metis => "faer sparse LBLT (METIS, intranode Bunch-Kaufman)",
+        }
     }
 }

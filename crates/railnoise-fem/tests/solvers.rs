@@ -359,3 +359,186 @@ fn symmetric_lblt_matches_lu_on_complex_symmetric_and_real_indefinite_systems() 
         Err(FemError::SingularSystem { .. })
     ));
 }
+
+// ---- fill-reducing orderings ----
+
+use railnoise_fem::verification::cube_space;
+use railnoise_fem::{
+    check_permutation, nested_dissection, ElementType, FillOrdering, SparsityPattern,
+};
+
+fn orderings() -> Vec<FillOrdering> {
+    let mut o = vec![FillOrdering::Faer, FillOrdering::NestedDissection];
+    if cfg!(feature = "metis") {
+        o.push(FillOrdering::Metis);
+    }
+    o
+}
+
+#[test]
+fn nested_dissection_is_a_permutation_for_any_pattern() {
+    // 1×1, empty (diagonal only), two disconnected grids, a star, a clique
+    let mut cases: Vec<SparsityPattern> = vec![
+        SparsityPattern::from_entries(1, &[(0, 0)]).unwrap(),
+        SparsityPattern::from_entries(500, &(0..500).map(|i| (i, i)).collect::<Vec<_>>()).unwrap(),
+    ];
+    let mut e = Vec::new();
+    let side = 30;
+    for block in 0..2 {
+        let off = block * side * side;
+        for i in 0..side {
+            for j in 0..side {
+                let v = off + i * side + j;
+                e.push((v, v));
+                if i + 1 < side {
+                    e.push((v, v + side));
+                    e.push((v + side, v));
+                }
+                if j + 1 < side {
+                    e.push((v, v + 1));
+                    e.push((v + 1, v));
+                }
+            }
+        }
+    }
+    // isolated vertex at the end
+    let n_grid = 2 * side * side + 1;
+    e.push((n_grid - 1, n_grid - 1));
+    cases.push(SparsityPattern::from_entries(n_grid, &e).unwrap());
+    let star: Vec<(usize, usize)> = (0..400).flat_map(|i| [(0, i), (i, 0), (i, i)]).collect();
+    cases.push(SparsityPattern::from_entries(400, &star).unwrap());
+    let clique: Vec<(usize, usize)> = (0..300)
+        .flat_map(|i| (0..300).map(move |j| (i, j)))
+        .collect();
+    cases.push(SparsityPattern::from_entries(300, &clique).unwrap());
+    // unsymmetric pattern (a lower bidiagonal chain)
+    let chain: Vec<(usize, usize)> = (0..1000)
+        .flat_map(|i| [(i, i), ((i + 1) % 1000, i)])
+        .collect();
+    cases.push(SparsityPattern::from_entries(1000, &chain).unwrap());
+    for p in &cases {
+        let perm = nested_dissection(p).unwrap();
+        check_permutation(&perm, p.n()).unwrap();
+    }
+    // and the checker rejects non-permutations
+    assert!(check_permutation(&[0, 0], 2).is_err());
+    assert!(check_permutation(&[0, 2], 2).is_err());
+    assert!(check_permutation(&[0], 2).is_err());
+}
+
+#[test]
+fn every_ordering_solves_a_one_by_one_and_a_disconnected_system() {
+    let one = std::sync::Arc::new(SparsityPattern::from_entries(1, &[(0, 0)]).unwrap());
+    let a = SparseMatrix::from_values(one.clone(), vec![4.0]).unwrap();
+    // two decoupled 1-D Laplacians
+    let n = 600;
+    let mut e = Vec::new();
+    for i in 0..n {
+        e.push((i, i));
+        if i + 1 < n && i + 1 != n / 2 {
+            e.push((i, i + 1));
+            e.push((i + 1, i));
+        }
+    }
+    let p = std::sync::Arc::new(SparsityPattern::from_entries(n, &e).unwrap());
+    let mut m = SparseMatrix::<f64>::zeros(p.clone());
+    for &(i, j) in &e {
+        m.add(i, j, if i == j { 2.5 } else { -1.0 }).unwrap();
+    }
+    let b: Vec<f64> = (0..n).map(|i| 1.0 + (i % 5) as f64).collect();
+    for o in orderings() {
+        let mut x = vec![8.0];
+        let mut s = SparseCholesky::<f64>::new().with_ordering(o);
+        s.analyse(&one).unwrap();
+        s.factorise(&a).unwrap();
+        s.solve_in_place(&mut x).unwrap();
+        assert!((x[0] - 2.0).abs() < 1e-15, "{o:?}");
+        let mut lu = SparseLu::<f64>::new().with_ordering(o);
+        lu.analyse(&one).unwrap();
+        lu.factorise(&a).unwrap();
+        let mut x = vec![8.0];
+        lu.solve_in_place(&mut x).unwrap();
+        assert!((x[0] - 2.0).abs() < 1e-15, "{o:?}");
+        let mut lu = SparseLu::<f64>::new().with_ordering(o);
+        lu.analyse(&p).unwrap();
+        lu.factorise(&m).unwrap();
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x).unwrap();
+        assert!(residual(&m, &x, &b) < 1e-13, "{o:?}");
+        let mut ld = SparseLblt::<f64>::new().with_ordering(o);
+        ld.analyse(&p).unwrap();
+        ld.factorise(&m).unwrap();
+        let mut x = b.clone();
+        ld.solve_in_place(&mut x).unwrap();
+        assert!(residual(&m, &x, &b) < 1e-13, "{o:?}");
+    }
+}
+
+/// K − (100 − i)M on P2 tets, the 3-D complex-symmetric Helmholtz matrix.
+fn helmholtz_cube(n: usize) -> (Assembler, SparseMatrix<c64>, Vec<c64>) {
+    let space = cube_space(ElementType::Tet10, n, 0.0).unwrap();
+    let asm = Assembler::new(&space).unwrap();
+    let k = asm.matrix(&space, &Laplace { coefficient: 1.0 }).unwrap();
+    let m = asm.matrix(&space, &Mass { coefficient: 1.0 }).unwrap();
+    let mut a = asm.zero_matrix::<c64>();
+    a.set_linear_combination(&[(c64::new(1.0, 0.0), &k), (-c64::new(100.0, 1.0), &m)])
+        .unwrap();
+    let b = (0..a.n())
+        .map(|i| c64::new(1.0, (i % 7) as f64 - 3.0))
+        .collect();
+    (asm, a, b)
+}
+
+#[test]
+fn every_ordering_gives_the_same_helmholtz_solution() {
+    let (asm, a, b) = helmholtz_cube(4);
+    let mut reference: Option<Vec<c64>> = None;
+    for o in orderings() {
+        let mut lu = SparseLu::<c64>::new().with_ordering(o);
+        lu.analyse(asm.pattern()).unwrap();
+        lu.factorise(&a).unwrap();
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x).unwrap();
+        let mut ld = SparseLblt::<c64>::new().with_ordering(o);
+        ld.analyse(asm.pattern()).unwrap();
+        ld.factorise(&a).unwrap();
+        let mut y = b.clone();
+        ld.solve_in_place(&mut y).unwrap();
+        let r = reference.get_or_insert_with(|| x.clone());
+        let scale = r.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        for z in [&x, &y] {
+            let d = z
+                .iter()
+                .zip(r.iter())
+                .map(|(p, q)| (p - q).norm())
+                .fold(0.0, f64::max);
+            assert!(
+                d / scale < 1e-10,
+                "{o:?}: relative difference {:.1e}",
+                d / scale
+            );
+        }
+        assert!(lu.stats().nnz_factor.unwrap() >= a.nnz() / 2);
+    }
+}
+
+#[test]
+fn nested_dissection_has_less_fill_than_amd_on_a_3d_grid() {
+    // P1 tets on a 24³ cube (15 625 DOFs): the asymptotic regime where
+    // dissection wins (measured ratio 0.72)
+    let space = cube_space(ElementType::Tet4, 24, 0.0).unwrap();
+    let asm = Assembler::new(&space).unwrap();
+    let fill = |o: FillOrdering| {
+        let mut s = SparseCholesky::<f64>::new().with_ordering(o);
+        s.analyse(asm.pattern()).unwrap();
+        s.stats().nnz_factor.unwrap() as f64
+    };
+    let (amd, nd) = (
+        fill(FillOrdering::Faer),
+        fill(FillOrdering::NestedDissection),
+    );
+    assert!(
+        nd < 0.85 * amd,
+        "nested dissection {nd:.3e} vs AMD {amd:.3e}"
+    );
+}

@@ -367,6 +367,125 @@ impl AcousticModel {
         })
     }
 
+    /// The right-hand side of the sum of `sources` at `frequency_hz`.
+    pub fn rhs(
+        &self,
+        frequency_hz: f64,
+        sources: &[&dyn AcousticSource],
+    ) -> Result<Vec<c64>, HelmholtzError> {
+        let h = self.harmonic(frequency_hz)?;
+        let mut rhs = vec![c64::new(0.0, 0.0); self.n];
+        for s in sources {
+            s.add_to_rhs(h.omega, &self.space, &mut rhs)?;
+        }
+        Ok(rhs)
+    }
+
+    /// Write the frequency-independent matrices (`K`, `C`, `M`, one `B_<i>`
+    /// per admittance boundary) and, per entry of `frequencies` (frequency,
+    /// right-hand side, optional solution), `rhs_<j>` (and `p_<j>`) to `dir`
+    /// in Matrix Market format, with a `manifest.json` giving the
+    /// composition A = K + ik̃C + i(ω/c)Σβ_i B_i − k̃²M as numeric
+    /// coefficients per frequency (see [`railnoise_fem::write_system_export`]).
+    pub fn export_matrix_market(
+        &self,
+        dir: &std::path::Path,
+        frequencies: &[FrequencyExport],
+    ) -> Result<std::path::PathBuf, HelmholtzError> {
+        use railnoise_fem::{ExportData, ExportEntry, ExportFrequency};
+        let mut entries = vec![
+            ExportEntry {
+                name: "K".into(),
+                description:
+                    "stiffness ∫∇p·∇q plus the infinite elements' k-independent part, real".into(),
+                data: ExportData::RealMatrix(&self.k),
+            },
+            ExportEntry {
+                name: "C".into(),
+                description:
+                    "infinite-element part multiplied by ik̃ (zero without infinite elements)".into(),
+                data: ExportData::RealMatrix(&self.c),
+            },
+            ExportEntry {
+                name: "M".into(),
+                description: "mass ∫p q plus the infinite elements' part, multiplied by −k̃²".into(),
+                data: ExportData::RealMatrix(&self.m),
+            },
+        ];
+        for (i, b) in self.admittance.iter().enumerate() {
+            entries.push(ExportEntry {
+                name: format!("B_{i}"),
+                description: format!(
+                    "boundary mass of admittance face set {:?}, multiplied by i(ω/c)β(f)",
+                    self.spec.admittance[i].face_set
+                ),
+                data: ExportData::RealMatrix(b),
+            });
+        }
+        let mut records = Vec::new();
+        for (j, (f, rhs, _)) in frequencies.iter().enumerate() {
+            let h = self.harmonic(*f)?;
+            let ik0 = I * (h.omega / self.spec.air.speed_of_sound);
+            let mut coefficients = vec![
+                ("K".to_string(), c64::new(1.0, 0.0)),
+                ("C".to_string(), I * h.k),
+                ("M".to_string(), -(h.k * h.k)),
+            ];
+            for (i, b) in self.spec.admittance.iter().enumerate() {
+                coefficients.push((format!("B_{i}"), ik0 * (b.admittance)(*f)));
+            }
+            records.push(ExportFrequency {
+                frequency_hz: *f,
+                coefficients,
+                rhs: format!("rhs_{j}"),
+                solution: frequencies[j].2.as_ref().map(|_| format!("p_{j}")),
+            });
+            let _ = rhs;
+        }
+        for (j, (f, rhs, p)) in frequencies.iter().enumerate() {
+            entries.push(ExportEntry {
+                name: format!("rhs_{j}"),
+                description: format!("right-hand side (source terms) at {f} Hz"),
+                data: ExportData::ComplexVector(rhs),
+            });
+            if let Some(p) = p {
+                entries.push(ExportEntry {
+                    name: format!("p_{j}"),
+                    description: format!(
+                        "railnoise's solution at {f} Hz (Pa, then IE radial DOFs)"
+                    ),
+                    data: ExportData::ComplexVector(p),
+                });
+            }
+        }
+        let n_fe = self.space.n_dofs();
+        let header = [
+            (
+                "convention",
+                "time dependence e^{+iωt}; A(f) p = rhs with A(f) = Σ coefficient·matrix \
+                 = K + ik̃C + i(ω/c)Σβ_i B_i − k̃²M, k̃ = ω/c − iα (α: air absorption, Np/m)"
+                    .to_string(),
+            ),
+            (
+                "unknowns",
+                format!(
+                    "{n_fe} nodal pressures (Pa, DOF = node index) then {} infinite-element radial DOFs",
+                    self.n - n_fe
+                ),
+            ),
+            (
+                "symmetry",
+                "relative_asymmetry is measured per file: the FE parts are symmetric, the \
+                 conjugated Astley–Leis infinite elements are not, so A is unsymmetric with \
+                 infinite elements (solve it with an LU)"
+                    .to_string()),
+            ("medium", format!("c = {} m/s, ρ = {} kg/m³, α = {} Np/m", self.spec.air.speed_of_sound, self.spec.air.density, self.spec.absorption_np_per_m)),
+        ];
+        Ok(railnoise_fem::write_system_export(
+            dir, self.n, &header, &entries, &records,
+        )?)
+    }
+
     /// The field of `sol` at `x`: from the FE interpolation inside the mesh,
     /// from the radial expansion in the infinite-element region.
     pub fn evaluate(&self, sol: &Solution, x: [f64; 3]) -> Result<c64, HelmholtzError> {
@@ -385,6 +504,10 @@ impl AcousticModel {
         })
     }
 }
+
+/// One frequency of [`AcousticModel::export_matrix_market`]: (frequency Hz,
+/// right-hand side, railnoise's solution if it is to be written too).
+pub type FrequencyExport = (f64, Vec<c64>, Option<Vec<c64>>);
 
 /// A solved pressure field: nodal values (then the IE radial DOFs).
 #[derive(Debug, Clone)]

@@ -215,6 +215,16 @@ fn receivers(dirs: &[[f64; 3]], centre: [f64; 3]) -> Vec<[f64; 3]> {
 
 /// Run one verification case.
 pub fn run(case: Case, o: &VerifyOptions) -> Result<VerifyReport, HelmholtzError> {
+    run_with_export(case, o, None)
+}
+
+/// [`run`], also writing the assembled system, right-hand side and solution
+/// to `export` ([`AcousticModel::export_matrix_market`]) when given.
+pub fn run_with_export(
+    case: Case,
+    o: &VerifyOptions,
+    export: Option<&std::path::Path>,
+) -> Result<VerifyReport, HelmholtzError> {
     check_options(o)?;
     let ie_order = o.ie_order.unwrap_or(case.default_ie_order());
     let t0 = Instant::now();
@@ -332,6 +342,10 @@ pub fn run(case: Case, o: &VerifyOptions) -> Result<VerifyReport, HelmholtzError
     let sol = model.solve(h.frequency_hz(), &sources, &mut solver)?;
     let solve_s = t1.elapsed().as_secs_f64();
     let _ = solver.stats();
+    if let Some(dir) = export {
+        let rhs = model.rhs(h.frequency_hz(), &sources)?;
+        model.export_matrix_market(dir, &[(h.frequency_hz(), rhs, Some(sol.p.clone()))])?;
+    }
     let exclude_r = (2.0 * size).max(0.25 * a);
     let src = [0.0, 0.0, 1.5 * a];
     let include = move |x: [f64; 3]| {

@@ -4,7 +4,10 @@
 //! (curved) meshes, for every 3-D element type.
 
 use railnoise_fem::verification::{cube_space, solve_model_problem, ExpSinCos, ModelSolve};
-use railnoise_fem::{c64, rate, ElementType, Scalar};
+use railnoise_fem::{
+    c64, rate, Assembler, ElementType, FillOrdering, Laplace, LinearSolver, Mass, Scalar,
+    SparseLblt, SparseLu,
+};
 
 use super::{Comparison, Section, Table};
 
@@ -83,6 +86,114 @@ fn study<T: Scalar>(
     Ok((table, comparisons))
 }
 
+/// Fill of the LBLᵀ and LU factors of the P2-tet Helmholtz matrix
+/// K − (100 − i)M per fill-reducing ordering, and the agreement of the
+/// solutions (small sizes: fills are exact counts, no timings here).
+fn orderings() -> Result<Section, String> {
+    let e = |e: railnoise_fem::FemError| e.to_string();
+    let mut rows = Vec::new();
+    let mut comparisons = Vec::new();
+    for n in [4usize, 6, 8] {
+        let space = cube_space(ElementType::Tet10, n, 0.0).map_err(e)?;
+        let asm = Assembler::new(&space).map_err(e)?;
+        let k = asm
+            .matrix(&space, &Laplace { coefficient: 1.0 })
+            .map_err(e)?;
+        let m = asm.matrix(&space, &Mass { coefficient: 1.0 }).map_err(e)?;
+        let mut a = asm.zero_matrix::<c64>();
+        a.set_linear_combination(&[(c64::new(1.0, 0.0), &k), (-c64::new(100.0, 1.0), &m)])
+            .map_err(e)?;
+        let b: Vec<c64> = (0..a.n()).map(|i| c64::new(1.0, (i % 7) as f64)).collect();
+        let mut fills = Vec::new();
+        let mut sols: Vec<Vec<c64>> = Vec::new();
+        for o in [FillOrdering::Faer, FillOrdering::NestedDissection] {
+            let mut ld = SparseLblt::<c64>::new().with_ordering(o);
+            ld.analyse(asm.pattern()).map_err(e)?;
+            ld.factorise(&a).map_err(e)?;
+            let mut x = b.clone();
+            ld.solve_in_place(&mut x).map_err(e)?;
+            let mut lu = SparseLu::<c64>::new().with_ordering(o);
+            lu.analyse(asm.pattern()).map_err(e)?;
+            lu.factorise(&a).map_err(e)?;
+            let mut y = b.clone();
+            lu.solve_in_place(&mut y).map_err(e)?;
+            fills.push((
+                ld.stats().nnz_factor.unwrap_or(0),
+                lu.stats().nnz_factor.unwrap_or(0),
+            ));
+            sols.push(x);
+            sols.push(y);
+        }
+        let scale = sols[0].iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let diff = sols[1..]
+            .iter()
+            .flat_map(|s| s.iter().zip(&sols[0]).map(|(p, q)| (p - q).norm()))
+            .fold(0.0, f64::max)
+            / scale;
+        rows.push(vec![
+            a.n().to_string(),
+            a.nnz().to_string(),
+            fills[0].0.to_string(),
+            fills[1].0.to_string(),
+            format!("{:.2}", fills[1].0 as f64 / fills[0].0 as f64),
+            fills[0].1.to_string(),
+            fills[1].1.to_string(),
+            format!("{:.2}", fills[1].1 as f64 / fills[0].1 as f64),
+            format!("{diff:.1e}"),
+        ]);
+        if n == 8 {
+            comparisons.push(Comparison {
+                quantity: format!(
+                    "{} DOFs: largest relative difference of the four solutions",
+                    a.n()
+                ),
+                measured: diff,
+                reference: 0.0,
+                unit: "-".into(),
+                source: "the ordering must not change the solution beyond rounding".into(),
+                tolerance: Some(1e-10),
+            });
+            comparisons.push(Comparison {
+                quantity: format!("{} DOFs: LBLT fill, nested dissection / AMD", a.n()),
+                measured: fills[1].0 as f64 / fills[0].0 as f64,
+                reference: 1.0,
+                unit: "-".into(),
+                source: "informative (below 1: dissection wins; about 0.4 at 10^5 DOFs)".into(),
+                tolerance: None,
+            });
+        }
+    }
+    Ok(Section {
+        title: "Fill-reducing orderings of the 3-D Helmholtz matrix (railnoise-fem)".into(),
+        text: "K − (100 − i)M, P2 tetrahedra on the unit cube. nnz(L) of the LBLᵀ factor of the \
+               real-equivalent 2N system, and for the LU the nnz of chol(AᵀA) under the column \
+               ordering (the bound on the LU factors' structure), with faer's ordering (AMD / \
+               COLAMD) and railnoise's nested dissection (the default). Timings to 2·10⁵ DOFs: \
+               `RAILNOISE_BENCH_SCALING=1 cargo bench -p railnoise-benches --bench fem` and the \
+               railnoise-fem manual."
+            .into(),
+        comparisons,
+        tables: vec![Table {
+            name: "fem_orderings".into(),
+            headers: [
+                "dofs",
+                "nnz(A)",
+                "LBLT nnz(L) AMD",
+                "LBLT nnz(L) ND",
+                "ratio",
+                "LU bound COLAMD",
+                "LU bound ND",
+                "ratio",
+                "max rel. diff",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+            rows,
+        }],
+    })
+}
+
 pub fn sections() -> Result<Vec<Section>, String> {
     let poisson = ExpSinCos {
         a: 0.5,
@@ -128,5 +239,6 @@ pub fn sections() -> Result<Vec<Section>, String> {
             });
         }
     }
+    out.push(orderings()?);
     Ok(out)
 }

@@ -3,7 +3,7 @@
 //! radiation fields.
 
 use clap::Args;
-use railnoise_helmholtz::verify::{run, Case, CellShape, VerifyOptions};
+use railnoise_helmholtz::verify::{run_with_export, Case, CellShape, VerifyOptions};
 
 use super::CliResult;
 
@@ -33,6 +33,10 @@ pub struct AcousticArgs {
     /// JSON output.
     #[arg(long)]
     pub json: bool,
+    /// Write the assembled system (K, C, M, right-hand side, solution) as Matrix Market
+    /// files with a manifest.json to this directory.
+    #[arg(long = "export-matrix", value_name = "DIR")]
+    pub export_matrix: Option<std::path::PathBuf>,
 }
 
 pub fn run_case(case: Case, a: AcousticArgs) -> CliResult {
@@ -49,7 +53,7 @@ pub fn run_case(case: Case, a: AcousticArgs) -> CliResult {
         },
         full: a.full,
     };
-    let r = run(case, &opts)?;
+    let r = run_with_export(case, &opts, a.export_matrix.as_deref())?;
     if a.json {
         println!("{}", serde_json::to_string(&r)?);
     } else {
