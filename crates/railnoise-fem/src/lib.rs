@@ -134,31 +134,40 @@
 //!   (ranges: quiet vs loaded machine). Assembling a 10⁵-DOF P2 system takes
 //!   seconds; factorisation dominates.
 //! * Direct factorisation of the 3-D complex Helmholtz matrix K − (100 − i)M,
-//!   P2 tetrahedra on the unit cube, by ordering (`RAILNOISE_BENCH_SCALING=1
-//!   RAILNOISE_BENCH_LU_MAX_DOFS=110000 cargo bench -p railnoise-benches
-//!   --bench fem`; one shot each, release build, 2 cores shared with other
-//!   jobs at load ≈ 8, so times are ±30 %; fills are exact). "fill" is
-//!   nnz(L) of the LBLᵀ factor of the 2N real system, and for the LU the
-//!   nnz of chol(AᵀA) under its column ordering (the bound on its factors):
+//!   P2 tetrahedra on the unit cube, per fill-reducing ordering
+//!   (`RAILNOISE_BENCH_SCALING=1 cargo bench -p railnoise-benches --bench fem
+//!   --features metis -- scaling-only`, plus `RAILNOISE_BENCH_LU_MAX_DOFS=110000`
+//!   for the LU at 10⁵). One shot each, release build, 2 cores shared with
+//!   other jobs (load 4–8): times are ranges over two runs and uncertain by
+//!   ±50 %; fills are exact. "fill" is nnz(L) of the LBLᵀ factor of the 2N
+//!   real system; for the LU, nnz of chol(AᵀA) under its column ordering
+//!   (the bound on its factors). Seconds of numeric factorisation:
 //!
-//!   | DOFs | nnz(A) | LBLᵀ AMD fill / factorise s | LBLᵀ ND fill / factorise s / solve s | LU COLAMD bound / factorise s | LU ND bound / factorise s / solve s |
-//!   |---|---|---|---|---|---|
-//!   | 12 167 | 3.2e5 | 1.9e7 / 2.0 | 1.2e7 / 0.88 / 0.03 | 1.3e7 / 2.4 | 1.3e7 / 1.5 / 0.03 |
-//!   | 24 389 | 6.6e5 | 5.9e7 / 6.1 | 3.2e7 / 1.8 / 0.06 | 4.4e7 / 12.1 | 3.8e7 / 7.2 / 0.15 |
-//!   | 50 653 | 1.4e6 | 1.7e8 / 35 | 8.8e7 / 9.7 / 0.16 | (72–96) | 1.1e8 / 20 / 0.39 |
-//!   | 103 823 | 2.9e6 | 5.0e8 / 190 | 2.4e8 / 36 / 0.73 | (not run) | 3.2e8 / 255 / 2.4 |
-//!   | 205 379 | 5.8e6 | (not run: ≈ 12 GB) | 6.0e8 / 237 / 4.6 (6.3 GB peak) | | |
+//!   | DOFs | nnz(A) | LBLᵀ AMD | LBLᵀ ND | LBLᵀ METIS | LU COLAMD | LU ND | LU METIS |
+//!   |---|---|---|---|---|---|---|---|
+//!   | 12 167 | 3.2e5 | 1.9e7, 1.7–2.0 s | 1.2e7, 0.8–0.9 s | 1.2e7, 0.9–1.4 s | 1.3e7, 2.4–3.3 s | 1.3e7, 1.0–2.9 s | 1.3e7, 1.2–2.9 s |
+//!   | 24 389 | 6.6e5 | 5.9e7, 6–11 s | 3.2e7, 1.8–6.5 s | 3.2e7, 5.8–5.9 s | 4.4e7, 12–18 s | 3.8e7, 7–11 s | 3.7e7, 14–15 s |
+//!   | 50 653 | 1.4e6 | 1.7e8, 49–64 s | 8.8e7, 10–25 s | 8.8e7, 19–40 s | 1.4e8, 143–144 s | 1.1e8, 20–73 s | 1.1e8, 78–80 s |
+//!   | 103 823 | 2.9e6 | 5.0e8, 190 s¹ | 2.4e8, 36 s | 2.4e8, 59 s | | 3.2e8, 255 s | |
+//!   | 205 379 | 5.8e6 | (≈ 12 GB) | 6.0e8, 237 s, 6.3 GB peak | | | | |
 //!
-//!   (AMD at 5·10⁴–10⁵ and COLAMD at 5·10⁴: session-1 figures on the same
-//!   machine.) Growth with nested dissection, LBLᵀ: fill ~ N^1.39, factorise
-//!   ~ N^1.85, solve ~ N^1.5 (12k–205k); with AMD: fill ~ N^1.6, factorise
-//!   ~ N^2.1. Nested dissection's asymptotic bounds on 3-D meshes are
-//!   N^{4/3} fill and N² work: the measured fill is at the bound, the work
-//!   below it in this range (supernodal dense kernels gain efficiency with
-//!   size). Dissection halves the fill and cuts the LBLᵀ time 2.3–5× (the
-//!   gap widens with N), and the LU time 1.6–4×; all orderings' solutions
-//!   agree to 1e-12. Memory ends the range: 2·10⁵ P2 DOFs need 4.8 GB of
-//!   LBLᵀ factor; ≈ 5·10⁵ would fit in 24 GB.
+//!   (¹ session-1 figure.) Solves: LBLᵀ ND 0.02 s at 12k, 0.16 s at 50k,
+//!   0.7 s at 10⁵, 4.6 s at 2·10⁵. All orderings' solutions agree to 2e-13.
+//!   Growth (least squares over the sizes above): LBLᵀ with ND fill ~ N^1.39
+//!   and factorisation ~ N^1.7–2.0; with AMD fill ~ N^1.5 and factorisation
+//!   ~ N^2.1–2.4; LU with ND fill ~ N^1.5, factorisation ~ N^2.4; COLAMD fill
+//!   ~ N^1.65, factorisation ~ N^2.9. Nested dissection's bounds on 3-D
+//!   meshes are N^{4/3} fill and N² work: the dissection orderings are near
+//!   them, AMD/COLAMD above. ND halves the LBLᵀ fill and cuts its time 2–5×
+//!   (the gap widens with N), the LU's 1.5–4×. railnoise's ND and METIS give
+//!   the same fill on these structured cubes (±3 %); on the unstructured
+//!   spherical-shell mesh of `railnoise verify sphere --full --cell tet`
+//!   (LU, with infinite elements, 21 618 / 51 766 DOFs) the chol(AᵀA) fill
+//!   is COLAMD 3.6e7 / 1.4e8, ND 3.2e7 / 1.1e8, METIS 2.6e7 / 9.2e7 and the
+//!   factorisation 7.4 / 60 s, 5.0 / 20 s, 3.4 / 16 s. ND is the default
+//!   (pure Rust, no system library); METIS is 20 % better on unstructured
+//!   meshes where it is built. Memory ends the range: 2·10⁵ P2 DOFs need
+//!   4.8 GB of LBLᵀ factor; ≈ 5·10⁵ would fit in 24 GB.
 
 //! ## Other pieces
 //!
@@ -212,9 +221,10 @@
 //!   complex-symmetric path doubles the real dimension (a native complex
 //!   LDLᵀ would halve the work; faer only factors Hermitian matrices).
 //! * The nested dissection takes its separators from BFS level structures
-//!   (no multilevel refinement as in METIS): separators are thicker than
-//!   METIS's on irregular meshes. The LU's dissection orders the graph of
-//!   AᵀA (≈ 4× the entries of A for P2), costing 0.3–10 s of analysis.
+//!   (no multilevel refinement as in METIS): on unstructured meshes its fill
+//!   is ≈ 20 % above METIS's. The LU's dissection orders the graph of AᵀA
+//!   (≈ 4× the entries of A for P2), costing 0.5–5 s of analysis at 10⁴–10⁵
+//!   DOFs.
 //!   No iterative solvers or preconditioners, so very large 3-D systems are
 //!   limited by direct-solver fill (memory) and pivoting stays faer's.
 //! * The LU's fill is reported as the chol(AᵀA) bound (faer does not expose

@@ -510,8 +510,9 @@ fn metis_csc(n: usize, col_ptr: &[usize], row_idx: &[usize]) -> Result<Vec<usize
             "METIS_NodeND failed with status {status}"
         )));
     }
-    // METIS's iperm lists the original vertex eliminated k-th
-    let order: Vec<usize> = iperm.iter().map(|&p| p as usize).collect();
+    // METIS's perm lists the original vertex eliminated k-th (iperm is its
+    // inverse; checked by the fill, which the other one multiplies by ~10)
+    let order: Vec<usize> = perm.iter().map(|&p| p as usize).collect();
     check_permutation(&order, n)?;
     Ok(order)
 }

@@ -542,3 +542,19 @@ fn nested_dissection_has_less_fill_than_amd_on_a_3d_grid() {
         "nested dissection {nd:.3e} vs AMD {amd:.3e}"
     );
 }
+
+#[test]
+fn metis_without_its_feature_is_a_named_backend_error() {
+    let p = SparsityPattern::from_entries(3, &[(0, 0), (1, 1), (2, 2), (0, 1), (1, 0)]).unwrap();
+    let r = SparseLu::<f64>::new()
+        .with_ordering(FillOrdering::Metis)
+        .analyse(&p);
+    if cfg!(feature = "metis") {
+        r.unwrap();
+    } else {
+        match r {
+            Err(FemError::Backend(m)) => assert!(m.contains("`metis` cargo feature"), "{m}"),
+            other => panic!("expected a Backend error, got {other:?}"),
+        }
+    }
+}

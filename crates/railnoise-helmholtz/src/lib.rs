@@ -95,8 +95,9 @@
 //!
 //! Assembly is O(n_cells) and parallel; the infinite elements cost
 //! O(n_faces · (n_face_nodes·N)² · n_quadrature) once per mesh. The sparse LU
-//! dominates: for 3-D meshes its fill grows roughly as n^{4/3} and its time as
-//! n² or worse with faer's COLAMD ordering. Measured (release build, this
+//! dominates: for 3-D meshes its fill grows roughly as n^{4/3}–n^{1.5} and its
+//! time as n² or worse (nested dissection, the default; faer's COLAMD was
+//! ≈ 3× slower at 5·10⁴ DOFs). Measured with COLAMD (release build, this
 //! 2-core machine under load, pulsating sphere at ka = 2, a = 0.5 m, FE shell
 //! to 1.0 m, IE order 1; `railnoise verify sphere`):
 //!
@@ -123,9 +124,10 @@
 //! * The cylindrical envelope's radial basis carries 2-D (cylindrical) waves
 //!   exactly; a 3-D source of finite length seen through a cylindrical envelope
 //!   is represented only approximately (better with higher radial order).
-//! * The sparse LU uses faer's COLAMD ordering, whose fill on 3-D meshes is far
-//!   from nested dissection's; above ~50k DOFs factorisation dominates
-//!   everything (see Cost).
+//! * The sparse LU uses railnoise-fem's default nested-dissection ordering
+//!   (faer's COLAMD before: on the 51 766-DOF full tet sphere, factorisation
+//!   60 s → 20 s, METIS 16 s; see railnoise-fem's Cost section); above ~50k
+//!   DOFs factorisation still dominates everything.
 //! * The Kirchhoff–Helmholtz check takes ∂p/∂n from the boundary condition
 //!   where known, else from the FE gradient of the adjacent cell (one order
 //!   less accurate).
