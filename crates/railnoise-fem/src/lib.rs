@@ -136,10 +136,11 @@
 //! * Direct factorisation of the 3-D complex Helmholtz matrix K − (100 − i)M,
 //!   P2 tetrahedra on the unit cube, per fill-reducing ordering
 //!   (`RAILNOISE_BENCH_SCALING=1 cargo bench -p railnoise-benches --bench fem
-//!   --features metis -- scaling-only`, plus `RAILNOISE_BENCH_LU_MAX_DOFS=110000`
-//!   for the LU at 10⁵). One shot each, release build, 2 cores shared with
-//!   other jobs (load 4–8): times are ranges over two runs and uncertain by
-//!   ±50 %; fills are exact. "fill" is nnz(L) of the LBLᵀ factor of the 2N
+//!   --features metis -- no-criterion-case`, the filter skipping the criterion
+//!   groups; `RAILNOISE_BENCH_LU_MAX_DOFS=110000` adds the LU at 10⁵). One
+//!   shot each, release build, 2 cores shared with other jobs (load 4–8; the
+//!   bench run got ≈ 30 % of the CPU): times are ranges over two runs and
+//!   uncertain by ±50 %; fills are exact. "fill" is nnz(L) of the LBLᵀ factor of the 2N
 //!   real system; for the LU, nnz of chol(AᵀA) under its column ordering
 //!   (the bound on its factors). Seconds of numeric factorisation:
 //!
@@ -148,15 +149,16 @@
 //!   | 12 167 | 3.2e5 | 1.9e7, 1.7–2.0 s | 1.2e7, 0.8–0.9 s | 1.2e7, 0.9–1.4 s | 1.3e7, 2.4–3.3 s | 1.3e7, 1.0–2.9 s | 1.3e7, 1.2–2.9 s |
 //!   | 24 389 | 6.6e5 | 5.9e7, 6–11 s | 3.2e7, 1.8–6.5 s | 3.2e7, 5.8–5.9 s | 4.4e7, 12–18 s | 3.8e7, 7–11 s | 3.7e7, 14–15 s |
 //!   | 50 653 | 1.4e6 | 1.7e8, 49–64 s | 8.8e7, 10–25 s | 8.8e7, 19–40 s | 1.4e8, 143–144 s | 1.1e8, 20–73 s | 1.1e8, 78–80 s |
-//!   | 103 823 | 2.9e6 | 5.0e8, 190 s¹ | 2.4e8, 36 s | 2.4e8, 59 s | | 3.2e8, 255 s | |
-//!   | 205 379 | 5.8e6 | (≈ 12 GB) | 6.0e8, 237 s, 6.3 GB peak | | | | |
+//!   | 103 823 | 2.9e6 | 5.0e8, 190 s¹ | 2.4e8, 36–75 s | 2.4e8, 59–63 s | | 3.2e8, 255 s | |
+//!   | 205 379 | 5.7e6 | (≈ 12 GB) | 6.0e8, 237–291 s, 6.3 GB peak | 6.2e8, 222 s | | | |
 //!
 //!   (¹ session-1 figure.) Solves: LBLᵀ ND 0.02 s at 12k, 0.16 s at 50k,
 //!   0.7 s at 10⁵, 4.6 s at 2·10⁵. All orderings' solutions agree to 2e-13.
-//!   Growth (least squares over the sizes above): LBLᵀ with ND fill ~ N^1.39
-//!   and factorisation ~ N^1.7–2.0; with AMD fill ~ N^1.5 and factorisation
-//!   ~ N^2.1–2.4; LU with ND fill ~ N^1.5, factorisation ~ N^2.4; COLAMD fill
-//!   ~ N^1.65, factorisation ~ N^2.9. Nested dissection's bounds on 3-D
+//!   Growth (least squares over the sizes above, as the bench prints them):
+//!   LBLᵀ with ND fill ~ N^1.39 and factorisation ~ N^2.0 (12k–205k), with
+//!   METIS N^1.41 and N^1.8, with AMD N^1.53 and N^2.4 (12k–50k); LU with ND
+//!   fill ~ N^1.51 and factorisation ~ N^2.3, with METIS N^1.49 and N^2.3,
+//!   with COLAMD N^1.65 and N^2.6–2.9 (12k–50k). Nested dissection's bounds on 3-D
 //!   meshes are N^{4/3} fill and N² work: the dissection orderings are near
 //!   them, AMD/COLAMD above. ND halves the LBLᵀ fill and cuts its time 2–5×
 //!   (the gap widens with N), the LU's 1.5–4×. railnoise's ND and METIS give
