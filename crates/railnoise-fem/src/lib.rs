@@ -226,7 +226,9 @@
 //!   (no multilevel refinement as in METIS): on unstructured meshes its fill
 //!   is ≈ 20 % above METIS's. The LU's dissection orders the graph of AᵀA
 //!   (≈ 4× the entries of A for P2), costing 0.5–5 s of analysis at 10⁴–10⁵
-//!   DOFs.
+//!   DOFs; below ≈ 10⁴ DOFs its chol(AᵀA) fill is 15–25 % above COLAMD's
+//!   (`cargo xtask validate`, table fem_orderings; equal at 1.2·10⁴, lower
+//!   above), where either takes well under a second.
 //!   No iterative solvers or preconditioners, so very large 3-D systems are
 //!   limited by direct-solver fill (memory) and pivoting stays faer's.
 //! * The LU's fill is reported as the chol(AᵀA) bound (faer does not expose

@@ -158,7 +158,7 @@ fn orderings() -> Result<Section, String> {
                 measured: fills[1].0 as f64 / fills[0].0 as f64,
                 reference: 1.0,
                 unit: "-".into(),
-                source: "informative (below 1: dissection wins; about 0.4 at 10^5 DOFs)".into(),
+                source: "informative (below 1: dissection wins; 0.47 at 10^5 DOFs)".into(),
                 tolerance: None,
             });
         }
