@@ -35,16 +35,30 @@
 //!   initial acceleration, energy history `E − E₀ − W_ext + W_damp` (zero to
 //!   round-off for β = 1/4, γ = 1/2; tested). Verified against the closed-form
 //!   SDOF free and forced response ([`Sdof`]): second order in Δt.
+//! Every sparse factorisation goes through `railnoise-fem`'s solver layer
+//! ([`railnoise_fem::LinearSolver`]: symbolic analysis once, numeric
+//! factorisation per matrix, a conditioning probe after each factorisation);
+//! [`linalg`] only converts the matrices and names the matrix in a
+//! [`StructureError::Singular`] error.
+//!
 //! * [`eigen`](lowest_modes): shift-invert Lanczos with full M-reorthogonalisation
-//!   on a sparse LU of `K − σM`.
-//! * [`HarmonicSystem`]: merged sparsity pattern, one symbolic LU, numeric LU
-//!   per frequency, rayon over frequencies with faer sequential inside; each
-//!   finished frequency can go to a [`SweepStore`] (JSON lines) that a rerun
-//!   resumes from.
+//!   on fem's sparse LU ([`railnoise_fem::SparseLu`]) of `K − σM`.
+//!   [`SeedStructure::modes`] puts the shift below `min_hz` and drops the
+//!   rigid-body modes below it (the free wheel has three at 0 Hz).
+//! * [`HarmonicSystem`]: merged sparsity pattern, fem's complex sparse LU
+//!   analysed once, numeric LU per frequency, rayon over frequencies with faer
+//!   sequential inside; each finished frequency can go to a [`SweepStore`]
+//!   (JSON lines) that a rerun resumes from.
 //! * [`rom::ReducedModel`]: load-dependent Krylov (Ritz) reduction about
-//!   σ < 0 (one real sparse Cholesky), keeping the full non-proportional
+//!   σ < 0 (one real sparse Cholesky, fem's [`railnoise_fem::SparseCholesky`]),
+//!   classical Gram–Schmidt in the M inner product with a second pass when
+//!   the norm drops by more than 1/√2, keeping the full non-proportional
 //!   damping in the reduced m×m matrices; the default for the seed models
 //!   ([`SweepMethod`]), checked against the direct solve.
+//!   [`SeedStructure`] builds it on the first Krylov sweep and caches it
+//!   ([`SeedStructure::krylov_model`], keyed by basis size, shift and load
+//!   DOF), so every later sweep, receptance or surface velocity costs only
+//!   m×m dense solves.
 //! * [`timoshenko`]: exact Timoshenko frequency equations (free, cantilever,
 //!   pinned, clamped) by a scaled 4×4 determinant, scanned and bisected; the
 //!   pinned closed form checks the scan. [`beam::verify_beam`] compares a
@@ -56,8 +70,12 @@
 //! ([`seed::coarse_chn60_profile`]: A and I_y within 0.3 % of the standard),
 //! triangulated, extruded over 8 spans and elevated to wedge15. Fasteners: the
 //! pad's total stiffness (6e7 N/m) and damping (1e4 N·s/m) spread over
-//! parallel vertical springs at the footprint vertices, weighted by area, to
-//! the slab top (or to ground). Rail and slab ends are symmetry planes
+//! parallel vertical springs to the slab top (or to ground), either at every
+//! footprint vertex weighted by area ([`FastenerLayout::FootprintVertices`],
+//! [`SeedStructure::track`]) or as n equal springs on a grid over the
+//! footprint ([`FastenerLayout::Springs`], the scenario's `fastener.springs`,
+//! which the CLI uses); a count the footprint's vertices cannot host is a
+//! [`StructureError::FastenerSprings`]. Rail and slab ends are symmetry planes
 //! (`u_x = 0`), the half slab track has `u_y = 0` on y = 0 and the base plate
 //! bottom is fixed. Wheel: the mesh crate's CRH3-type profile revolved,
 //! hex20/wedge15, its bore tied to an axle node carrying the unsprung mass.

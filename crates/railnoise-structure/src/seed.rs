@@ -271,8 +271,9 @@ pub enum FastenerLayout {
     FootprintVertices,
     /// `n` equal parallel springs (each k/n, c/n) on an `n_y × n_x` grid over
     /// the footprint (n_y across the foot, the largest divisor of n not above
-    /// √n; n_x along the rail), each at the footprint vertex nearest its
-    /// grid cell's centre: the scenario's `fastener.springs`.
+    /// √n; n_x along the rail), at the footprint vertices nearest the centres
+    /// of n equal cells (distinct rows and columns): the scenario's
+    /// `fastener.springs`.
     Springs(usize),
 }
 
@@ -301,32 +302,53 @@ fn spring_grid(
         .max()
         .unwrap_or(1);
     let nx = n / ny;
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for &(v, _) in foot {
-        for k in 0..2 {
-            lo[k] = lo[k].min(mesh.nodes[v][k]);
-            hi[k] = hi[k].max(mesh.nodes[v][k]);
-        }
+    // the footprint is a tensor grid (the rail is extruded): its distinct
+    // x (rows along the rail) and y (across the foot) coordinates
+    let distinct = |k: usize| {
+        let mut v: Vec<f64> = foot.iter().map(|&(n, _)| mesh.nodes[n][k]).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
+        v
+    };
+    let (xs, ys) = (distinct(0), distinct(1));
+    if nx > xs.len() || ny > ys.len() {
+        return Err(err(format!(
+            "{n} springs need a grid of {ny} across × {nx} along the rail; the footprint has \
+             {} × {} vertex positions; refine the rail mesh (h) or use another count",
+            ys.len(),
+            xs.len()
+        )));
     }
+    // k targets at the centres of k equal cells, each on the nearest
+    // coordinate that keeps them distinct and in order
+    let pick = |vals: &[f64], k: usize| -> Vec<f64> {
+        let (lo, hi) = (vals[0], vals[vals.len() - 1]);
+        let mut out = Vec::with_capacity(k);
+        let mut next = 0;
+        for i in 0..k {
+            let t = lo + (i as f64 + 0.5) * (hi - lo) / k as f64;
+            let last = vals.len() - (k - i);
+            let j = (next..=last)
+                .min_by(|&a, &b| (vals[a] - t).abs().total_cmp(&(vals[b] - t).abs()))
+                .unwrap_or(next);
+            out.push(vals[j]);
+            next = j + 1;
+        }
+        out
+    };
+    let (px, py) = (pick(&xs, nx), pick(&ys, ny));
     let mut chosen: Vec<(usize, f64)> = Vec::with_capacity(n);
-    for i in 0..nx {
-        for j in 0..ny {
-            let c = [
-                lo[0] + (i as f64 + 0.5) * (hi[0] - lo[0]) / nx as f64,
-                lo[1] + (j as f64 + 0.5) * (hi[1] - lo[1]) / ny as f64,
-            ];
-            let d =
-                |v: usize| (mesh.nodes[v][0] - c[0]).powi(2) + (mesh.nodes[v][1] - c[1]).powi(2);
+    for &x in &px {
+        for &y in &py {
+            let d = |v: usize| (mesh.nodes[v][0] - x).powi(2) + (mesh.nodes[v][1] - y).powi(2);
             let v = foot
                 .iter()
                 .map(|&(v, _)| v)
                 .min_by(|&a, &b| d(a).total_cmp(&d(b)))
                 .ok_or_else(|| err("the footprint has no vertices".into()))?;
-            if chosen.iter().any(|&(u, _)| u == v) {
+            if d(v) > 1e-18 || chosen.iter().any(|&(u, _)| u == v) {
                 return Err(err(format!(
-                    "a {ny} × {nx} grid puts two springs on footprint vertex {v} \
-                     (at x = {:.4} m, y = {:.4} m); refine the rail mesh (h) or use fewer springs",
-                    mesh.nodes[v][0], mesh.nodes[v][1]
+                    "the footprint is not a grid: no free vertex at x = {x:.4} m, y = {y:.4} m"
                 )));
             }
             chosen.push((v, 1.0));

@@ -165,6 +165,10 @@ fn fastener_springs_keep_the_pad_total_and_reject_what_the_footprint_cannot_host
         approx::assert_relative_eq!(vertical_spring_sum(&s), 2.0 * 6e7, max_relative = 1e-9);
         built.push(s);
     }
+    // h 0.1 m: three vertex rows per pad, two springs along the rail (the
+    // cell centres fall midway between rows; the edge rows are taken)
+    let s = small_rail_h(FastenerLayout::Springs(4), 0.1).unwrap();
+    approx::assert_relative_eq!(vertical_spring_sum(&s), 2.0 * 6e7, max_relative = 1e-9);
     // 4 springs vs the full footprint spread: the same pad, nearly the same rail
     let f = [50.0, 200.0];
     let av = built[0].point_receptance(&f, None, || {}).unwrap();
@@ -191,7 +195,7 @@ fn fastener_springs_keep_the_pad_total_and_reject_what_the_footprint_cannot_host
     let r = small_rail(FastenerLayout::Springs(6));
     assert!(
         matches!(r, Err(StructureError::FastenerSprings { count: 6, ref reason, .. })
-            if reason.contains("two springs")),
+            if reason.contains("2 across × 3 along")),
         "{:?}",
         r.err()
     );
