@@ -30,17 +30,17 @@
 //!
 //! ## Solvers
 //!
-//! * [`newmark`]: Newmark-β, average acceleration by default (β = 1/4, γ = 1/2,
-//!   the seed's "α = 0.25, β = 0.5" in ANSYS naming), general β, γ, consistent
-//!   initial acceleration, energy history `E − E₀ − W_ext + W_damp` (zero to
-//!   round-off for β = 1/4, γ = 1/2; tested). Verified against the closed-form
-//!   SDOF free and forced response ([`Sdof`]): second order in Δt.
 //! Every sparse factorisation goes through `railnoise-fem`'s solver layer
 //! ([`railnoise_fem::LinearSolver`]: symbolic analysis once, numeric
 //! factorisation per matrix, a conditioning probe after each factorisation);
 //! [`linalg`] only converts the matrices and names the matrix in a
 //! [`StructureError::Singular`] error.
 //!
+//! * [`newmark`]: Newmark-β, average acceleration by default (β = 1/4, γ = 1/2,
+//!   the seed's "α = 0.25, β = 0.5" in ANSYS naming), general β, γ, consistent
+//!   initial acceleration, energy history `E − E₀ − W_ext + W_damp` (zero to
+//!   round-off for β = 1/4, γ = 1/2; tested). Verified against the closed-form
+//!   SDOF free and forced response ([`Sdof`]): second order in Δt.
 //! * [`eigen`](lowest_modes): shift-invert Lanczos with full M-reorthogonalisation
 //!   on fem's sparse LU ([`railnoise_fem::SparseLu`]) of `K − σM`.
 //!   [`SeedStructure::modes`] puts the shift below `min_hz` and drops the
