@@ -84,10 +84,29 @@
 //!
 //! Assembly is O(cells) and parallel. A direct sparse complex LU of a slender
 //! 3-D body behaves like a band solver with the section's DOFs b as bandwidth:
-//! O(n b²) per frequency (≈ 15 s at n = 39 000 on one core). The Krylov sweep
-//! costs one real Cholesky plus O(n m²) for m basis vectors and O(m³) per
-//! frequency, so a 100-frequency sweep costs about as much as a few direct
-//! solves. Memory: the factor plus m vectors of n.
+//! O(n b²) per frequency. The Krylov sweep costs, once per model and load,
+//! one real sparse Cholesky (the same O(n b²)), m forward/back solves
+//! O(m·nnz(L)), the M-orthogonalisation O(n m²) and the projection
+//! O(m·nnz(A) + n m²); then O(m³) per frequency (one dense complex m×m LU)
+//! plus O(m) per output DOF, independent of n. Memory: the factor plus 2m
+//! vectors of n (Q and MQ).
+//!
+//! Measured (`cargo bench -p railnoise-benches --bench structure`, release,
+//! 2 cores shared with other jobs, so ±30 %), m = 300:
+//!
+//! | model (CLI defaults) | DOFs | build | Krylov model | 21-band sweep (cached) |
+//! |---|---|---|---|---|
+//! | wheel, h 40 mm, 37 cells around | 25 866 | 3.9 s | 29 s | 81 ms |
+//! | track: rail h 0.1 m on 4-spring pads on the slab | 45 800 | 5.8 s | 55 s | 92 ms |
+//! | wheel, h 80 mm, 24 cells around | 9 939 | – | 7.4 s | – |
+//!
+//! From 9.9k to 25.9k to 45.8k DOFs (different bodies, so indicative) the
+//! Krylov build grows about like n^1.3;
+//! the cached sweep is flat in n (m³ work). The direct wheel sweep (one
+//! complex LU per frequency, `RAILNOISE_BENCH_DIRECT=1`) takes minutes.
+//! Before the Krylov model was cached, a caller going band by band paid the
+//! build on every call: the slow rail test (`tests/seed_track.rs`, 16 sweeps)
+//! took 2228 s wall / 815 s CPU in release; with the cache 127 s / 35 s.
 //!
 //! ## Current limitations
 //!
@@ -103,9 +122,18 @@
 //!   infinite track has not (see the tests and the report).
 //! * Rigid links tie translations only; the axle node has no rotational DOFs.
 //! * The Krylov basis size is fixed per model (300); its accuracy is checked
-//!   against the direct solve on small models only.
-//! * Not done yet: the `cargo xtask validate` axle-box section and the
-//!   criterion benches of the issue (see the project report).
+//!   against the direct solve on small models (and on the default wheel by
+//!   the bench's direct mode) only. The cache holds one model: a change of
+//!   `method` or of the load DOF rebuilds it; after editing `assembled` by
+//!   hand call [`SeedStructure::clear_krylov_model`].
+//! * The contact force is a nodal point force: the FE point receptance
+//!   includes a mesh-dependent local indentation (about 4·10⁻¹⁰ m/N on the
+//!   coarse test rail, against 1.3·10⁻⁸ m/N rail-on-pad at 100 Hz); the
+//!   contact spring of the rolling model is meant to carry that physics.
+//! * [`FastenerLayout::Springs`] puts point springs on footprint vertices:
+//!   the grid needs as many distinct vertex rows (along x) and columns
+//!   (across) as it has springs, so fine counts need a fine rail mesh.
+//! * Not done here: the `cargo xtask validate` axle-box section.
 
 pub mod beam;
 mod eigen;
