@@ -103,7 +103,9 @@
 //! From 9.9k to 25.9k to 45.8k DOFs (different bodies, so indicative) the
 //! Krylov build grows about like n^1.3;
 //! the cached sweep is flat in n (m³ work). The direct wheel sweep (one
-//! complex LU per frequency, `RAILNOISE_BENCH_DIRECT=1`) takes minutes.
+//! complex LU per frequency, `RAILNOISE_BENCH_DIRECT=1`) took 739 s, ~9000×
+//! the cached Krylov sweep and 25× its build, and agreed with it to
+//! < 0.001 dB in all 21 bands.
 //! Before the Krylov model was cached, a caller going band by band paid the
 //! build on every call: the slow rail test (`tests/seed_track.rs`, 16 sweeps)
 //! took 2228 s wall / 815 s CPU in release; with the cache 127 s / 35 s.
