@@ -97,7 +97,7 @@
 //! | model (CLI defaults) | DOFs | build | Krylov model | 21-band sweep (cached) |
 //! |---|---|---|---|---|
 //! | wheel, h 40 mm, 37 cells around | 25 866 | 3.9 s | 29 s | 81 ms |
-//! | track: rail h 0.1 m on 4-spring pads on the slab | 45 800 | 5.8 s | 55 s | 92 ms |
+//! | track: rail h 0.1 m on 4-spring pads on the slab | 45 800 | 5.8 s | 55 s | 85 ms |
 //! | wheel, h 80 mm, 24 cells around | 9 939 | – | 7.4 s | – |
 //!
 //! From 9.9k to 25.9k to 45.8k DOFs (different bodies, so indicative) the
