@@ -30,21 +30,35 @@
 //!
 //! ## Solvers
 //!
+//! Every sparse factorisation goes through `railnoise-fem`'s solver layer
+//! ([`railnoise_fem::LinearSolver`]: symbolic analysis once, numeric
+//! factorisation per matrix, a conditioning probe after each factorisation);
+//! [`linalg`] only converts the matrices and names the matrix in a
+//! [`StructureError::Singular`] error.
+//!
 //! * [`newmark`]: Newmark-β, average acceleration by default (β = 1/4, γ = 1/2,
 //!   the seed's "α = 0.25, β = 0.5" in ANSYS naming), general β, γ, consistent
 //!   initial acceleration, energy history `E − E₀ − W_ext + W_damp` (zero to
 //!   round-off for β = 1/4, γ = 1/2; tested). Verified against the closed-form
 //!   SDOF free and forced response ([`Sdof`]): second order in Δt.
 //! * [`eigen`](lowest_modes): shift-invert Lanczos with full M-reorthogonalisation
-//!   on a sparse LU of `K − σM`.
-//! * [`HarmonicSystem`]: merged sparsity pattern, one symbolic LU, numeric LU
-//!   per frequency, rayon over frequencies with faer sequential inside; each
-//!   finished frequency can go to a [`SweepStore`] (JSON lines) that a rerun
-//!   resumes from.
+//!   on fem's sparse LU ([`railnoise_fem::SparseLu`]) of `K − σM`.
+//!   [`SeedStructure::modes`] puts the shift below `min_hz` and drops the
+//!   rigid-body modes below it (the free wheel has three at 0 Hz).
+//! * [`HarmonicSystem`]: merged sparsity pattern, fem's complex sparse LU
+//!   analysed once, numeric LU per frequency, rayon over frequencies with faer
+//!   sequential inside; each finished frequency can go to a [`SweepStore`]
+//!   (JSON lines) that a rerun resumes from.
 //! * [`rom::ReducedModel`]: load-dependent Krylov (Ritz) reduction about
-//!   σ < 0 (one real sparse Cholesky), keeping the full non-proportional
+//!   σ < 0 (one real sparse Cholesky, fem's [`railnoise_fem::SparseCholesky`]),
+//!   classical Gram–Schmidt in the M inner product with a second pass when
+//!   the norm drops by more than 1/√2, keeping the full non-proportional
 //!   damping in the reduced m×m matrices; the default for the seed models
 //!   ([`SweepMethod`]), checked against the direct solve.
+//!   [`SeedStructure`] builds it on the first Krylov sweep and caches it
+//!   ([`SeedStructure::krylov_model`], keyed by basis size, shift and load
+//!   DOF), so every later sweep, receptance or surface velocity costs only
+//!   m×m dense solves.
 //! * [`timoshenko`]: exact Timoshenko frequency equations (free, cantilever,
 //!   pinned, clamped) by a scaled 4×4 determinant, scanned and bisected; the
 //!   pinned closed form checks the scan. [`beam::verify_beam`] compares a
@@ -56,8 +70,12 @@
 //! ([`seed::coarse_chn60_profile`]: A and I_y within 0.3 % of the standard),
 //! triangulated, extruded over 8 spans and elevated to wedge15. Fasteners: the
 //! pad's total stiffness (6e7 N/m) and damping (1e4 N·s/m) spread over
-//! parallel vertical springs at the footprint vertices, weighted by area, to
-//! the slab top (or to ground). Rail and slab ends are symmetry planes
+//! parallel vertical springs to the slab top (or to ground), either at every
+//! footprint vertex weighted by area ([`FastenerLayout::FootprintVertices`],
+//! [`SeedStructure::track`]) or as n equal springs on a grid over the
+//! footprint ([`FastenerLayout::Springs`], the scenario's `fastener.springs`,
+//! which the CLI uses); a count the footprint's vertices cannot host is a
+//! [`StructureError::FastenerSprings`]. Rail and slab ends are symmetry planes
 //! (`u_x = 0`), the half slab track has `u_y = 0` on y = 0 and the base plate
 //! bottom is fixed. Wheel: the mesh crate's CRH3-type profile revolved,
 //! hex20/wedge15, its bore tied to an axle node carrying the unsprung mass.
@@ -66,10 +84,31 @@
 //!
 //! Assembly is O(cells) and parallel. A direct sparse complex LU of a slender
 //! 3-D body behaves like a band solver with the section's DOFs b as bandwidth:
-//! O(n b²) per frequency (≈ 15 s at n = 39 000 on one core). The Krylov sweep
-//! costs one real Cholesky plus O(n m²) for m basis vectors and O(m³) per
-//! frequency, so a 100-frequency sweep costs about as much as a few direct
-//! solves. Memory: the factor plus m vectors of n.
+//! O(n b²) per frequency. The Krylov sweep costs, once per model and load,
+//! one real sparse Cholesky (the same O(n b²)), m forward/back solves
+//! O(m·nnz(L)), the M-orthogonalisation O(n m²) and the projection
+//! O(m·nnz(A) + n m²); then O(m³) per frequency (one dense complex m×m LU)
+//! plus O(m) per output DOF, independent of n. Memory: the factor plus 2m
+//! vectors of n (Q and MQ).
+//!
+//! Measured (`cargo bench -p railnoise-benches --bench structure`, release,
+//! 2 cores shared with other jobs, so ±30 %), m = 300:
+//!
+//! | model (CLI defaults) | DOFs | build | Krylov model | 21-band sweep (cached) |
+//! |---|---|---|---|---|
+//! | wheel, h 40 mm, 37 cells around | 25 866 | 3.9 s | 29 s | 81 ms |
+//! | track: rail h 0.1 m on 4-spring pads on the slab | 45 800 | 5.8 s | 55 s | 85 ms |
+//! | wheel, h 80 mm, 24 cells around | 9 939 | – | 7.4 s | – |
+//!
+//! From 9.9k to 25.9k to 45.8k DOFs (different bodies, so indicative) the
+//! Krylov build grows about like n^1.3;
+//! the cached sweep is flat in n (m³ work). The direct wheel sweep (one
+//! complex LU per frequency, `RAILNOISE_BENCH_DIRECT=1`) took 739 s, ~9000×
+//! the cached Krylov sweep and 25× its build, and agreed with it to
+//! < 0.001 dB in all 21 bands.
+//! Before the Krylov model was cached, a caller going band by band paid the
+//! build on every call: the slow rail test (`tests/seed_track.rs`, 16 sweeps)
+//! took 2228 s wall / 815 s CPU in release; with the cache 127 s / 35 s.
 //!
 //! ## Current limitations
 //!
@@ -85,9 +124,18 @@
 //!   infinite track has not (see the tests and the report).
 //! * Rigid links tie translations only; the axle node has no rotational DOFs.
 //! * The Krylov basis size is fixed per model (300); its accuracy is checked
-//!   against the direct solve on small models only.
-//! * Not done yet: the `cargo xtask validate` axle-box section and the
-//!   criterion benches of the issue (see the project report).
+//!   against the direct solve on small models (and on the default wheel by
+//!   the bench's direct mode) only. The cache holds one model: a change of
+//!   `method` or of the load DOF rebuilds it; after editing `assembled` by
+//!   hand call [`SeedStructure::clear_krylov_model`].
+//! * The contact force is a nodal point force: the FE point receptance
+//!   includes a mesh-dependent local indentation (about 4·10⁻¹⁰ m/N on the
+//!   coarse test rail, against 1.3·10⁻⁸ m/N rail-on-pad at 100 Hz); the
+//!   contact spring of the rolling model is meant to carry that physics.
+//! * [`FastenerLayout::Springs`] puts point springs on footprint vertices:
+//!   the grid needs as many distinct vertex rows (along x) and columns
+//!   (across) as it has springs, so fine counts need a fine rail mesh.
+//! * Not done here: the `cargo xtask validate` axle-box section.
 
 pub mod beam;
 mod eigen;
