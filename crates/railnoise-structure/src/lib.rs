@@ -135,7 +135,10 @@
 //! * [`FastenerLayout::Springs`] puts point springs on footprint vertices:
 //!   the grid needs as many distinct vertex rows (along x) and columns
 //!   (across) as it has springs, so fine counts need a fine rail mesh.
-//! * Not done here: the `cargo xtask validate` axle-box section.
+//! * The axle-box validation (seed §2.3) joins this crate's wheel and track
+//!   with the roughness of `railnoise-rolling`, so it lives in the
+//!   `railnoise` crate (`railnoise::axle_box`, `railnoise axle-box`,
+//!   `cargo xtask validate --only structure`).
 
 pub mod beam;
 mod eigen;
