@@ -121,15 +121,17 @@
 //!
 //! | grid | time per step | cell-steps/s |
 //! |---|---|---|
-//! | 32³ | 3.56 ms | 9.2 M |
-//! | 64³ | 20.7 ms | 12.7 M |
-//! | 64³ Poisson solve alone (periodic) | 2.73 ms | 96 M cells/s |
+//! | 32³ | 2.98 ms | 11.0 M |
+//! | 64³ | 18.7 ms | 14.0 M |
+//! | 128³ | 198 ms | 10.6 M |
+//! | 64³ Poisson solve alone (periodic) | 2.45 ms | 107 M cells/s |
 //!
-//! The 64³ figure is 32× the OpenFOAM v1912 pimpleFoam peer on the same grid
+//! The 64³ figure is 36× the OpenFOAM v1912 pimpleFoam peer on the same grid
 //! (0.39 M cell-steps/s on one core); with other jobs on the machine it fell to
-//! 6.5–7.8 M. Throughput rises from 32³ to 64³ because rayon's per-slab overhead
-//! is amortised over more cells; beyond that the stencil passes are memory-bound,
-//! so the step time grows like N with the FFTs' log N on top.
+//! 6.5–7.8 M. Throughput peaks at 64³: below, rayon's per-slab overhead is not
+//! amortised; above, each 128³ field array (17 MB) is far larger than the caches
+//! and the stencil passes are memory-bound. From 64³ to 128³ the step time grows
+//! 10.6× for 8× the cells (∝ N^1.13: N log N for the FFTs, plus the cache effect).
 //!
 //! ## Current limitations
 //!
