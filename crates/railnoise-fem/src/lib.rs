@@ -151,8 +151,10 @@
 //!   | 50 653 | 1.4e6 | 1.7e8, 49–64 s | 8.8e7, 10–25 s | 8.8e7, 19–40 s | 1.4e8, 143–144 s | 1.1e8, 20–73 s | 1.1e8, 78–80 s |
 //!   | 103 823 | 2.9e6 | 5.0e8, 190 s¹ | 2.4e8, 36–75 s | 2.4e8, 59–63 s | | 3.2e8, 255 s | |
 //!   | 205 379 | 5.7e6 | (≈ 12 GB) | 6.0e8, 237–291 s, 6.3 GB peak | 6.2e8, 222 s | | | |
+//!   | 389 017 | 1.1e7 | | 1.45e9, 357 s², 14.4 GB peak | | | | |
 //!
-//!   (¹ session-1 figure.) Solves: LBLᵀ ND 0.02 s at 12k, 0.16 s at 50k,
+//!   (¹ session-1 figure. ² one run, sharing the 2 cores with a CI build: 0.95 s at 12k, 26 s at 10⁵,
+//!   98 s at 2·10⁵.) Solves: LBLᵀ ND 0.02 s at 12k, 0.16 s at 50k,
 //!   0.7 s at 10⁵, 4.6 s at 2·10⁵. All orderings' solutions agree to 2e-13.
 //!   Growth (least squares over the sizes above, as the bench prints them):
 //!   LBLᵀ with ND fill ~ N^1.39 and factorisation ~ N^2.0 (12k–205k), with
@@ -168,8 +170,11 @@
 //!   is COLAMD 3.6e7 / 1.4e8, ND 3.2e7 / 1.1e8, METIS 2.6e7 / 9.2e7 and the
 //!   factorisation 7.4 / 60 s, 5.0 / 20 s, 3.4 / 16 s. ND is the default
 //!   (pure Rust, no system library); METIS is 20 % better on unstructured
-//!   meshes where it is built. Memory ends the range: 2·10⁵ P2 DOFs need
-//!   4.8 GB of LBLᵀ factor; ≈ 5·10⁵ would fit in 24 GB.
+//!   meshes where it is built. Memory ends the range: 3.9·10⁵ P2 DOFs, the
+//!   largest cube size that fits, need 1.45·10⁹ LBLᵀ factor entries and
+//!   14.4 GB peak RSS; the next size (6·10⁵) would need ≈ 28 GB, more than
+//!   the 24 GiB here. In that run the LBLᵀ ND factorisation grows as
+//!   N^1.69 over 12k–389k (solve N^1.36, fill N^1.39).
 
 //! ## Other pieces
 //!
