@@ -113,6 +113,17 @@ fn check_pattern(
 }
 
 /// A deterministic probe vector with entries in [1, 2).
+/// A non-finite entry in a solution means a (numerically) singular factor.
+fn finite_solution<T: Scalar>(b: &[T], n: usize) -> Result<(), FemError> {
+    match b.iter().position(|v| !v.finite()) {
+        Some(i) => Err(FemError::SingularSystem {
+            n,
+            detail: format!("the solution is not finite (entry {i})"),
+        }),
+        None => Ok(()),
+    }
+}
+
 fn probe_vector<T: Scalar>(n: usize) -> Vec<T> {
     (0..n)
         .map(|i| T::from_f64(1.0 + ((i * 7919 + 13) % 1009) as f64 / 1009.0))
@@ -511,13 +522,7 @@ impl<T: Scalar> LinearSolver<T> for SparseLu<T> {
 
     fn solve_many_in_place(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
         self.solve_raw(b, n_rhs)?;
-        if let Some(i) = b.iter().position(|v| !v.finite()) {
-            return Err(FemError::SingularSystem {
-                n: self.stats.n,
-                detail: format!("the solution is not finite (entry {i})"),
-            });
-        }
-        Ok(())
+        finite_solution(b, self.stats.n)
     }
 
     fn n(&self) -> usize {
@@ -687,13 +692,7 @@ impl<T: Scalar> LinearSolver<T> for SparseCholesky<T> {
 
     fn solve_many_in_place(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
         self.solve_raw(b, n_rhs)?;
-        if let Some(i) = b.iter().position(|v| !v.finite()) {
-            return Err(FemError::SingularSystem {
-                n: self.stats.n,
-                detail: format!("the solution is not finite (entry {i})"),
-            });
-        }
-        Ok(())
+        finite_solution(b, self.stats.n)
     }
 
     fn n(&self) -> usize {
@@ -973,13 +972,7 @@ impl<T: Scalar> LinearSolver<T> for SparseLblt<T> {
 
     fn solve_many_in_place(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
         self.solve_raw(b, n_rhs)?;
-        if let Some(i) = b.iter().position(|v| !v.finite()) {
-            return Err(FemError::SingularSystem {
-                n: self.stats.n,
-                detail: format!("the solution is not finite (entry {i})"),
-            });
-        }
-        Ok(())
+        finite_solution(b, self.stats.n)
     }
 
     fn n(&self) -> usize {
