@@ -1,20 +1,7 @@
 //! The acoustic verification commands: `railnoise verify sphere|dipole-sphere|cylinder|image-source`.
 
-use std::process::Command;
-
-fn railnoise() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_railnoise"))
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = railnoise().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+mod common;
+use common::{json, railnoise};
 
 #[test]
 fn verify_sphere_prints_the_issue_fields() {
