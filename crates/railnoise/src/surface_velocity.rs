@@ -147,7 +147,10 @@ pub fn surface_velocity_bands(
         table = Some((path, file));
     }
 
-    let space = &structure.model.space;
+    let surface = match out {
+        Some(_) => Some(radiating_surface(structure)?),
+        None => None,
+    };
     let mut results = Vec::with_capacity(bands.len());
     for (i, band) in bands.iter().enumerate() {
         let f = band.centre_hz;
@@ -164,10 +167,7 @@ pub fn surface_velocity_bands(
         let full = structure.harmonic_displacement(f, c64::new(force_rms[i], 0.0))?;
         let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * f);
         let mut sets = Vec::new();
-        let mut surface = Mesh::new();
-        surface.nodes = space.nodes().to_vec();
         let mut vn_cells: Vec<c64> = Vec::new();
-        let mut cell_field_ok = true;
         for set in &structure.radiating {
             let faces = structure.face_normal_velocities(set, f, &full)?;
             let area: f64 = faces.iter().map(|x| x.area).sum();
@@ -188,37 +188,19 @@ pub fn surface_velocity_bands(
                 level_db: 10.0 * (ms / (r * r)).log10(),
             });
             if vtu.is_some() {
-                let mut blocks = Vec::new();
-                let mut n_faces = 0;
-                for fb in space
-                    .face_set(set)
-                    .map_err(|e| StructureError::Fem(e.to_string()))?
-                {
-                    let Some(ct) = cell_type(fb.element()) else {
-                        continue;
-                    };
-                    let conn: Vec<usize> = (0..fb.len())
-                        .flat_map(|k| fb.nodes(k).iter().copied())
-                        .collect();
-                    n_faces += fb.len();
-                    blocks.push(CellBlock::new(ct, conn));
-                }
-                cell_field_ok &= n_faces == faces.len();
                 vn_cells.extend(faces.iter().map(|x| x.normal_velocity));
-                surface
-                    .add_region(set, blocks)
-                    .map_err(|e| io(Path::new(set), &e))?;
             }
         }
-        if let Some(path) = &vtu {
-            let velocity: Vec<[c64; 3]> = full
-                .chunks_exact(3)
-                .map(|u| [iw * u[0], iw * u[1], iw * u[2]])
+        if let (Some(path), Some((surface, used, n_faces))) = (&vtu, &surface) {
+            let velocity: Vec<[c64; 3]> = used
+                .iter()
+                .map(|&n| [iw * full[3 * n], iw * full[3 * n + 1], iw * full[3 * n + 2]])
                 .collect();
-            let mut w = VtuWriter::new(&surface);
+            let mut w = VtuWriter::new(surface);
             w.point_field("velocity", railnoise_mesh::Field::ComplexVector(&velocity))
                 .map_err(|e| io(path, &e))?;
-            if cell_field_ok {
+            // zero-area faces have no normal velocity: then the cells do not line up
+            if *n_faces == vn_cells.len() {
                 w.cell_field(
                     "normal_velocity",
                     railnoise_mesh::Field::ComplexScalar(&vn_cells),
@@ -242,4 +224,47 @@ pub fn surface_velocity_bands(
         progress(i + 1, bands.len());
     }
     Ok(results)
+}
+
+/// The radiating face sets as a surface mesh (one region per set) on the nodes they use, the
+/// structure's node index of each of its nodes, and the number of faces written.
+fn radiating_surface(
+    structure: &SeedStructure,
+) -> Result<(Mesh, Vec<usize>, usize), PipelineError> {
+    let space = &structure.model.space;
+    let mut new_index = vec![usize::MAX; space.nodes().len()];
+    let mut used = Vec::new();
+    let mut surface = Mesh::new();
+    let mut n_faces = 0;
+    for set in &structure.radiating {
+        let mut blocks = Vec::new();
+        for fb in space
+            .face_set(set)
+            .map_err(|e| StructureError::Fem(e.to_string()))?
+        {
+            let Some(ct) = cell_type(fb.element()) else {
+                continue;
+            };
+            let mut conn = Vec::with_capacity(fb.len() * fb.element().n_nodes());
+            for k in 0..fb.len() {
+                for &n in fb.nodes(k) {
+                    if new_index[n] == usize::MAX {
+                        new_index[n] = used.len();
+                        used.push(n);
+                    }
+                    conn.push(new_index[n]);
+                }
+            }
+            n_faces += fb.len();
+            blocks.push(CellBlock::new(ct, conn));
+        }
+        surface
+            .add_region(set, blocks)
+            .map_err(|e| PipelineError::Io {
+                file: set.clone(),
+                message: e.to_string(),
+            })?;
+    }
+    surface.nodes = used.iter().map(|&n| space.nodes()[n]).collect();
+    Ok((surface, used, n_faces))
 }
