@@ -120,6 +120,26 @@ impl TrackSpec {
         -self.length() / 2.0 + (k as f64 + 0.5) * self.span_m
     }
 
+    /// The faces of `foot` (rail-foot faces of mesh `m`) whose corners all lie within the pad
+    /// footprint of fastener k along x (± `pad_length`/2, tolerance `tol`).
+    pub fn pad_faces<'a>(
+        &self,
+        m: &Mesh,
+        foot: &[&'a BoundaryFace],
+        k: usize,
+        tol: f64,
+    ) -> Vec<&'a BoundaryFace> {
+        let xc = self.fastener_x(k);
+        foot.iter()
+            .copied()
+            .filter(|f| {
+                f.nodes[..f.face_type.n_corners()]
+                    .iter()
+                    .all(|&n| (m.nodes[n][0] - xc).abs() <= self.pad_length / 2.0 + tol)
+            })
+            .collect()
+    }
+
     /// z of the slab top, m.
     pub fn slab_top(&self) -> f64 {
         -RAIL_HEIGHT - self.fastener_height
@@ -209,16 +229,7 @@ pub fn rail_mesh(spec: &TrackSpec) -> Result<Mesh, MeshError> {
         .collect();
     add_faces(&mut m, "rail_foot", &foot)?;
     for k in 0..spec.spans {
-        let xc = spec.fastener_x(k);
-        let pad: Vec<&BoundaryFace> = foot
-            .iter()
-            .copied()
-            .filter(|f| {
-                f.nodes[..f.face_type.n_corners()]
-                    .iter()
-                    .all(|&n| (m.nodes[n][0] - xc).abs() <= spec.pad_length / 2.0 + tol)
-            })
-            .collect();
+        let pad = spec.pad_faces(&m, &foot, k, tol);
         add_faces(&mut m, &format!("fastener_{}_rail", k + 1), &pad)?;
     }
     let top = nearest_node(&m, [0.0, spec.rail_y, 0.0], 0..m.n_nodes());

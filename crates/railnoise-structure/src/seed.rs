@@ -177,16 +177,7 @@ pub fn coarse_rail_mesh(
     let blocks = railnoise_mesh::surface::face_blocks(foot.iter().copied());
     let mut sets = vec![("rail_foot".to_string(), blocks)];
     for k in 0..spec.spans {
-        let xc = spec.fastener_x(k);
-        let pad: Vec<&BoundaryFace> = foot
-            .iter()
-            .copied()
-            .filter(|f| {
-                f.nodes[..f.face_type.n_corners()]
-                    .iter()
-                    .all(|&n| (m.nodes[n][0] - xc).abs() <= spec.pad_length / 2.0 + tol)
-            })
-            .collect();
+        let pad = spec.pad_faces(&m, &foot, k, tol);
         sets.push((
             format!("fastener_{}_rail", k + 1),
             railnoise_mesh::surface::face_blocks(pad),
