@@ -52,6 +52,7 @@
 //!   resume from written stages is implemented.
 
 pub mod axle_box;
+pub mod band_solver;
 pub mod pipeline;
 pub mod plots;
 pub mod scenario;
