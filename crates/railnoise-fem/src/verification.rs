@@ -26,7 +26,7 @@ pub enum Family {
     Wedge,
 }
 
-/// The unit cube [0,1]³ cut into n³ cells of `family` (linear), scalar or
+/// The unit cube \[0,1\]³ cut into n³ cells of `family` (linear), scalar or
 /// vector (`components`), with boundary face sets.
 pub fn unit_cube(n: usize, family: Family, components: usize) -> Result<FeSpace, FemError> {
     if n == 0 {

@@ -4,8 +4,8 @@
 //! modulus is `E(1 + iη)`), viscous dashpots and Rayleigh damping contribute
 //! `iωC`, and inertia `−ω²M`. The four real matrices are assembled once; their
 //! patterns are merged into one, whose symbolic LU (`railnoise-fem`'s
-//! [`SparseLu`](railnoise_fem::SparseLu): COLAMD ordering,
-//! supernodal when it pays) is computed once. Each frequency then only
+//! [`SparseLu`]: nested-dissection fill ordering by default, supernodal when
+//! it pays) is computed once. Each frequency then only
 //! refills the values (no allocation of structure) and runs a numeric
 //! factorisation and a solve. Frequencies are distributed over rayon's
 //! threads with faer sequential inside each, which on a few cores beats a
