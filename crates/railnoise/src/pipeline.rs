@@ -40,6 +40,9 @@ pub enum PipelineError {
     /// The core vocabulary rejected a value.
     #[error(transparent)]
     Core(#[from] CoreError),
+    /// The artifact store failed (I/O, lock held by another run).
+    #[error(transparent)]
+    Store(#[from] crate::store::StoreError),
     /// Writing a result failed.
     #[error("{file}: {message}")]
     Io {
