@@ -1,0 +1,652 @@
+//! One-way coupling: the structure's surface motion on a face set becomes a
+//! normal-velocity source on an acoustic face set that need not conform
+//! (other nodes, other cell types, other geometric resolution).
+//!
+//! Built once per (structure set, air set, meshes), frequency independent:
+//!
+//! 1. every quadrature point x_q of the air face set (fem [`FaceValues`], unit
+//!    normal n_q out of the fluid) is projected onto the closest point of the
+//!    structure face set (railnoise-mesh [`Transfer::to_points`]), giving
+//!    interpolation weights w_qj on structure nodes;
+//! 2. the air nodal load g_i = ∫ N_i v_n dS is then the linear map
+//!    g_i = Σ_q N_i(x_q) |J|w_q Σ_j w_qj v_j·n_q of the structure's nodal
+//!    velocity v_j = iω u_j (or −Σ_j w_qj v_{n,j} for a nodal normal velocity
+//!    along the structure's outward normal, which is −n_q);
+//! 3. the volume velocity Q = ∫ v·n_s dS of the structure set (n_s out of the
+//!    structure, into the fluid) is integrated on the structure's own faces;
+//!    the air side carries −Σ_i g_i. Their difference (interpolation and
+//!    geometry error) is spread as the uniform normal velocity that corrects
+//!    it with the least L2 norm: g ← g − m (Q + Σ g)/A, m_i = ∫ N_i dS,
+//!    A = Σ m_i. After it the air side's volume velocity equals the
+//!    structure's to round-off.
+//!
+//! The source's right-hand side is that of helmholtz's `NormalVelocity`,
+//! f_i = −iωρ g_i (e^{+iωt}, ∂p/∂n = −iωρ v_n with n out of the fluid). Its
+//! face loop is not reused because the transfer needs the per-point linear
+//! map, built once, rather than a closure of (x, n) evaluated per frequency.
+
+use railnoise_core::c64;
+use railnoise_fem::{AcousticSource, FaceValues, FeSpace, FemError, QuadratureRule, MAX_NODES};
+use railnoise_helmholtz::model::AcousticModel;
+use railnoise_mesh::{CellBlock, CellType, Mesh, Transfer};
+
+use crate::error::{check_range, CouplingError};
+
+const I: c64 = c64 { re: 0.0, im: 1.0 };
+
+/// Memory the per-point tables of one transfer may take, bytes.
+pub const MAX_TRANSFER_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// Default of [`TransferOptions::max_gap_ratio`].
+pub const DEFAULT_MAX_GAP_RATIO: f64 = 0.25;
+
+/// Options of [`OneWayTransfer`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransferOptions {
+    /// Largest distance between the two surfaces, as a fraction of the local
+    /// face size (longest corner edge of the face the point lies on), checked
+    /// both ways; larger gaps mean the face sets do not describe the same
+    /// surface and are an error. Range (0, 10].
+    pub max_gap_ratio: f64,
+    /// Extra quadrature degree on the air faces beyond 2 × their order (the
+    /// transferred field is only piecewise smooth on them). Range 0..=8.
+    pub extra_quadrature_degree: usize,
+}
+
+impl Default for TransferOptions {
+    fn default() -> Self {
+        TransferOptions {
+            max_gap_ratio: DEFAULT_MAX_GAP_RATIO,
+            extra_quadrature_degree: 2,
+        }
+    }
+}
+
+/// The structure's motion on its face set, as nodal values of its FE space.
+#[derive(Debug, Clone, Copy)]
+pub enum SurfaceMotion<'a> {
+    /// Complex displacement amplitude u, m, laid out as the structure space's
+    /// DOFs (3 components per node); v = iωu.
+    Displacement(&'a [c64]),
+    /// Complex velocity amplitude v, m/s, same layout.
+    Velocity(&'a [c64]),
+    /// Complex normal velocity v_n, m/s, one value per node of the structure
+    /// space, along the structure's outward normal (into the fluid).
+    NormalVelocity(&'a [c64]),
+}
+
+/// The frequency-independent one-way map from structure surface motion to an
+/// acoustic normal-velocity load (see the module docs).
+#[derive(Debug, Clone)]
+pub struct OneWayTransfer {
+    structure_set: String,
+    air_set: String,
+    density: f64,
+    /// Structure space: nodes and components.
+    n_structure_nodes: usize,
+    structure_components: usize,
+    /// Air space size.
+    n_air_nodes: usize,
+    n_air_dofs: usize,
+    /// Per air quadrature point: unit normal out of the fluid.
+    normals: Vec<[f64; 3]>,
+    /// Per air quadrature point q: structure nodes and weights in
+    /// `rows[row_ptr[q]..row_ptr[q + 1]]`.
+    row_ptr: Vec<usize>,
+    rows: Vec<(usize, f64)>,
+    /// Per air quadrature point q: (air DOF, N_a |J| w) in
+    /// `loads[load_ptr[q]..load_ptr[q + 1]]`.
+    load_ptr: Vec<usize>,
+    loads: Vec<(usize, f64)>,
+    /// m_i = ∫ N_i dS on the air set, sparse (air DOF, value).
+    air_mass: Vec<(usize, f64)>,
+    air_area: f64,
+    /// Q = Σ coefficient × nodal value on the structure side, for 3-component
+    /// motion (DOF, n_s·N |J| w) and for nodal normal velocity (node, N |J| w).
+    structure_q_vector: Vec<(usize, f64)>,
+    structure_q_scalar: Vec<(usize, f64)>,
+    structure_area: f64,
+    max_gap: f64,
+}
+
+fn face_set_names(space: &FeSpace) -> String {
+    let names = space.face_set_names();
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
+    }
+}
+
+fn check_face_set(space: &FeSpace, side: &'static str, name: &str) -> Result<(), CouplingError> {
+    let present = space
+        .face_blocks()
+        .iter()
+        .any(|b| b.name() == name && !b.is_empty());
+    if present {
+        Ok(())
+    } else {
+        Err(CouplingError::MissingFaceSet {
+            side,
+            name: name.into(),
+            available: face_set_names(space),
+        })
+    }
+}
+
+/// A railnoise-mesh [`Mesh`] holding only the faces of `set` of `space` (all
+/// of the space's nodes), for the point locator.
+pub(crate) fn face_set_mesh(space: &FeSpace, set: &str) -> Result<Mesh, CouplingError> {
+    let mut mesh = Mesh::new();
+    mesh.nodes = space.nodes().to_vec();
+    let mut blocks: Vec<CellBlock> = Vec::new();
+    for fb in space.face_set(set)? {
+        let ct = CellType::from(fb.element());
+        let mut conn = Vec::with_capacity(fb.len() * fb.element().n_nodes());
+        for f in 0..fb.len() {
+            conn.extend_from_slice(fb.nodes(f));
+        }
+        match blocks.iter_mut().find(|b| b.cell_type == ct) {
+            Some(b) => b.connectivity.extend(conn),
+            None => blocks.push(CellBlock::new(ct, conn)),
+        }
+    }
+    mesh.add_face_set(set, blocks)?;
+    Ok(mesh)
+}
+
+/// Longest corner-to-corner edge of a face with corner coordinates `c`.
+fn face_size(c: &[[f64; 3]]) -> f64 {
+    let mut h: f64 = 0.0;
+    for i in 0..c.len() {
+        for j in i + 1..c.len() {
+            let d = [c[i][0] - c[j][0], c[i][1] - c[j][1], c[i][2] - c[j][2]];
+            h = h.max((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt());
+        }
+    }
+    h
+}
+
+/// Quadrature points of a face set: (point, normal, |J|w, face size, face
+/// nodes, shape values), face by face.
+struct FacePoints {
+    points: Vec<[f64; 3]>,
+    normals: Vec<[f64; 3]>,
+    jxw: Vec<f64>,
+    sizes: Vec<f64>,
+    /// (node, N) per point, flat with `ptr`.
+    ptr: Vec<usize>,
+    shapes: Vec<(usize, f64)>,
+}
+
+fn face_points(space: &FeSpace, set: &str, extra: usize) -> Result<FacePoints, CouplingError> {
+    let mut out = FacePoints {
+        points: Vec::new(),
+        normals: Vec::new(),
+        jxw: Vec::new(),
+        sizes: Vec::new(),
+        ptr: vec![0],
+        shapes: Vec::new(),
+    };
+    for fb in space.face_set(set)? {
+        let et = fb.element();
+        let nn = et.n_nodes();
+        let nv = et.n_vertices();
+        let mut fv = FaceValues::new(et, QuadratureRule::for_element(et, extra)?)?;
+        let mut xs = [[0.0; 3]; MAX_NODES];
+        for f in 0..fb.len() {
+            let nodes = fb.nodes(f);
+            space.gather_coords(nodes, &mut xs[..nn]);
+            fv.reinit(f, &xs[..nn])?;
+            let h = face_size(&xs[..nv]);
+            for q in 0..fv.n_points() {
+                out.points.push(fv.point(q));
+                out.normals.push(fv.normal(q));
+                out.jxw.push(fv.jxw(q));
+                out.sizes.push(h);
+                for (a, &node) in nodes.iter().enumerate() {
+                    out.shapes.push((node, fv.shape(q, a)));
+                }
+                out.ptr.push(out.shapes.len());
+            }
+        }
+    }
+    Ok(out)
+}
+
+impl OneWayTransfer {
+    /// Build the transfer from face set `structure_set` of the structure's FE
+    /// space (any number of components; the motion's layout is its DOF map) to
+    /// face set `air_set` of the acoustic space (one pressure DOF per node),
+    /// for air of density `density` (kg/m³), with default options.
+    pub fn new(
+        structure: &FeSpace,
+        structure_set: &str,
+        air: &FeSpace,
+        air_set: &str,
+        density: f64,
+    ) -> Result<Self, CouplingError> {
+        Self::with_options(
+            structure,
+            structure_set,
+            air,
+            air_set,
+            density,
+            &TransferOptions::default(),
+        )
+    }
+
+    /// [`OneWayTransfer::new`] onto the space and air of an acoustic model.
+    pub fn for_model(
+        structure: &FeSpace,
+        structure_set: &str,
+        model: &AcousticModel,
+        air_set: &str,
+    ) -> Result<Self, CouplingError> {
+        Self::new(
+            structure,
+            structure_set,
+            model.space(),
+            air_set,
+            model.spec().air.density,
+        )
+    }
+
+    /// [`OneWayTransfer::new`] with explicit options.
+    pub fn with_options(
+        structure: &FeSpace,
+        structure_set: &str,
+        air: &FeSpace,
+        air_set: &str,
+        density: f64,
+        options: &TransferOptions,
+    ) -> Result<Self, CouplingError> {
+        check_range("density", density, 1e-6, 1e5)?;
+        check_range("max_gap_ratio", options.max_gap_ratio, 1e-12, 10.0)?;
+        check_range(
+            "extra_quadrature_degree",
+            options.extra_quadrature_degree as f64,
+            0.0,
+            8.0,
+        )?;
+        check_face_set(structure, "structure", structure_set)?;
+        check_face_set(air, "air", air_set)?;
+        if air.components() != 1 {
+            return Err(CouplingError::FieldLength {
+                what: "components per node of the air space".into(),
+                expected: 1,
+                got: air.components(),
+            });
+        }
+        let ratio = options.max_gap_ratio;
+        let air_pts = face_points(air, air_set, options.extra_quadrature_degree)?;
+        let st_pts = face_points(structure, structure_set, 2)?;
+        // memory of the per-point tables (the transfer rows have as many
+        // entries as a structure face has nodes)
+        let n_q = air_pts.points.len();
+        let max_face_nodes = structure
+            .face_set(structure_set)?
+            .iter()
+            .map(|b| b.element().n_nodes())
+            .max()
+            .unwrap_or(0);
+        let bytes = n_q as f64 * (16.0 * (max_face_nodes as f64 + MAX_NODES as f64) + 48.0);
+        if bytes > MAX_TRANSFER_BYTES {
+            return Err(CouplingError::TooLarge {
+                what: format!("the transfer tables of air face set {air_set:?} ({n_q} points)"),
+                needed_gib: bytes / 1024f64.powi(3),
+                limit_gib: MAX_TRANSFER_BYTES / 1024f64.powi(3),
+            });
+        }
+        // air → structure: closest points, weights and gaps
+        let s_mesh = face_set_mesh(structure, structure_set)?;
+        let to_structure = Transfer::to_points(&s_mesh, &[structure_set], &air_pts.points)?;
+        let mut max_gap: f64 = 0.0;
+        for (q, &g) in to_structure.gaps.iter().enumerate() {
+            let allowed = ratio * air_pts.sizes[q];
+            if g.is_nan() || g > allowed {
+                let p = air_pts.points[q];
+                return Err(CouplingError::InterfaceGap {
+                    structure_set: structure_set.into(),
+                    air_set: air_set.into(),
+                    side: "air",
+                    x: p[0],
+                    y: p[1],
+                    z: p[2],
+                    gap: g,
+                    allowed,
+                    ratio,
+                });
+            }
+            max_gap = max_gap.max(g);
+        }
+        // structure → air: every structure point must see the air surface too
+        // (else the structure's volume velocity is not the air's)
+        let a_mesh = face_set_mesh(air, air_set)?;
+        let to_air = Transfer::to_points(&a_mesh, &[air_set], &st_pts.points)?;
+        for (q, &g) in to_air.gaps.iter().enumerate() {
+            let allowed = ratio * st_pts.sizes[q];
+            if g.is_nan() || g > allowed {
+                let p = st_pts.points[q];
+                return Err(CouplingError::InterfaceGap {
+                    structure_set: structure_set.into(),
+                    air_set: air_set.into(),
+                    side: "structure",
+                    x: p[0],
+                    y: p[1],
+                    z: p[2],
+                    gap: g,
+                    allowed,
+                    ratio,
+                });
+            }
+            max_gap = max_gap.max(g);
+        }
+        // flat tables
+        let mut row_ptr = Vec::with_capacity(n_q + 1);
+        row_ptr.push(0);
+        let mut rows = Vec::new();
+        for r in &to_structure.rows {
+            rows.extend_from_slice(r);
+            row_ptr.push(rows.len());
+        }
+        let mut load_ptr = Vec::with_capacity(n_q + 1);
+        load_ptr.push(0);
+        let mut loads = Vec::with_capacity(air_pts.shapes.len());
+        let mut mass = vec![0.0; air.n_dofs()];
+        for q in 0..n_q {
+            for &(node, n) in &air_pts.shapes[air_pts.ptr[q]..air_pts.ptr[q + 1]] {
+                let dof = air.dof(node, 0);
+                loads.push((dof, n * air_pts.jxw[q]));
+                mass[dof] += n * air_pts.jxw[q];
+            }
+            load_ptr.push(loads.len());
+        }
+        let air_mass: Vec<(usize, f64)> = mass
+            .iter()
+            .enumerate()
+            .filter(|(_, &m)| m != 0.0)
+            .map(|(i, &m)| (i, m))
+            .collect();
+        let air_area: f64 = air_pts.jxw.iter().sum();
+        // structure-side volume-velocity functionals
+        let nc = structure.components();
+        let mut qv = vec![0.0; if nc == 3 { structure.n_dofs() } else { 0 }];
+        let mut qs = vec![0.0; structure.n_nodes()];
+        for q in 0..st_pts.points.len() {
+            let n = st_pts.normals[q];
+            let w = st_pts.jxw[q];
+            for &(node, s) in &st_pts.shapes[st_pts.ptr[q]..st_pts.ptr[q + 1]] {
+                qs[node] += s * w;
+                if nc == 3 {
+                    for d in 0..3 {
+                        qv[structure.dof(node, d)] += s * w * n[d];
+                    }
+                }
+            }
+        }
+        let sparse = |v: Vec<f64>| -> Vec<(usize, f64)> {
+            v.into_iter()
+                .enumerate()
+                .filter(|(_, x)| *x != 0.0)
+                .collect()
+        };
+        Ok(OneWayTransfer {
+            structure_set: structure_set.into(),
+            air_set: air_set.into(),
+            density,
+            n_structure_nodes: structure.n_nodes(),
+            structure_components: nc,
+            n_air_nodes: air.n_nodes(),
+            n_air_dofs: air.n_dofs(),
+            normals: air_pts.normals,
+            row_ptr,
+            rows,
+            load_ptr,
+            loads,
+            air_mass,
+            air_area,
+            structure_q_vector: sparse(qv),
+            structure_q_scalar: sparse(qs),
+            structure_area: st_pts.jxw.iter().sum(),
+            max_gap,
+        })
+    }
+
+    /// The structure face set.
+    pub fn structure_set(&self) -> &str {
+        &self.structure_set
+    }
+
+    /// The air face set.
+    pub fn air_set(&self) -> &str {
+        &self.air_set
+    }
+
+    /// Area of the air face set, m².
+    pub fn air_area(&self) -> f64 {
+        self.air_area
+    }
+
+    /// Area of the structure face set, m².
+    pub fn structure_area(&self) -> f64 {
+        self.structure_area
+    }
+
+    /// Largest distance found between the two surfaces (both ways), m.
+    pub fn max_gap(&self) -> f64 {
+        self.max_gap
+    }
+
+    /// Number of air quadrature points carrying the transfer.
+    pub fn n_points(&self) -> usize {
+        self.normals.len()
+    }
+
+    /// Nodal velocity (3 per node) or nodal normal velocity of `motion` at
+    /// angular frequency `omega`, checked against the structure space.
+    fn velocity(&self, omega: f64, motion: SurfaceMotion<'_>) -> Result<Velocity, CouplingError> {
+        let (what, data, scale, per) = match motion {
+            SurfaceMotion::Displacement(u) => ("displacement", u, I * omega, 3),
+            SurfaceMotion::Velocity(v) => ("velocity", v, c64::new(1.0, 0.0), 3),
+            SurfaceMotion::NormalVelocity(v) => ("normal velocity", v, c64::new(1.0, 0.0), 1),
+        };
+        if per == 3 && self.structure_components != 3 {
+            return Err(CouplingError::FieldLength {
+                what: format!(
+                    "components per node of the structure space for a nodal {what} \
+                     (give SurfaceMotion::NormalVelocity instead)"
+                ),
+                expected: 3,
+                got: self.structure_components,
+            });
+        }
+        let expected = self.n_structure_nodes * if per == 3 { 3 } else { 1 };
+        if data.len() != expected {
+            return Err(CouplingError::FieldLength {
+                what: format!(
+                    "nodal {what} of structure face set {:?}",
+                    self.structure_set
+                ),
+                expected,
+                got: data.len(),
+            });
+        }
+        if let Some(i) = data
+            .iter()
+            .position(|z| !(z.re.is_finite() && z.im.is_finite()))
+        {
+            return Err(CouplingError::OutOfRange {
+                field: format!("nodal {what}[{i}]"),
+                value: data[i].re,
+                allowed: "finite complex values".into(),
+            });
+        }
+        Ok(Velocity {
+            data: data.to_vec(),
+            scale,
+            vector: per == 3,
+        })
+    }
+
+    /// The volume velocity Q = ∫ v·n dS (m³/s, n out of the structure into the
+    /// fluid) of `motion` on the structure's faces, and the air side's before
+    /// the conservation correction.
+    pub fn volume_velocities(
+        &self,
+        omega: f64,
+        motion: SurfaceMotion<'_>,
+    ) -> Result<(c64, c64), CouplingError> {
+        let v = self.velocity(omega, motion)?;
+        let g = self.raw_load(&v);
+        let q_air = -g.iter().sum::<c64>();
+        Ok((self.structure_q(&v), q_air))
+    }
+
+    fn structure_q(&self, v: &Velocity) -> c64 {
+        let table = if v.vector {
+            &self.structure_q_vector
+        } else {
+            &self.structure_q_scalar
+        };
+        table.iter().map(|&(i, c)| v.data[i] * c).sum::<c64>() * v.scale
+    }
+
+    /// g_i = ∫ N_i v_n dS before the correction (n out of the fluid).
+    fn raw_load(&self, v: &Velocity) -> Vec<c64> {
+        let mut g = vec![c64::new(0.0, 0.0); self.n_air_dofs];
+        let nc = self.structure_components;
+        for q in 0..self.normals.len() {
+            let row = &self.rows[self.row_ptr[q]..self.row_ptr[q + 1]];
+            let vn = if v.vector {
+                let n = self.normals[q];
+                let mut acc = c64::new(0.0, 0.0);
+                for &(node, w) in row {
+                    let b = node * nc;
+                    acc += (v.data[b] * n[0] + v.data[b + 1] * n[1] + v.data[b + 2] * n[2]) * w;
+                }
+                acc
+            } else {
+                // the structure's outward normal is minus the air's
+                -row.iter().map(|&(node, w)| v.data[node] * w).sum::<c64>()
+            } * v.scale;
+            for &(dof, nw) in &self.loads[self.load_ptr[q]..self.load_ptr[q + 1]] {
+                g[dof] += vn * nw;
+            }
+        }
+        g
+    }
+
+    /// The acoustic source of `motion` at angular frequency `omega` (rad/s):
+    /// the air nodal load with the volume velocity of the structure set.
+    pub fn source(
+        &self,
+        omega: f64,
+        motion: SurfaceMotion<'_>,
+    ) -> Result<SurfaceVelocitySource, CouplingError> {
+        check_range("omega", omega, 0.0, 1e8)?;
+        let v = self.velocity(omega, motion)?;
+        let mut g = self.raw_load(&v);
+        let q_s = self.structure_q(&v);
+        let defect = q_s + g.iter().sum::<c64>();
+        if self.air_area > 0.0 {
+            let c = defect / self.air_area;
+            for &(i, m) in &self.air_mass {
+                g[i] -= c * m;
+            }
+        }
+        let load: Vec<(usize, c64)> = g
+            .into_iter()
+            .enumerate()
+            .filter(|(_, z)| z.re != 0.0 || z.im != 0.0)
+            .collect();
+        Ok(SurfaceVelocitySource {
+            name: format!("{} → {}", self.structure_set, self.air_set),
+            omega,
+            density: self.density,
+            n_air_nodes: self.n_air_nodes,
+            load,
+            volume_velocity: q_s,
+        })
+    }
+}
+
+struct Velocity {
+    data: Vec<c64>,
+    scale: c64,
+    vector: bool,
+}
+
+/// A transferred surface normal velocity on the air mesh, as an
+/// [`AcousticSource`]: f_i = −iωρ ∫ N_i v_n dS at the frequency it was built
+/// for.
+#[derive(Debug, Clone)]
+pub struct SurfaceVelocitySource {
+    name: String,
+    omega: f64,
+    density: f64,
+    n_air_nodes: usize,
+    /// (air DOF, ∫ N_i v_n dS), m³/s.
+    load: Vec<(usize, c64)>,
+    volume_velocity: c64,
+}
+
+impl SurfaceVelocitySource {
+    /// The angular frequency it was built for, rad/s.
+    pub fn omega(&self) -> f64 {
+        self.omega
+    }
+
+    /// Volume velocity of the structure set, m³/s (n into the fluid); the air
+    /// side's −Σ_i ∫ N_i v_n dS equals it to round-off.
+    pub fn volume_velocity(&self) -> c64 {
+        self.volume_velocity
+    }
+
+    /// Volume velocity carried by the air-side load, −Σ_i ∫ N_i v_n dS, m³/s.
+    pub fn air_volume_velocity(&self) -> c64 {
+        -self.load.iter().map(|(_, g)| *g).sum::<c64>()
+    }
+
+    /// The air nodal load (DOF, ∫ N_i v_n dS), m³/s.
+    pub fn load(&self) -> &[(usize, c64)] {
+        &self.load
+    }
+}
+
+impl AcousticSource for SurfaceVelocitySource {
+    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), FemError> {
+        if (omega - self.omega).abs() > 1e-12 * self.omega.abs().max(1.0) {
+            return Err(FemError::OutOfRange {
+                field: format!("angular frequency of source {:?}", self.name),
+                value: omega,
+                allowed: format!("{} rad/s, the frequency it was built for", self.omega),
+            });
+        }
+        if space.n_nodes() != self.n_air_nodes {
+            return Err(FemError::SizeMismatch {
+                what: format!("air space nodes of source {:?}", self.name),
+                expected: self.n_air_nodes,
+                got: space.n_nodes(),
+            });
+        }
+        if let Some(&(last, _)) = self.load.last() {
+            if last >= rhs.len() {
+                return Err(FemError::SizeMismatch {
+                    what: format!("right-hand side of source {:?}", self.name),
+                    expected: last + 1,
+                    got: rhs.len(),
+                });
+            }
+        }
+        let f = -I * omega * self.density;
+        for &(i, g) in &self.load {
+            rhs[i] += f * g;
+        }
+        Ok(())
+    }
+
+    fn name(&self) -> String {
+        format!("transferred surface velocity {}", self.name)
+    }
+}
