@@ -86,6 +86,21 @@ pub enum StructureError {
         /// Why they do not fit.
         reason: String,
     },
+    /// The end faces of a periodic cell do not match: a node of one face
+    /// has no partner at the same (y, z) on the other, or a DOF is
+    /// constrained on one face only.
+    #[error(
+        "periodic cell end faces do not match at node {node} (x = {}, y = {}, z = {}): {reason}",
+        position[0], position[1], position[2]
+    )]
+    PeriodicFaces {
+        /// The node (or reduced DOF) concerned.
+        node: usize,
+        /// Its position, m.
+        position: [f64; 3],
+        /// What does not match.
+        reason: String,
+    },
     /// Reading or writing a file failed.
     #[error("{file}: {message}")]
     Io {

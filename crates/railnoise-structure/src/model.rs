@@ -41,6 +41,13 @@ pub struct Reduction {
 }
 
 impl Reduction {
+    /// The identity map on `n` DOFs (nothing fixed or tied).
+    pub fn identity(n: usize) -> Self {
+        Self {
+            map: (0..n).map(Some).collect(),
+            n_reduced: n,
+        }
+    }
     /// Reduced index of full DOF `d` (`None` if fixed).
     pub fn reduced(&self, d: usize) -> Option<usize> {
         self.map.get(d).copied().flatten()

@@ -360,6 +360,138 @@ fn nodes_of_set(mesh: &Mesh, name: &str) -> Result<Vec<usize>, StructureError> {
     Ok(v)
 }
 
+/// The track model before its end conditions: the rail (and slab) of
+/// `params.spans` spans with fasteners, the slab's base and symmetry plane
+/// constrained, the rail ends free.
+pub(crate) struct TrackModel {
+    pub(crate) model: StructuralModel,
+    pub(crate) contact_dof: usize,
+    pub(crate) radiating: Vec<String>,
+    pub(crate) slab: bool,
+    /// Model length along x, m (from −length/2 to length/2).
+    pub(crate) length: f64,
+    /// Lateral position of the rail centre line, m.
+    pub(crate) rail_y: f64,
+}
+
+/// Build the [`TrackModel`]: x from −spans·spacing/2 to +spans·spacing/2,
+/// fastener k at the centre of span k (one span: the fastener at x = 0).
+pub(crate) fn track_model(
+    params: &TrackParameters,
+    layout: FastenerLayout,
+) -> Result<TrackModel, StructureError> {
+    params.rail.validate("rail")?;
+    check_positive("fastener.stiffness", params.fastener_stiffness)?;
+    crate::error::check_non_negative("fastener.damping", params.fastener_damping)?;
+    check_positive("fastener.spacing", params.spacing)?;
+    if params.spans == 0 || params.spans > 64 {
+        return Err(StructureError::OutOfRange {
+            field: "slab_track.spans".into(),
+            value: params.spans as f64,
+            allowed: "[1, 64]".into(),
+        });
+    }
+    crate::error::check_range("element_size", params.element_size, 0.005, 0.2)?;
+    crate::error::check_range(
+        "section_element_size",
+        params.section_element_size,
+        0.005,
+        0.1,
+    )?;
+    crate::error::check_range("slab_element_size", params.slab_element_size, 0.02, 1.0)?;
+    let mut spec = railnoise_mesh::TrackSpec {
+        spans: params.spans,
+        span_m: params.spacing,
+        h: params.element_size,
+        h_slab: params.slab_element_size,
+        quadratic: false,
+        ..Default::default()
+    };
+    let mut materials = vec![("rail".to_string(), params.rail)];
+    if let Foundation::Slab {
+        slab,
+        mortar,
+        base_plate,
+    } = params.foundation
+    {
+        spec.slab = [slab.width, slab.thickness];
+        spec.mortar = [mortar.width, mortar.thickness];
+        spec.base = [base_plate.width, base_plate.thickness];
+        materials.push(("slab".into(), slab.material));
+        materials.push(("ca_mortar".into(), mortar.material));
+        materials.push(("base_plate".into(), base_plate.material));
+    }
+    let rail_mesh = coarse_rail_mesh(&spec, params.section_element_size, params.element_size)?;
+    let rail_space = space_from_mesh(&rail_mesh, true)?;
+    let slab_mesh = match params.foundation {
+        Foundation::Rigid => None,
+        Foundation::Slab { .. } => Some(railnoise_mesh::slab_mesh(&spec).map_err(mesh_err)?),
+    };
+    let (space, slab_off) = match &slab_mesh {
+        None => (rail_space, 0),
+        Some(sm) => merge_spaces(&rail_space, &space_from_mesh(sm, false)?)?,
+    };
+    let mut model = StructuralModel::new(space, materials)?;
+    // fasteners
+    for k in 1..=params.spans {
+        let mut foot = footprint(&rail_mesh, &format!("fastener_{k}_rail"))?;
+        if let FastenerLayout::Springs(n) = layout {
+            foot = spring_grid(&rail_mesh, &foot, n)?;
+        }
+        let targets: Option<Vec<usize>> = match &slab_mesh {
+            None => None,
+            Some(sm) => {
+                let cand = nodes_of_set(sm, &format!("fastener_{k}_slab"))?;
+                let t = foot
+                    .iter()
+                    .map(|&(n, _)| {
+                        let p = rail_mesh.nodes[n];
+                        cand.iter()
+                            .copied()
+                            .min_by(|&a, &b| {
+                                let d = |q: usize| {
+                                    (sm.nodes[q][0] - p[0]).powi(2)
+                                        + (sm.nodes[q][1] - p[1]).powi(2)
+                                };
+                                d(a).total_cmp(&d(b))
+                            })
+                            .map(|q| q + slab_off)
+                            .ok_or_else(|| StructureError::MissingName {
+                                what: "face set nodes".into(),
+                                name: format!("fastener_{k}_slab"),
+                                available: "none".into(),
+                            })
+                    })
+                    .collect::<Result<_, _>>()?;
+                Some(t)
+            }
+        };
+        model.add_distributed_spring(
+            &foot,
+            targets.as_deref(),
+            2,
+            params.fastener_stiffness,
+            params.fastener_damping,
+        )?;
+    }
+    let mut radiating = vec!["rail_surface".to_string()];
+    if let Some(sm) = &slab_mesh {
+        let shift = |v: Vec<usize>| v.into_iter().map(|n| n + slab_off).collect::<Vec<_>>();
+        model.fix_nodes(&shift(nodes_of_set(sm, "base_bottom")?), &[0, 1, 2])?;
+        model.fix_nodes(&shift(nodes_of_set(sm, "symmetry_y0")?), &[1])?;
+        radiating.push("track_surface".into());
+    }
+    let contact = rail_mesh.node_set("rail_contact").map_err(mesh_err)?.nodes[0];
+    Ok(TrackModel {
+        contact_dof: model.dof(contact, 2),
+        model,
+        radiating,
+        slab: slab_mesh.is_some(),
+        length: spec.length(),
+        rail_y: spec.rail_y,
+    })
+}
+
 /// A layer of the slab track: material and (full width, thickness), m.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlabLayer {
@@ -480,10 +612,6 @@ impl SeedStructure {
         params: &TrackParameters,
         layout: FastenerLayout,
     ) -> Result<Self, StructureError> {
-        params.rail.validate("rail")?;
-        check_positive("fastener.stiffness", params.fastener_stiffness)?;
-        crate::error::check_non_negative("fastener.damping", params.fastener_damping)?;
-        check_positive("fastener.spacing", params.spacing)?;
         if params.spans < 2 || !params.spans.is_multiple_of(2) || params.spans > 64 {
             return Err(StructureError::OutOfRange {
                 field: "slab_track.spans".into(),
@@ -491,111 +619,17 @@ impl SeedStructure {
                 allowed: "even, [2, 64]".into(),
             });
         }
-        crate::error::check_range("element_size", params.element_size, 0.005, 0.2)?;
-        crate::error::check_range(
-            "section_element_size",
-            params.section_element_size,
-            0.005,
-            0.1,
-        )?;
-        crate::error::check_range("slab_element_size", params.slab_element_size, 0.02, 1.0)?;
-        let mut spec = railnoise_mesh::TrackSpec {
-            spans: params.spans,
-            span_m: params.spacing,
-            h: params.element_size,
-            h_slab: params.slab_element_size,
-            quadratic: false,
-            ..Default::default()
-        };
-        let mut materials = vec![("rail".to_string(), params.rail)];
-        if let Foundation::Slab {
-            slab,
-            mortar,
-            base_plate,
-        } = params.foundation
-        {
-            spec.slab = [slab.width, slab.thickness];
-            spec.mortar = [mortar.width, mortar.thickness];
-            spec.base = [base_plate.width, base_plate.thickness];
-            materials.push(("slab".into(), slab.material));
-            materials.push(("ca_mortar".into(), mortar.material));
-            materials.push(("base_plate".into(), base_plate.material));
-        }
-        let rail_mesh = coarse_rail_mesh(&spec, params.section_element_size, params.element_size)?;
-        let rail_space = space_from_mesh(&rail_mesh, true)?;
-        let slab_mesh = match params.foundation {
-            Foundation::Rigid => None,
-            Foundation::Slab { .. } => Some(railnoise_mesh::slab_mesh(&spec).map_err(mesh_err)?),
-        };
-        let (space, slab_off) = match &slab_mesh {
-            None => (rail_space, 0),
-            Some(sm) => merge_spaces(&rail_space, &space_from_mesh(sm, false)?)?,
-        };
-        let mut model = StructuralModel::new(space, materials)?;
-        // fasteners
-        for k in 1..=params.spans {
-            let mut foot = footprint(&rail_mesh, &format!("fastener_{k}_rail"))?;
-            if let FastenerLayout::Springs(n) = layout {
-                foot = spring_grid(&rail_mesh, &foot, n)?;
-            }
-            let targets: Option<Vec<usize>> = match &slab_mesh {
-                None => None,
-                Some(sm) => {
-                    let cand = nodes_of_set(sm, &format!("fastener_{k}_slab"))?;
-                    let t = foot
-                        .iter()
-                        .map(|&(n, _)| {
-                            let p = rail_mesh.nodes[n];
-                            cand.iter()
-                                .copied()
-                                .min_by(|&a, &b| {
-                                    let d = |q: usize| {
-                                        (sm.nodes[q][0] - p[0]).powi(2)
-                                            + (sm.nodes[q][1] - p[1]).powi(2)
-                                    };
-                                    d(a).total_cmp(&d(b))
-                                })
-                                .map(|q| q + slab_off)
-                                .ok_or_else(|| StructureError::MissingName {
-                                    what: "face set nodes".into(),
-                                    name: format!("fastener_{k}_slab"),
-                                    available: "none".into(),
-                                })
-                        })
-                        .collect::<Result<_, _>>()?;
-                    Some(t)
-                }
-            };
-            model.add_distributed_spring(
-                &foot,
-                targets.as_deref(),
-                2,
-                params.fastener_stiffness,
-                params.fastener_damping,
-            )?;
-        }
+        let mut t = track_model(params, layout)?;
         // symmetric rail (and slab) ends
         let ends_q: Vec<usize> = {
-            let half = 0.5 * spec.length();
-            model
+            let half = 0.5 * t.length;
+            t.model
                 .space
                 .nodes_where(|x| (x[0].abs() - half).abs() < 1e-9)
         };
-        let mut radiating = vec!["rail_surface".to_string()];
-        match &slab_mesh {
-            None => model.fix_nodes(&ends_q, &[0])?,
-            Some(sm) => {
-                model.fix_nodes(&ends_q, &[0])?; // rail and slab ends alike
-                let shift = |v: Vec<usize>| v.into_iter().map(|n| n + slab_off).collect::<Vec<_>>();
-                model.fix_nodes(&shift(nodes_of_set(sm, "base_bottom")?), &[0, 1, 2])?;
-                model.fix_nodes(&shift(nodes_of_set(sm, "symmetry_y0")?), &[1])?;
-                radiating.push("track_surface".into());
-            }
-        }
-        let contact = rail_mesh.node_set("rail_contact").map_err(mesh_err)?.nodes[0];
-        let contact_dof = model.dof(contact, 2);
-        let name = if slab_mesh.is_some() { "track" } else { "rail" };
-        Self::finish(name, model, contact_dof, None, radiating)
+        t.model.fix_nodes(&ends_q, &[0])?; // rail and slab ends alike
+        let name = if t.slab { "track" } else { "rail" };
+        Self::finish(name, t.model, t.contact_dof, None, t.radiating)
     }
 
     /// The 920 mm wheel with `unsprung_mass` (kg) on its axle node.
@@ -988,57 +1022,66 @@ impl SeedStructure {
         frequency_hz: f64,
         full: &[c64],
     ) -> Result<Vec<FaceVelocity>, StructureError> {
-        let n_full = self.assembled.reduction.n_full();
-        if full.len() != n_full {
-            return Err(StructureError::BadIndex {
-                what: "full displacement length".into(),
-                index: full.len(),
-                count: n_full,
+        face_normal_velocities(&self.model.space, set, frequency_hz, full)
+    }
+}
+
+/// Normal velocity `v_n = iω u·n` of every face of face set `set` of `space`
+/// (faces of zero area skipped) for the full nodal displacement `full` at
+/// `frequency_hz`.
+pub(crate) fn face_normal_velocities(
+    space: &FeSpace,
+    set: &str,
+    frequency_hz: f64,
+    full: &[c64],
+) -> Result<Vec<FaceVelocity>, StructureError> {
+    let n_full = space.n_dofs();
+    if full.len() != n_full {
+        return Err(StructureError::BadIndex {
+            what: "full displacement length".into(),
+            index: full.len(),
+            count: n_full,
+        });
+    }
+    let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * frequency_hz);
+    let mut out = Vec::new();
+    for fb in space.face_set(set).map_err(fem)? {
+        let nv = fb.element().n_vertices();
+        for k in 0..fb.len() {
+            let nodes = fb.nodes(k);
+            let p: Vec<[f64; 3]> = nodes[..nv].iter().map(|&n| space.nodes()[n]).collect();
+            let mut c = [0.0; 3];
+            p.iter()
+                .for_each(|q| (0..3).for_each(|d| c[d] += q[d] / nv as f64));
+            // area vector: ½ Σ (p_i × p_{i+1}) around the polygon
+            let mut a = [0.0; 3];
+            for i in 0..nv {
+                let (q, r) = (p[i], p[(i + 1) % nv]);
+                a[0] += 0.5 * (q[1] * r[2] - q[2] * r[1]);
+                a[1] += 0.5 * (q[2] * r[0] - q[0] * r[2]);
+                a[2] += 0.5 * (q[0] * r[1] - q[1] * r[0]);
+            }
+            let area = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+            if area == 0.0 {
+                continue;
+            }
+            let n = [a[0] / area, a[1] / area, a[2] / area];
+            let mut un = c64::new(0.0, 0.0);
+            for &node in nodes {
+                for d in 0..3 {
+                    un += full[3 * node + d] * n[d];
+                }
+            }
+            un /= nodes.len() as f64;
+            out.push(FaceVelocity {
+                centroid: c,
+                normal: n,
+                area,
+                normal_velocity: iw * un,
             });
         }
-        let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * frequency_hz);
-        let mut out = Vec::new();
-        for fb in self.model.space.face_set(set).map_err(fem)? {
-            let nv = fb.element().n_vertices();
-            for k in 0..fb.len() {
-                let nodes = fb.nodes(k);
-                let p: Vec<[f64; 3]> = nodes[..nv]
-                    .iter()
-                    .map(|&n| self.model.space.nodes()[n])
-                    .collect();
-                let mut c = [0.0; 3];
-                p.iter()
-                    .for_each(|q| (0..3).for_each(|d| c[d] += q[d] / nv as f64));
-                // area vector: ½ Σ (p_i × p_{i+1}) around the polygon
-                let mut a = [0.0; 3];
-                for i in 0..nv {
-                    let (q, r) = (p[i], p[(i + 1) % nv]);
-                    a[0] += 0.5 * (q[1] * r[2] - q[2] * r[1]);
-                    a[1] += 0.5 * (q[2] * r[0] - q[0] * r[2]);
-                    a[2] += 0.5 * (q[0] * r[1] - q[1] * r[0]);
-                }
-                let area = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-                if area == 0.0 {
-                    continue;
-                }
-                let n = [a[0] / area, a[1] / area, a[2] / area];
-                let mut un = c64::new(0.0, 0.0);
-                for &node in nodes {
-                    for d in 0..3 {
-                        un += full[3 * node + d] * n[d];
-                    }
-                }
-                un /= nodes.len() as f64;
-                out.push(FaceVelocity {
-                    centroid: c,
-                    normal: n,
-                    area,
-                    normal_velocity: iw * un,
-                });
-            }
-        }
-        Ok(out)
     }
+    Ok(out)
 }
 
 /// The normal velocity of one radiating face.

@@ -5,8 +5,8 @@
 //! `railnoise receptance|modes` and the axle-box validation.
 
 use railnoise_structure::{
-    ElasticMaterial, FastenerLayout, Foundation, SeedStructure, SlabLayer, StructureError,
-    TrackParameters,
+    ElasticMaterial, FastenerLayout, Foundation, PeriodicTrack, SeedStructure, SlabLayer,
+    StructureError, TrackParameters,
 };
 
 use crate::Scenario;
@@ -61,12 +61,13 @@ pub fn seed_wheel(s: &Scenario, h: Option<f64>) -> Result<SeedStructure, Structu
     )
 }
 
-/// The FE track: rail element size `h` along x (default [`RAIL_ELEMENT_SIZE`]).
-pub fn seed_track(
+/// The scenario's track parameters and pad layout; rail element size `h`
+/// along x (default [`RAIL_ELEMENT_SIZE`]).
+pub fn track_parameters(
     s: &Scenario,
     h: Option<f64>,
     foundation: TrackFoundation,
-) -> Result<SeedStructure, StructureError> {
+) -> Result<(TrackParameters, FastenerLayout), StructureError> {
     let st = &s.slab_track;
     let foundation = match foundation {
         TrackFoundation::Rigid => Foundation::Rigid,
@@ -89,5 +90,26 @@ pub fn seed_track(
     };
     // the pad spread over the scenario's `fastener.springs` parallel springs
     let layout = FastenerLayout::Springs(s.fastener.springs as usize);
+    Ok((p, layout))
+}
+
+/// The FE track: rail element size `h` along x (default [`RAIL_ELEMENT_SIZE`]).
+pub fn seed_track(
+    s: &Scenario,
+    h: Option<f64>,
+    foundation: TrackFoundation,
+) -> Result<SeedStructure, StructureError> {
+    let (p, layout) = track_parameters(s, h, foundation)?;
     SeedStructure::track_with_layout(&p, layout)
+}
+
+/// The infinite periodic track: one fastener span of [`seed_track`]'s model
+/// as a Floquet–Bloch cell.
+pub fn periodic_track(
+    s: &Scenario,
+    h: Option<f64>,
+    foundation: TrackFoundation,
+) -> Result<PeriodicTrack, StructureError> {
+    let (p, layout) = track_parameters(s, h, foundation)?;
+    PeriodicTrack::seed(&p, layout)
 }

@@ -4,6 +4,7 @@ mod axle_box;
 mod bands;
 mod flow;
 mod mesh;
+mod receptance_periodic;
 mod run;
 mod scenario;
 mod spectrum;
@@ -13,6 +14,7 @@ mod track;
 mod verify;
 mod verify_acoustic;
 mod verify_flow;
+mod verify_periodic;
 mod verify_structure;
 
 use clap::{Parser, Subcommand};

@@ -49,6 +49,9 @@ pub struct ReceptanceArgs {
     /// manifest.json to this directory.
     #[arg(long = "export-matrix", value_name = "DIR")]
     export_matrix: Option<std::path::PathBuf>,
+    /// The rail's periodic (infinite-track) model, see `receptance_periodic`.
+    #[command(flatten)]
+    pub periodic: super::receptance_periodic::PeriodicArgs,
 }
 
 #[derive(Args)]
@@ -92,6 +95,16 @@ pub fn build(
 pub fn receptance(a: ReceptanceArgs) -> CliResult {
     let (scenario, _) = super::load_scenario(a.scenario.as_deref())?;
     let freqs = log_frequencies(a.from, a.to, a.per_band)?;
+    if a.periodic.is_periodic() {
+        return super::receptance_periodic::run(
+            a.which,
+            &scenario,
+            a.h,
+            &freqs,
+            &a.periodic,
+            a.json,
+        );
+    }
     eprintln!("railnoise: building the {} model …", name(a.which));
     let s = build(a.which, &scenario, a.h)?;
     eprintln!(

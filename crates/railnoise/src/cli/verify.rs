@@ -13,6 +13,9 @@ pub enum VerifyCmd {
     NewmarkSdof(super::verify_structure::NewmarkSdofArgs),
     /// Lowest bending modes of a solid-element beam against Timoshenko theory.
     Beam(super::verify_structure::BeamArgs),
+    /// Periodic (Floquet–Bloch) cell FE of an Euler–Bernoulli beam on springs every span,
+    /// against its closed-form Floquet solution.
+    PeriodicBeam(super::verify_periodic::PeriodicBeamArgs),
     /// Pulsating sphere: FE + infinite elements against the exact monopole field.
     Sphere(super::verify_acoustic::AcousticArgs),
     /// Rigid sphere oscillating along x: FE + infinite elements against the exact dipole field.
@@ -35,6 +38,7 @@ pub fn run(cmd: VerifyCmd) -> CliResult {
     match cmd {
         VerifyCmd::NewmarkSdof(a) => super::verify_structure::newmark_sdof(a),
         VerifyCmd::Beam(a) => super::verify_structure::beam(a),
+        VerifyCmd::PeriodicBeam(a) => super::verify_periodic::periodic_beam(a),
         VerifyCmd::Sphere(a) => {
             super::verify_acoustic::run_case(railnoise_helmholtz::verify::Case::Sphere, a)
         }
