@@ -4,7 +4,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum CoreError {
     /// A number lies outside its allowed range (or is NaN/infinite).
-    #[error("{field} = {value} is out of range; allowed {allowed}")]
+    #[error("{field} = {} is out of range; allowed {allowed}", crate::Short(*value))]
     OutOfRange {
         /// The field or argument name.
         field: String,
@@ -48,5 +48,30 @@ pub enum CoreError {
         left: crate::Quantity,
         /// Second quantity.
         right: crate::Quantity,
+    },
+    /// A request that needs more memory than the limit allows.
+    #[error(
+        "{what} needs about {needed} but {available} are available ({limit_from}); use {change}, \
+         or raise the limit with --max-memory / RAILNOISE_MAX_MEMORY"
+    )]
+    InsufficientMemory {
+        /// What would be allocated.
+        what: String,
+        /// Estimated bytes, printed short.
+        needed: String,
+        /// The limit, printed short.
+        available: String,
+        /// Where the limit comes from.
+        limit_from: String,
+        /// The option that makes the request smaller.
+        change: String,
+    },
+    /// A memory size that cannot be read.
+    #[error(
+        "memory size {text} is not a size; give bytes or a number with k, M, G or T (e.g. 8G)"
+    )]
+    BadSize {
+        /// The text given (quoted).
+        text: String,
     },
 }

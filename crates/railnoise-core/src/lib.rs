@@ -47,7 +47,9 @@
 mod air;
 mod bands;
 mod error;
+pub mod fmt;
 mod levels;
+pub mod memory;
 mod receivers;
 mod spectrum;
 mod traits;
@@ -55,7 +57,9 @@ mod traits;
 pub use air::Air;
 pub use bands::{Band, BandFraction, BandSet, NOMINAL_THIRD_OCTAVE_MANTISSAS};
 pub use error::CoreError;
+pub use fmt::Short;
 pub use levels::Quantity;
+pub use memory::check_memory;
 pub use receivers::{Receiver, ReceiverSet};
 pub use spectrum::Spectrum;
 pub use traits::{ExactSolution, Receptance, RoughnessBand, RoughnessSpectrum};
@@ -64,16 +68,31 @@ pub use traits::{ExactSolution, Receptance, RoughnessBand, RoughnessSpectrum};
 #[allow(non_camel_case_types)]
 pub type c64 = num_complex::Complex<f64>;
 
-/// Check that `value` is finite and inside `[lo, hi]`; the error names the field.
+/// Check that `value` is finite and inside `[lo, hi]`; the error names the field (the
+/// option or key the user typed) and prints the numbers short. The one range check of the
+/// workspace: every crate's `OutOfRange` comes from here (through `#[from] CoreError`).
 pub fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<f64, CoreError> {
     if !value.is_finite() || value < lo || value > hi {
         return Err(CoreError::OutOfRange {
             field: field.to_string(),
             value,
-            allowed: format!("[{lo}, {hi}]"),
+            allowed: format!("[{}, {}]", Short(lo), Short(hi)),
         });
     }
     Ok(value)
+}
+
+/// Check that `value` is a whole number in `[lo, hi]` (a count given as a float or an
+/// integer option); the error names the field.
+pub fn check_count(field: &str, value: f64, lo: u64, hi: u64) -> Result<u64, CoreError> {
+    if !value.is_finite() || value.fract() != 0.0 || value < lo as f64 || value > hi as f64 {
+        return Err(CoreError::OutOfRange {
+            field: field.to_string(),
+            value,
+            allowed: format!("whole numbers {lo}..={hi}"),
+        });
+    }
+    Ok(value as u64)
 }
 
 /// Check that `value` is finite and strictly positive; the error names the field.

@@ -48,6 +48,20 @@ pub enum FlowError {
         /// The operating system's or parser's message.
         message: String,
     },
+    /// A checkpoint written for other inputs (another scenario, grid, viscosity, speed or
+    /// program version) than the run that would resume from it.
+    #[error(
+        "checkpoint {path} was written for other inputs (another scenario, grid or program \
+         version); remove it or write to another folder"
+    )]
+    CheckpointMismatch {
+        /// File path.
+        path: String,
+        /// The key stored in the file.
+        stored: String,
+        /// The key of this run.
+        expected: String,
+    },
     /// A checkpoint that does not match the solver it is loaded into.
     #[error("checkpoint {path}: {message}")]
     Checkpoint {

@@ -72,6 +72,19 @@
 //! [`ProbeWriter`] writes probes to CSV, [`VtrWriter`] VTK rectilinear-grid files
 //! with a `.pvd` collection.
 //!
+//! **Exact resume.** The checkpoint holds the whole state (u, p, t, step: the RK3 scheme
+//! keeps no history across steps) and a key, the text identity of the inputs that made it
+//! ([`RunOptions::checkpoint_key`]; `railnoise flow` uses the case, the probes, their
+//! interval and the program version): a checkpoint of another key is refused
+//! ([`FlowError::CheckpointMismatch`]). Observers are flushed (and fsynced) before each
+//! checkpoint is written, and on resume at step S they drop what lies after S
+//! ([`FlowObserver::start`]): probe rows after S or torn by a kill are cut, snapshot files
+//! after S deleted and the collection rebuilt, so a run killed at any instant (SIGKILL
+//! included) and rerun has every snapshot step exactly once, with the values of the
+//! uninterrupted run to the last bit (tested by killing the CLI at random instants).
+//! Snapshot files are chosen by the step, not by a count, so the series continues across
+//! resumes. Checkpoints and `.vtr`/`.pvd` files are written to a temporary file and renamed.
+//!
 //! ## Verification ([`cases`]; `railnoise verify tgv|cavity|cylinder-wake`)
 //!
 //! * Poisson solver: manufactured discrete solutions for every combination of

@@ -59,6 +59,7 @@ fn a_run_writes_probes_and_vtr_and_resumes_from_its_checkpoint() {
         snapshot_every: 2,
         checkpoint_every: 2,
         checkpoint: Some(cp.clone()),
+        checkpoint_key: String::new(),
     };
     // Uninterrupted reference run of 6 steps.
     let mut reference = cases::taylor_green_3d(8, 100.0, 0.05).unwrap();

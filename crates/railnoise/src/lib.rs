@@ -53,6 +53,7 @@
 
 pub mod axle_box;
 pub mod band_solver;
+pub mod output;
 pub mod pipeline;
 pub mod plots;
 pub mod scenario;

@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use railnoise::Scenario;
 use railnoise_flow::{Frame, ProbeWriter, RunOptions, VtrWriter, WheelRailCase};
 
-use super::CliResult;
+use super::{CliError, CliResult};
 
 #[derive(Args)]
 #[command(
@@ -16,7 +16,11 @@ use super::CliResult;
                   inlet at the train speed, pressure outlet, no-slip wheel, rail and slab through the immersed \
                   boundary, Smagorinsky. Writes probes.csv (every les.grid.probe_every steps), VTK .vtr \
                   snapshots with a .pvd collection, flow.json (resolution, cut-off frequency, timings) and a \
-                  checkpoint; a rerun with the same --out resumes from the checkpoint."
+                  checkpoint. A rerun with the same --out resumes from the checkpoint: probes.csv is cut back to \
+                  the checkpoint's step and the snapshot series continues, so a run killed at any point and \
+                  rerun has every step exactly once. The checkpoint is keyed by the scenario's LES inputs and \
+                  the program version: one from other inputs is refused (use --restart). The folder is locked \
+                  while a run writes into it."
 )]
 pub struct FlowArgs {
     /// Scenario file (TOML); the built-in seed scenario when omitted.
@@ -30,6 +34,79 @@ pub struct FlowArgs {
     /// Print flow.json to stdout as well.
     #[arg(long)]
     json: bool,
+    /// Discard the checkpoint, probes and snapshots in --out and start again from step 0.
+    #[arg(long)]
+    restart: bool,
+}
+
+/// What makes the checkpoint's state (and the probe rows): the case, the probes, their
+/// interval and the program version. Not --steps, vtk_every or checkpoint_every.
+fn checkpoint_key(case: &WheelRailCase, probe_every: u32) -> Result<String, CliError> {
+    Ok(serde_json::to_string(&serde_json::json!({
+        "program": format!("railnoise {}", env!("CARGO_PKG_VERSION")),
+        "case": case,
+        "probes": case.probes(),
+        "probe_every": probe_every,
+    }))?)
+}
+
+/// The leaves of two JSON values that differ, as `path: old → new`.
+fn differences(
+    old: &serde_json::Value,
+    new: &serde_json::Value,
+    path: &str,
+    out: &mut Vec<String>,
+) {
+    use serde_json::Value;
+    match (old, new) {
+        (Value::Object(a), Value::Object(b)) => {
+            for (k, v) in b {
+                let p = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                differences(a.get(k).unwrap_or(&Value::Null), v, &p, out);
+            }
+        }
+        (a, b) if a != b => {
+            let short = |v: &Value| {
+                let t = v.to_string();
+                if t.chars().count() > 60 {
+                    format!("{}…", t.chars().take(60).collect::<String>())
+                } else {
+                    t
+                }
+            };
+            out.push(format!("{path}: {} → {}", short(a), short(b)));
+        }
+        _ => {}
+    }
+}
+
+/// Remove the files a run writes into `out` (for --restart).
+fn discard_run(out: &std::path::Path) -> Result<(), CliError> {
+    for name in ["checkpoint.bin", "probes.csv", "flow.json"] {
+        let p = out.join(name);
+        match std::fs::remove_file(&p) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(format!("{}: cannot remove: {e}", p.display()).into())
+            }
+            _ => {}
+        }
+    }
+    let snaps = out.join("snapshots");
+    if snaps.is_dir() {
+        for entry in std::fs::read_dir(&snaps).map_err(|e| format!("{}: {e}", snaps.display()))? {
+            let entry = entry.map_err(|e| format!("{}: {e}", snaps.display()))?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.starts_with("flow") && (name.ends_with(".vtr") || name.ends_with(".pvd")) {
+                std::fs::remove_file(entry.path())
+                    .map_err(|e| format!("{}: cannot remove: {e}", entry.path().display()))?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The flow case of a scenario.
@@ -66,7 +143,12 @@ pub fn run(a: FlowArgs) -> CliResult {
     let total = a
         .steps
         .unwrap_or(scenario.les.startup_steps as u64 + scenario.les.recorded_steps as u64);
-    std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
+    railnoise::output::prepare_dir(&a.out)?;
+    let _lock = railnoise::output::OutputLock::acquire(&a.out)?;
+    if a.restart {
+        discard_run(&a.out)?;
+    }
+    let key = checkpoint_key(&case, g.probe_every)?;
     let res = case.resolution()?;
     eprintln!(
         "railnoise flow: {} cells ({}×{}×{}), Δx = {} m, first-cell y+ ≈ {:.0}, resolved sources up to \
@@ -80,8 +162,10 @@ pub fn run(a: FlowArgs) -> CliResult {
     let checkpoint = a.out.join("checkpoint.bin");
     let resuming = checkpoint.exists();
     let mut probes = ProbeWriter::create(&a.out.join("probes.csv"), case.probes(), resuming)?;
+    let snapshots = a.out.join("snapshots");
+    railnoise::output::prepare_dir(&snapshots)?;
     let mut vtr = VtrWriter::new(
-        &a.out.join("snapshots"),
+        &snapshots,
         "flow",
         (g.vtk_every / g.probe_every).max(1) as u64,
     )?;
@@ -90,6 +174,7 @@ pub fn run(a: FlowArgs) -> CliResult {
         snapshot_every: g.probe_every as u64,
         checkpoint_every: g.checkpoint_every as u64,
         checkpoint: Some(checkpoint.clone()),
+        checkpoint_key: key,
     };
     let bar = ProgressBar::new(total);
     bar.set_style(
@@ -119,7 +204,48 @@ pub fn run(a: FlowArgs) -> CliResult {
     });
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
-    let resumed = result?;
+    let resumed = match result {
+        Err(railnoise_flow::FlowError::CheckpointMismatch {
+            path,
+            stored,
+            expected,
+        }) => {
+            let mut diff = vec![];
+            match (
+                serde_json::from_str::<serde_json::Value>(&stored),
+                serde_json::from_str::<serde_json::Value>(&expected),
+            ) {
+                (Ok(old), Ok(new)) => differences(&old, &new, "", &mut diff),
+                _ => diff.push(stored),
+            }
+            return Err(format!(
+                "{path} was written by a run with other inputs ({}); rerun with --restart to \
+                 discard that run's outputs in {}, or give another --out",
+                diff.join("; "),
+                a.out.display()
+            )
+            .into());
+        }
+        other => other?,
+    };
+    if resumed && first.is_none() {
+        // Nothing was run: keep flow.json and the collection of the run that got there.
+        let msg = format!(
+            "railnoise flow: {} already holds step {} (--steps {total}); nothing to run, outputs \
+             unchanged",
+            a.out.display(),
+            solver.steps()
+        );
+        if a.json {
+            match std::fs::read_to_string(a.out.join("flow.json")) {
+                Ok(text) => println!("{text}"),
+                Err(_) => eprintln!("{msg}"),
+            }
+        } else {
+            println!("{msg}");
+        }
+        return Ok(());
+    }
     let taken = solver.steps() - first.unwrap_or(solver.steps());
     let summary = serde_json::json!({
         "steps": solver.steps(),
@@ -137,8 +263,8 @@ pub fn run(a: FlowArgs) -> CliResult {
         "files": ["probes.csv", "snapshots/flow.pvd", "checkpoint.bin", "flow.json"],
     });
     let text = serde_json::to_string_pretty(&summary)?;
-    std::fs::write(a.out.join("flow.json"), &text)
-        .map_err(|e| format!("{}: {e}", a.out.display()))?;
+    let json_path = a.out.join("flow.json");
+    std::fs::write(&json_path, &text).map_err(|e| format!("{}: {e}", json_path.display()))?;
     if a.json {
         println!("{text}");
     } else {
