@@ -31,6 +31,16 @@ pub enum RollingError {
         /// What is wrong.
         message: String,
     },
+    /// A wheel mode table line that cannot be read.
+    #[error("wheel mode table {file}:{line}: {message}")]
+    ModeTable {
+        /// File name (or the embedded table's name).
+        file: String,
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
     /// A roughness spectrum with no band.
     #[error("roughness spectrum `{name}` has no band")]
     EmptyRoughness {

@@ -139,6 +139,7 @@
 pub mod cnossos;
 pub mod contact;
 mod error;
+pub mod irregularity;
 mod linalg;
 pub mod model;
 pub mod radiation;
@@ -148,10 +149,11 @@ pub mod wheel;
 
 pub use contact::{hertz, ContactReceptance, HertzContact, HertzInput};
 pub use error::{Result, RollingError};
+pub use irregularity::TrackIrregularity;
 pub use model::{BandTransfer, RollingModel, TrackModel};
 pub use radiation::{PassBy, SourceGeometry};
 pub use roughness::{BandConversion, FrequencyRoughness, TableRoughness};
 pub use track::{
     BeamTheory, ContinuousTrack, DiscreteTrack, Elastic, LoadPosition, RailBeam, Support,
 };
-pub use wheel::{ModalWheel, ModeFamily, WheelMode};
+pub use wheel::{ModalWheel, ModeFamily, WheelModalSet, WheelMode};

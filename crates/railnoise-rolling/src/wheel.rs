@@ -182,6 +182,146 @@ impl ModalWheel {
     }
 }
 
+/// The FE-derived modal set of the seed's 920 mm wheel (see [`WheelModalSet::FeSeed`]).
+pub const FE_SEED_WHEEL_MODES_CSV: &str =
+    include_str!("../../../fixtures/wheel/fe_seed_wheel_modes.csv");
+
+/// A named wheel modal set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum WheelModalSet {
+    /// The seed's FE wheel (920 mm, hex20, 40 mm elements, bore on the 2000 kg axle node):
+    /// natural frequencies, modal masses at the contact and radiating modal masses from the
+    /// FE mode shapes, committed as `fixtures/wheel/fe_seed_wheel_modes.csv` (made by
+    /// `railnoise wheel-modes`, see that file's header).
+    #[default]
+    FeSeed,
+    /// The illustrative literature-pattern set of [`ModalWheel::default_920mm`].
+    #[serde(rename = "illustrative-920mm")]
+    Illustrative920mm,
+}
+
+impl WheelModalSet {
+    /// Every set, for option lists.
+    pub const ALL: [WheelModalSet; 2] = [WheelModalSet::FeSeed, WheelModalSet::Illustrative920mm];
+
+    /// Name used in options.
+    pub fn name(self) -> &'static str {
+        match self {
+            WheelModalSet::FeSeed => "fe-seed",
+            WheelModalSet::Illustrative920mm => "illustrative-920mm",
+        }
+    }
+
+    /// The modes of the set.
+    pub fn modes(self) -> Result<Vec<WheelMode>> {
+        match self {
+            WheelModalSet::FeSeed => {
+                parse_modes_csv("fe_seed_wheel_modes.csv", FE_SEED_WHEEL_MODES_CSV)
+            }
+            WheelModalSet::Illustrative920mm => Ok(ModalWheel::default_920mm(1.0).modes),
+        }
+    }
+}
+
+/// The CSV header of a wheel mode table.
+pub const WHEEL_MODES_HEADER: &str =
+    "family,nodal_diameters,nodal_circles,frequency_hz,modal_mass_kg,radiating_modal_mass_kg,loss_factor";
+
+/// Write `modes` as a wheel mode table (lines starting with `#` before it are comments).
+pub fn modes_csv(comment: &str, modes: &[WheelMode]) -> String {
+    let mut s = String::new();
+    for line in comment.lines() {
+        s.push_str("# ");
+        s.push_str(line);
+        s.push('\n');
+    }
+    s.push_str(WHEEL_MODES_HEADER);
+    s.push('\n');
+    for m in modes {
+        let family = match m.family {
+            ModeFamily::Radial => "radial",
+            ModeFamily::Axial => "axial",
+        };
+        s.push_str(&format!(
+            "{family},{},{},{:.3},{:.6e},{:.6e},{:e}\n",
+            m.nodal_diameters,
+            m.nodal_circles,
+            m.frequency_hz,
+            m.modal_mass,
+            m.radiating_modal_mass,
+            m.loss_factor
+        ));
+    }
+    s
+}
+
+/// Read a wheel mode table written by [`modes_csv`]. Errors name the file and line.
+pub fn parse_modes_csv(file: &str, text: &str) -> Result<Vec<WheelMode>> {
+    let err = |line: usize, message: String| RollingError::ModeTable {
+        file: file.into(),
+        line,
+        message,
+    };
+    let mut modes = Vec::new();
+    let mut header = false;
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        if !header {
+            if line != WHEEL_MODES_HEADER {
+                return Err(err(
+                    i + 1,
+                    format!("expected the header `{WHEEL_MODES_HEADER}`"),
+                ));
+            }
+            header = true;
+            continue;
+        }
+        let c: Vec<&str> = line.split(',').map(str::trim).collect();
+        if c.len() != 7 {
+            return Err(err(i + 1, format!("expected 7 columns, found {}", c.len())));
+        }
+        let num = |k: usize| -> Result<f64> {
+            c[k].parse::<f64>()
+                .map_err(|_| err(i + 1, format!("`{}` is not a number", c[k])))
+        };
+        let int = |k: usize| -> Result<u32> {
+            c[k].parse::<u32>()
+                .map_err(|_| err(i + 1, format!("`{}` is not a count", c[k])))
+        };
+        let family = match c[0] {
+            "radial" => ModeFamily::Radial,
+            "axial" => ModeFamily::Axial,
+            other => {
+                return Err(err(
+                    i + 1,
+                    format!("family `{other}` is not radial or axial"),
+                ))
+            }
+        };
+        modes.push(WheelMode {
+            family,
+            nodal_diameters: int(1)?,
+            nodal_circles: int(2)?,
+            frequency_hz: num(3)?,
+            modal_mass: num(4)?,
+            radiating_modal_mass: num(5)?,
+            loss_factor: num(6)?,
+        });
+    }
+    if !header {
+        return Err(err(
+            1,
+            format!("empty file; expected the header `{WHEEL_MODES_HEADER}`"),
+        ));
+    }
+    // the same checks as ModalWheel::new
+    ModalWheel::new(1.0, 1.0, 0.1, 0.0, modes).map(|w| w.modes)
+}
+
 impl Receptance for ModalWheel {
     fn receptance(&self, f: f64) -> std::result::Result<c64, CoreError> {
         let f = railnoise_core::check_positive("frequency_hz", f)?;

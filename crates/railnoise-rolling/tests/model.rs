@@ -273,3 +273,50 @@ fn band_averages_converge_in_frequency_sampling() {
     let (w_bad, _) = total(8, 32);
     println!("wheel power: 32 → {w_bad:.2}, 2048 → {w:.2}, 8192 → {w_ref:.2} dB");
 }
+
+#[test]
+fn wheel_modal_sets_parse_and_round_trip() {
+    use railnoise_rolling::wheel::{modes_csv, parse_modes_csv};
+    let fe = WheelModalSet::FeSeed.modes().expect("committed FE table");
+    // fixtures/wheel/fe_seed_wheel_modes.csv: 63 FE modes 20–6000 Hz, 32 after merging pairs
+    assert_eq!(fe.len(), 32);
+    assert!(fe.windows(2).all(|p| p[0].frequency_hz < p[1].frequency_hz));
+    assert!(fe.iter().all(|m| (20.0..=6000.0).contains(&m.frequency_hz)));
+    // the lowest radial mode strongly coupled to the vertical force: n = 1 near 1.4 kHz
+    let first_radial = fe
+        .iter()
+        .find(|m| m.family == ModeFamily::Radial)
+        .expect("radial");
+    assert_relative_eq!(first_radial.frequency_hz, 1408.542, epsilon = 1e-3);
+    assert_relative_eq!(first_radial.modal_mass, 529.1436, max_relative = 1e-6);
+    let ill = WheelModalSet::Illustrative920mm.modes().expect("built in");
+    assert_eq!(ill, ModalWheel::default_920mm(1.0).modes);
+    // write → read gives the same modes to the written precision
+    let back = parse_modes_csv("t.csv", &modes_csv("a comment", &fe)).expect("round trip");
+    for (a, b) in fe.iter().zip(&back) {
+        assert_eq!((a.family, a.nodal_diameters), (b.family, b.nodal_diameters));
+        assert_relative_eq!(a.modal_mass, b.modal_mass, max_relative = 1e-6);
+        assert_relative_eq!(a.frequency_hz, b.frequency_hz, epsilon = 1e-3);
+    }
+}
+
+#[test]
+fn wheel_mode_table_errors_name_file_and_line() {
+    use railnoise_rolling::wheel::{parse_modes_csv, WHEEL_MODES_HEADER};
+    match parse_modes_csv("m.csv", "# c\nfamily,f\n") {
+        Err(RollingError::ModeTable { file, line, .. }) => {
+            assert_eq!((file.as_str(), line), ("m.csv", 2))
+        }
+        other => panic!("{other:?}"),
+    }
+    let text = format!("{WHEEL_MODES_HEADER}\nlateral,2,0,100,1,1,0\n");
+    assert!(matches!(
+        parse_modes_csv("m.csv", &text),
+        Err(RollingError::ModeTable { line: 2, .. })
+    ));
+    let text = format!("{WHEEL_MODES_HEADER}\nradial,2,0,100,-1,1,0\n");
+    assert!(matches!(
+        parse_modes_csv("m.csv", &text),
+        Err(RollingError::OutOfRange { .. })
+    ));
+}

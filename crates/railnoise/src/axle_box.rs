@@ -21,6 +21,18 @@
 //!   unsprung mass) and the FE CHN60 track on the CRTS II slab of `railnoise-structure`;
 //!   a_w, H_ax and a_r are their harmonic responses to a unit contact force.
 //!
+//! **Roughness.** Below ~200 Hz at 225 km/h the force is driven by 0.3–3 m wavelengths, where
+//! the acoustic roughness tables (ISO 3095 limit, CNOSSOS-EU) stop or hold a flat 17 dB: a
+//! smooth rail. By default ([`AxleBoxOptions::irregularity`]) the German low-disturbance
+//! track spectrum ([`railnoise_rolling::irregularity`]) is added to the rail and wheel
+//! roughness by energy on the wavelength bands 5 m … 0.316 m, before the contact filter.
+//! *Assumed:* the CRTS III slab line of the seed's measurement is at least as good as the
+//! German low-disturbance track (the spectrum is a literature class, not a measurement of that
+//! line; the Chinese ballastless-track spectrum of TB/T 3352 lies ~5 dB below it at λ ≥ 2 m);
+//! the irregularity is the same quantity as the acoustic roughness (the vertical profile
+//! seen by the contact), fully correlated across the contact patch. `None` is the
+//! acoustic-roughness-only sensitivity case.
+//!
 //! The main peak below 100 Hz is the P2 resonance: the unsprung mass bouncing on the track
 //! (and contact) stiffness, `f ≈ (1/2π)√(k_track/M)`.
 
@@ -30,7 +42,14 @@ use railnoise_core::{BandSet, Quantity, Spectrum};
 use railnoise_structure::{SeedStructure, SweepStore};
 use serde::Serialize;
 
-use crate::pipeline::{effective_roughness_bands, rolling_model, PipelineError};
+use railnoise_rolling::irregularity::with_irregularity;
+use railnoise_rolling::roughness::{energy_sum, to_frequency_bands, FrequencyRoughness};
+use railnoise_rolling::TrackIrregularity;
+
+use crate::pipeline::{
+    contact_filter, effective_roughness_bands, hertz_contact, resolve_roughness, rolling_model,
+    PipelineError,
+};
 use crate::structures::{seed_track, seed_wheel, TrackFoundation};
 use crate::Scenario;
 
@@ -68,6 +87,9 @@ pub struct AxleBoxOptions {
     pub to_hz: f64,
     /// The receptance model.
     pub model: AxleBoxModel,
+    /// Long-wave track irregularity added to the acoustic roughness (default: the German
+    /// low-disturbance spectrum; `None`: acoustic roughness only, the sensitivity case).
+    pub irregularity: Option<TrackIrregularity>,
     /// FE only: keep each finished frequency of the wheel and track sweeps in
     /// `wheel_sweep.jsonl` / `track_sweep.jsonl` here, and resume from them.
     pub store_dir: Option<std::path::PathBuf>,
@@ -80,6 +102,7 @@ impl Default for AxleBoxOptions {
             from_hz: 20.0,
             to_hz: 5000.0,
             model: AxleBoxModel::Analytic,
+            irregularity: Some(TrackIrregularity::GermanLowDisturbance),
             store_dir: None,
         }
     }
@@ -107,10 +130,15 @@ pub struct AxleBoxResult {
     pub model: String,
     /// Speed, km/h.
     pub speed_kmh: f64,
+    /// The long-wave irregularity added to the roughness ("none" for acoustic roughness only).
+    pub irregularity: String,
     /// The bands.
     pub bands: Vec<AxleBoxBand>,
     /// Energy sum over the bands, dB re 1e-6 m/s².
     pub overall_db: f64,
+    /// Energy sum over the bands from 100 Hz (nominal) up, dB re 1e-6 m/s² (the part the
+    /// long-wave irregularity barely touches).
+    pub overall_from_100hz_db: f64,
     /// Nominal centre of the loudest band, Hz.
     pub peak_hz: f64,
     /// Nominal centre of the loudest band below 200 Hz (the P2 resonance), Hz.
@@ -145,7 +173,7 @@ pub fn axle_box_vibration(
     let bands = BandSet::thirds(opts.from_hz, opts.to_hz)?;
     let v = opts.speed_kmh / 3.6;
     let (model, _) = rolling_model(s)?;
-    let rf = effective_roughness_bands(s, base_dir, v, &bands)?;
+    let rf = roughness_bands(s, base_dir, v, &bands, opts.irregularity)?;
     let ms_r: Vec<f64> = rf.spectrum.energies();
 
     // Per band: mean-square force and axle acceleration per unit mean-square roughness.
@@ -228,15 +256,61 @@ pub fn axle_box_vibration(
             .max_by(|a, b| a.acceleration_db.total_cmp(&b.acceleration_db))
             .map_or(f64::NAN, |r| r.nominal_hz)
     };
+    let from_100: f64 = energies
+        .iter()
+        .zip(bands.iter())
+        .filter(|(_, b)| b.nominal_hz >= 100.0)
+        .map(|(e, _)| e)
+        .sum();
+    let to_db_a = |e: f64| {
+        let r = Quantity::Acceleration.reference();
+        10.0 * (e / (r * r)).log10()
+    };
     Ok(AxleBoxResult {
         model: name.into(),
         speed_kmh: opts.speed_kmh,
+        irregularity: opts.irregularity.map_or("none", |t| t.name()).into(),
         overall_db: spectrum.overall_db(),
+        overall_from_100hz_db: if from_100 > 0.0 {
+            to_db_a(from_100)
+        } else {
+            f64::NAN
+        },
         peak_hz: peak(f64::INFINITY),
         low_frequency_peak_hz: peak(200.0),
         bands: rows,
         dofs,
     })
+}
+
+/// The scenario's effective roughness on `bands` at `v` (m/s), with the long-wave
+/// irregularity `irregularity` added on the wavelength bands before the contact filter.
+fn roughness_bands(
+    s: &Scenario,
+    base_dir: &Path,
+    v: f64,
+    bands: &BandSet,
+    irregularity: Option<TrackIrregularity>,
+) -> Result<FrequencyRoughness, PipelineError> {
+    let Some(irregularity) = irregularity else {
+        return effective_roughness_bands(s, base_dir, v, bands);
+    };
+    let rail = resolve_roughness(s, &s.roughness.rail, true, base_dir)?;
+    let wheel = resolve_roughness(s, &s.roughness.wheel, false, base_dir)?;
+    let filter = contact_filter(s, &hertz_contact(s)?)?;
+    let acoustic = energy_sum("combined", &rail, &wheel);
+    let total = with_irregularity(
+        &format!("combined + {}", irregularity.name()),
+        &acoustic,
+        &irregularity.table(),
+    )
+    .with_offsets("effective", &filter);
+    Ok(to_frequency_bands(
+        &total,
+        v,
+        bands,
+        s.rolling.band_conversion,
+    )?)
 }
 
 fn axle_dof(wheel: &SeedStructure) -> Result<usize, PipelineError> {

@@ -58,6 +58,7 @@ pub mod plots;
 pub mod scenario;
 pub mod structures;
 pub mod surface_velocity;
+pub mod wheel_modes;
 
 mod error;
 

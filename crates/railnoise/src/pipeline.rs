@@ -276,7 +276,7 @@ pub fn rolling_model(s: &Scenario) -> Result<(RollingModel, HertzContact), Pipel
         0.5 * s.wheel.diameter,
         r.wheel_tread_width,
         r.wheel_hub_radius,
-        r.wheel_modes.clone(),
+        r.resolved_wheel_modes()?,
     )?;
     let h = hertz_contact(s)?;
     let contact_receptance = if s.contact.model == "hertz" {

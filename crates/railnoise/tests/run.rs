@@ -289,7 +289,12 @@ fn rolling_section_checks_name_the_key() {
             "rolling.rail_radiating_radius",
         ),
         (
-            Box::new(|s| s.rolling.wheel_modes[0].modal_mass = 0.0),
+            Box::new(|s| {
+                s.rolling.wheel_modes = railnoise_rolling::WheelModalSet::Illustrative920mm
+                    .modes()
+                    .expect("built-in set");
+                s.rolling.wheel_modes[0].modal_mass = 0.0
+            }),
             "rolling.wheel_modes[0].modal_mass",
         ),
         (

@@ -63,9 +63,67 @@ fn overall_level_is_the_energy_sum_of_the_bands() {
         .sum();
     assert_relative_eq!(r.overall_db, 10.0 * sum.log10(), epsilon = 1e-9);
     assert_eq!(r.bands.len(), 25); // 20 Hz … 5 kHz
-                                   // the bands needing λ > 2 m at 225 km/h are flagged as held
-    assert!(r.bands[0].roughness_held && r.bands[1].roughness_held);
-    assert!(!r.bands[2].roughness_held);
+    let from_100: f64 = r
+        .bands
+        .iter()
+        .filter(|b| b.nominal_hz >= 100.0)
+        .map(|b| 10f64.powf(b.acceleration_db / 10.0))
+        .sum();
+    assert_relative_eq!(
+        r.overall_from_100hz_db,
+        10.0 * from_100.log10(),
+        epsilon = 1e-9
+    );
+    // the irregularity reaches 5 m: no band is held at 225 km/h (20 Hz needs 3.5 m)
+    assert_eq!(r.irregularity, "german-low-disturbance");
+    assert!(r.bands.iter().all(|b| !b.roughness_held));
+    // acoustic roughness only: the bands needing λ > 2 m at 225 km/h are flagged as held
+    let iso = run(&Scenario::seed(), &acoustic_only());
+    assert!(iso.bands[0].roughness_held && iso.bands[1].roughness_held);
+    assert!(!iso.bands[2].roughness_held);
+}
+
+fn acoustic_only() -> AxleBoxOptions {
+    AxleBoxOptions {
+        irregularity: None,
+        ..AxleBoxOptions::default()
+    }
+}
+
+#[test]
+fn irregularity_raises_the_low_bands_and_leaves_the_high_ones() {
+    use railnoise_rolling::TrackIrregularity;
+    let s = Scenario::seed();
+    let iso = run(&s, &acoustic_only());
+    let low = run(&s, &AxleBoxOptions::default());
+    let high = run(
+        &s,
+        &AxleBoxOptions {
+            irregularity: Some(TrackIrregularity::GermanHighDisturbance),
+            ..AxleBoxOptions::default()
+        },
+    );
+    for ((i, l), h) in iso.bands.iter().zip(&low.bands).zip(&high.bands) {
+        // linear in the mean-square roughness: the acceleration follows the roughness exactly
+        assert_relative_eq!(
+            l.acceleration_db - i.acceleration_db,
+            l.roughness_db - i.roughness_db,
+            epsilon = 1e-9
+        );
+        assert!(h.roughness_db >= l.roughness_db && l.roughness_db >= i.roughness_db - 1e-12);
+        // at 225 km/h the irregularity stops at 0.316 m, i.e. above 62.5/0.316/10^0.05 = 222 Hz
+        if i.nominal_hz >= 250.0 {
+            assert_relative_eq!(l.roughness_db, i.roughness_db, epsilon = 1e-9);
+        }
+    }
+    // at 40 Hz (λ 1.56 m) the low-disturbance track is ~13 dB above the 17.1 dB ISO limit
+    let b40 = iso
+        .bands
+        .iter()
+        .position(|b| b.nominal_hz == 40.0)
+        .expect("40 Hz");
+    assert!(low.bands[b40].roughness_db - iso.bands[b40].roughness_db > 10.0);
+    assert!(high.overall_db > low.overall_db && low.overall_db > iso.overall_db);
 }
 
 fn flat_roughness(level_db: f64) -> Scenario {
@@ -86,8 +144,8 @@ fn flat_roughness(level_db: f64) -> Scenario {
 
 #[test]
 fn acceleration_is_linear_in_the_roughness() {
-    let a = run(&flat_roughness(0.0), &AxleBoxOptions::default());
-    let b = run(&flat_roughness(20.0), &AxleBoxOptions::default());
+    let a = run(&flat_roughness(0.0), &acoustic_only());
+    let b = run(&flat_roughness(20.0), &acoustic_only());
     for (x, y) in a.bands.iter().zip(&b.bands) {
         assert_relative_eq!(x.roughness_db, 0.0, epsilon = 1e-9);
         assert_relative_eq!(y.acceleration_db - x.acceleration_db, 20.0, epsilon = 1e-9);

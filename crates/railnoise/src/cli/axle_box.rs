@@ -8,6 +8,7 @@ use railnoise::axle_box::{
     SEED_SIMULATED_DB,
 };
 use railnoise::plots::{spectra_svg, Curve};
+use railnoise_rolling::TrackIrregularity;
 
 use super::CliResult;
 
@@ -20,11 +21,35 @@ pub enum Model {
     Fe,
 }
 
+/// Long-wave track irregularity added to the acoustic roughness.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Irregularity {
+    /// German low-disturbance track spectrum (the validation default).
+    GermanLowDisturbance,
+    /// German high-disturbance track spectrum.
+    GermanHighDisturbance,
+    /// None: the scenario's acoustic roughness only (the sensitivity case).
+    None,
+}
+
+impl Irregularity {
+    fn spectrum(self) -> Option<TrackIrregularity> {
+        match self {
+            Irregularity::GermanLowDisturbance => Some(TrackIrregularity::GermanLowDisturbance),
+            Irregularity::GermanHighDisturbance => Some(TrackIrregularity::GermanHighDisturbance),
+            Irregularity::None => None,
+        }
+    }
+}
+
 #[derive(Args)]
 #[command(
     after_help = "Roughness (contact filter included) drives p = R/(a_w + a_r + a_c); the axle box \
                   follows the axle: A = −ω² H_axle p. Levels are dB re 1e-6 m/s², the overall level \
-                  is the energy sum over the bands. The seed (§2.3, CR400BF at 225 km/h) measured \
+                  is the energy sum over the bands (also given from 100 Hz up). By default the German \
+                  low-disturbance track spectrum (S = A_v Ω_c²/((Ω² + Ω_r²)(Ω² + Ω_c²)), one-sided) is \
+                  added to the acoustic roughness on the wavelength bands 5 m … 0.316 m: the acoustic \
+                  tables are a smooth rail at the 0.6–3 m wavelengths that drive the P2 resonance. The seed (§2.3, CR400BF at 225 km/h) measured \
                   152.7 dB and simulated 149.8 dB, with the main peak at 40 Hz."
 )]
 pub struct AxleBoxArgs {
@@ -42,6 +67,9 @@ pub struct AxleBoxArgs {
     /// Highest band's nominal centre, Hz.
     #[arg(long, default_value_t = 5000.0)]
     to: f64,
+    /// Long-wave track irregularity added to the acoustic roughness (5 m … 0.316 m).
+    #[arg(long, value_enum, default_value_t = Irregularity::GermanLowDisturbance)]
+    irregularity: Irregularity,
     /// FE frequencies per 1/3-octave band.
     #[arg(long = "per-band", default_value_t = 3)]
     per_band: usize,
@@ -75,6 +103,7 @@ pub fn run(a: AxleBoxArgs) -> CliResult {
         from_hz: a.from,
         to_hz: a.to,
         model,
+        irregularity: a.irregularity.spectrum(),
         store_dir: a.out.clone(),
     };
     let bar = indicatif::ProgressBar::hidden();
@@ -145,9 +174,9 @@ pub fn run(a: AxleBoxArgs) -> CliResult {
         );
     }
     text += &format!(
-        "overall {:.1} dB re 1e-6 m/s² (seed: {SEED_MEASURED_DB} measured, {SEED_SIMULATED_DB} simulated); \
-         peak {} Hz, below 200 Hz {} Hz (seed: {SEED_PEAK_HZ} Hz)\n",
-        r.overall_db, r.peak_hz, r.low_frequency_peak_hz
+        "overall {:.1} dB re 1e-6 m/s² (seed: {SEED_MEASURED_DB} measured, {SEED_SIMULATED_DB} simulated), \
+         {:.1} dB from 100 Hz; irregularity {}; peak {} Hz, below 200 Hz {} Hz (seed: {SEED_PEAK_HZ} Hz)\n",
+        r.overall_db, r.overall_from_100hz_db, r.irregularity, r.peak_hz, r.low_frequency_peak_hz
     );
     super::print_text(&text)
 }

@@ -14,6 +14,7 @@ mod verify;
 mod verify_acoustic;
 mod verify_flow;
 mod verify_structure;
+mod wheel_modes;
 
 use clap::{Parser, Subcommand};
 
@@ -70,6 +71,8 @@ enum Command {
     AxleBox(axle_box::AxleBoxArgs),
     /// Surface vibration of the FE wheel or track for a contact-force spectrum (tables, VTU).
     SurfaceVelocity(surface::SurfaceArgs),
+    /// The analytic path's modal wheel from the FE wheel's modes (a mode table CSV).
+    WheelModes(wheel_modes::WheelModesArgs),
 }
 
 /// Parse the command line, run the command, map errors to exit codes.
@@ -89,6 +92,7 @@ pub fn main() -> std::process::ExitCode {
         Command::Mesh(cmd) => mesh::run(cmd),
         Command::AxleBox(args) => axle_box::run(args),
         Command::SurfaceVelocity(args) => surface::run(args),
+        Command::WheelModes(args) => wheel_modes::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

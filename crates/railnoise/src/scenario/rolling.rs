@@ -2,7 +2,7 @@
 //! other sections (`operation`, `wheel`, `rail`, `fastener`, `slab_track`, `contact`,
 //! `roughness`, `bands`, `receivers`) do not already hold.
 
-use railnoise_rolling::{BandConversion, WheelMode};
+use railnoise_rolling::{BandConversion, WheelModalSet, WheelMode};
 use serde::{Deserialize, Serialize};
 
 /// A roughness spectrum given in the scenario; name it in `roughness.rail` or `roughness.wheel`.
@@ -65,8 +65,13 @@ pub struct Rolling {
     pub wheel_tread_width: f64,
     /// Wheel hub radius, m. Seed: 0.12.
     pub wheel_hub_radius: f64,
-    /// Wheel modes at the contact point. Seed: the illustrative 920 mm set of
-    /// `railnoise_rolling::ModalWheel::default_920mm` (not CRH3 data).
+    /// Named wheel modal set, used when `wheel_modes` is empty: "fe-seed" (the seed's FE
+    /// wheel, `fixtures/wheel/fe_seed_wheel_modes.csv`) or "illustrative-920mm" (literature
+    /// pattern, not CRH3 data). Seed: "fe-seed".
+    #[serde(default)]
+    pub wheel_modal_set: WheelModalSet,
+    /// Wheel modes at the contact point; when given, they replace `wheel_modal_set`. Seed: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub wheel_modes: Vec<WheelMode>,
     /// CNOSSOS-EU track transfer for the comparison: "monoblock-soft", "monoblock-medium",
     /// "monoblock-hard", "biblock-soft", "biblock-medium", "biblock-hard", "wood", "direct-fastening".
@@ -99,7 +104,8 @@ impl Rolling {
             slab_surface_height: -0.2,
             wheel_tread_width: 0.135,
             wheel_hub_radius: 0.12,
-            wheel_modes: railnoise_rolling::ModalWheel::default_920mm(2000.0).modes,
+            wheel_modal_set: WheelModalSet::FeSeed,
+            wheel_modes: vec![],
             cnossos_track: "monoblock-soft".into(),
             cnossos_wheel: "920mm".into(),
             cnossos_contact_filter: "50kN-920mm".into(),
@@ -110,6 +116,17 @@ impl Rolling {
                 train_length: 200.0,
             },
             roughness_tables: vec![],
+        }
+    }
+}
+
+impl Rolling {
+    /// The wheel modes used: `wheel_modes` when given, else those of `wheel_modal_set`.
+    pub fn resolved_wheel_modes(&self) -> Result<Vec<WheelMode>, railnoise_rolling::RollingError> {
+        if self.wheel_modes.is_empty() {
+            self.wheel_modal_set.modes()
+        } else {
+            Ok(self.wheel_modes.clone())
         }
     }
 }
