@@ -60,6 +60,7 @@ pub mod scenario;
 pub mod store;
 pub mod structures;
 pub mod surface_velocity;
+pub mod wheel_modes;
 
 mod error;
 
