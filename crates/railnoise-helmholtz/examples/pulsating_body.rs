@@ -75,7 +75,8 @@ fn run() -> Result<bool, Box<dyn std::error::Error>> {
     for r in [1.0, 5.0, 25.0] {
         let d = r / 3f64.sqrt();
         let p = model.evaluate(&sol, [d, d, d])?;
-        let exact = air.density * air.speed_of_sound * v0 * ika / (1.0 + ika) * (a / r)
+        let exact = air.density * air.speed_of_sound * v0 * ika / (1.0 + ika)
+            * (a / r)
             * c64::new(0.0, -k * (r - a)).exp();
         let e = (p - exact).norm() / exact.norm();
         worst = worst.max(e);
@@ -86,6 +87,9 @@ fn run() -> Result<bool, Box<dyn std::error::Error>> {
         );
     }
     let ok = worst < 1e-2;
-    println!("{}: worst relative error {worst:.2e} (limit 1e-2)", if ok { "ok" } else { "MISMATCH" });
+    println!(
+        "{}: worst relative error {worst:.2e} (limit 1e-2)",
+        if ok { "ok" } else { "MISMATCH" }
+    );
     Ok(ok)
 }
