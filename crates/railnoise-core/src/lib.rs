@@ -106,3 +106,8 @@ pub fn check_positive(field: &str, value: f64) -> Result<f64, CoreError> {
     }
     Ok(value)
 }
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -284,3 +284,8 @@ pub use source::{AcousticSource, SourceSum};
 pub use space::{quadratic_of, CellBlock, FaceBlock, FeSpace};
 pub use sparse::{Lift, Scalar, SparseMatrix, SparsityPattern};
 pub use values::{map_point, FaceValues, FeValues, Jacobian};
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

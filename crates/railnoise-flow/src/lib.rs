@@ -186,3 +186,8 @@ pub use observer::{
 pub use poisson::{PoissonSolver, PressureBc};
 pub use solver::{FlowConfig, FlowSolver, Smagorinsky, StepReport, TimeStep};
 pub use wheel_rail::{Frame, Resolution, WheelRailCase};
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -157,3 +157,8 @@ pub use locate::PointLocator;
 pub use sweep::{sweep_bands, BandPlan, SweepOutputs};
 
 pub use error::HelmholtzError;
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -164,3 +164,8 @@ pub use track::{
     AcousticDomainSpec, TrackSpec,
 };
 pub use vtu::{Field, VtuWriter};
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -133,3 +133,8 @@ pub use narrowband::{band_edges, Narrowband};
 pub use timeseries::{band_spl, BandSpl};
 pub use weighting::{a1000_db, c1000_db, pole_frequencies_hz, Weighting, IEC_61672_TABLE_3};
 pub use welch::{welch, WelchConfig, WelchPsd, Window};
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

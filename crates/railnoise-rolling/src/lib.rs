@@ -157,3 +157,8 @@ pub use track::{
     BeamTheory, ContinuousTrack, DiscreteTrack, Elastic, LoadPosition, RailBeam, Support,
 };
 pub use wheel::{ModalWheel, ModeFamily, WheelModalSet, WheelMode};
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -175,3 +175,8 @@ pub use seed::{
 };
 pub use store::SweepStore;
 pub use timoshenko::{BeamSupport, TimoshenkoBeam};
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
