@@ -1,0 +1,63 @@
+//! The crate's error type.
+
+use thiserror::Error;
+
+/// Errors of the Lighthill stage. Each names the option, the value and what is allowed,
+/// and keeps the source error of the crate it came from.
+#[derive(Debug, Error)]
+pub enum LighthillError {
+    /// A parameter lies outside its allowed range (or is NaN/infinite).
+    #[error("{field} = {value} is out of range; allowed {allowed}")]
+    OutOfRange {
+        /// The option's name.
+        field: String,
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        allowed: String,
+    },
+    /// Settings that cannot work together.
+    #[error("{field}: {message}")]
+    Inconsistent {
+        /// The setting at fault.
+        field: String,
+        /// Why.
+        message: String,
+    },
+    /// A buffer would exceed the memory limit.
+    #[error(
+        "{what} needs {needed_bytes} bytes, above the limit of {limit_bytes} bytes \
+         (reduce the source region, the number of bins or the number of Welch blocks)"
+    )]
+    Memory {
+        /// What would be allocated.
+        what: String,
+        /// Bytes needed.
+        needed_bytes: u64,
+        /// The limit.
+        limit_bytes: u64,
+    },
+    /// From the finite-element layer.
+    #[error("finite elements")]
+    Fem(#[from] railnoise_fem::FemError),
+    /// From the acoustic solver.
+    #[error("acoustic solver")]
+    Helmholtz(#[from] railnoise_helmholtz::HelmholtzError),
+    /// From the mesh generators.
+    #[error("mesh")]
+    Mesh(#[from] railnoise_mesh::MeshError),
+    /// From the flow solver.
+    #[error("flow")]
+    Flow(#[from] railnoise_flow::FlowError),
+}
+
+pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), LighthillError> {
+    if !(value >= lo && value <= hi) {
+        return Err(LighthillError::OutOfRange {
+            field: field.into(),
+            value,
+            allowed: format!("[{lo}, {hi}]"),
+        });
+    }
+    Ok(())
+}

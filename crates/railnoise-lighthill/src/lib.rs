@@ -1,0 +1,146 @@
+//! # railnoise-lighthill: Lighthill's analogy, from LES snapshots to acoustic sources
+//!
+//! The aerodynamic-noise source of the seed paper (§3.2, eq. 5–7): the near-field LES
+//! (railnoise-flow) gives the velocity; this crate forms Lighthill's tensor, transforms it
+//! to the frequency domain in Welch blocks, tapers it at the edges of the source region,
+//! and maps it onto the acoustic mesh as a weak-form volume source
+//! ([`LighthillSource`], a `railnoise_fem::AcousticSource`). The acoustic solve is the
+//! helmholtz crate's (the same domain as rolling noise, through the main crate's
+//! `BandSolver`).
+//!
+//! ## Equations
+//!
+//! Lighthill's equation ∂²ρ'/∂t² − c₀²∇²ρ' = ∂_i∂_j T_ij with the seed's full tensor
+//! T_ij = ρu_iu_j − e_ij + δ_ij(p − c₀²ρ'). Kept: **T_ij = ρ₀u_iu_j** (Pa). Dropped, and why:
+//!
+//! * the viscous stress e_ij: its ratio to ρu_iu_j is 1/Re; at 350 km/h over a wheel,
+//!   Re ≈ 6·10⁶;
+//! * the entropy term δ_ij(p − c₀²ρ'): zero for isentropic flow (no heat sources; the LES
+//!   is isothermal);
+//! * ρ → ρ₀: the LES is incompressible; density fluctuations are O(M²) ≈ 0.08 at M = 0.29.
+//!
+//! With p = c₀²ρ' and e^{+iωt} (the project's convention; k = ω/c₀), the transform obeys
+//!
+//! ∇²p̂ + k²p̂ = −∂_i∂_jT̂_ij.
+//!
+//! The helmholtz crate's weak form is ∫(∇N_a·∇p − k²N_a p) dV + (boundary and
+//! infinite-element terms) = f_a for ∇²p + k²p = −s with f_a = ∫N_a s dV. Here
+//! s = ∂_i∂_jT̂_ij; one integration by parts (the boundary term vanishes because the taper
+//! brings T̂ to zero at the region's faces) gives
+//!
+//! **f_a = −∫ ∂_iN_a ∂_jT̂_ij dV**, no factor of ω.
+//!
+//! Sign check: the free-field solution is p̂ = ∫ T̂_ij ∂_i∂_jG dV, G = e^{−ikr}/(4πr), whose
+//! far field is −k² x̂_ix̂_j T̃_ij(kx̂) e^{−ikr}/(4πr) ([`exact::gaussian_quadrupole`]);
+//! the verification below matches it in amplitude and phase.
+//!
+//! **Why one derivative on each side** (not ∫ ∂_i∂_jN_a T̂_ij dV): with C⁰ elements the
+//! second derivatives of N_a have jumps across faces; the twice-integrated form needs face
+//! terms (and vanishes on linear elements). ∂_jT̂_ij = D_i is computed once per bin on the
+//! LES grid by second-order central differences (one-sided at the region's faces, where the
+//! taper makes T̂ ≈ 0) and interpolated trilinearly to the acoustic quadrature points. The
+//! discrete source has exactly zero monopole moment (Σ_a N_a = 1 ⇒ Σ_a f_a = 0).
+//!
+//! ## Time: Welch blocks and a streaming DFT ([`WelchPlan`], [`LighthillAccumulator`])
+//!
+//! Samples are snapshots every `sample_dt` (snapshot interval × LES step) after
+//! `start_step` (the start-up transient). Block b holds samples b·hop .. b·hop + N with the
+//! periodic Hann window w_m = sin²(πm/N) (50 % overlap by default). For each kept bin k
+//! (1 ≤ k < N/2; [`WelchPlan::for_bands`] keeps the bins inside the requested bands and
+//! below the resolved cut-off) the accumulator adds, at each sample,
+//! X_k += w_m e^{−2πikm/N} T(t_m) for every region cell and component — a streaming DFT:
+//! its memory is ⌈N/hop⌉ open blocks × bins × cells × 6 complex values, independent of the
+//! number of steps. **Mean removal**: per block, exactly: the block mean T̄ is accumulated
+//! alongside and X_k − T̄ W_k (W_k the window's own DFT) is the DFT of T − T̄ (for the Hann
+//! window W_k = 0 for k ≥ 2, so only bin 1 changes). Finished blocks are scaled to the
+//! **power amplitude** T̂_k = 2X_k/√(N Σw²): Σ_k |T̂_k|²/2 over a band's bins is that band's
+//! mean square (Welch's PSD × bin width), so band levels from any window are
+//! power-correct. A pure tone at bin k appears as √(2/3)·A in bin k and −A/√6 in k ± 1
+//! (phase referred to the block's first sample). Finished blocks are kept until
+//! `max_blocks` (the memory is estimated and checked against a limit up front:
+//! [`LighthillError::Memory`]).
+//!
+//! ## Space: region and taper ([`SourceRegion`])
+//!
+//! The LES cells whose centres lie in a box, with a Tukey window per axis: 1 inside, a cos²
+//! ramp sin²(πd/(2α)) over the fraction α of the length at each end, 0 at the outermost
+//! centres. The taper multiplies T̂ (it is time-independent, so it commutes with the DFT).
+//! A truncated source radiates its cut (the dropped face term ∮N T̂_ij n_j): the taper makes
+//! it smooth and small (checked below).
+//!
+//! ## Band levels
+//!
+//! Per band, every kept bin of every Welch block is one right-hand side; the band's mean
+//! square at a receiver is the mean over blocks of Σ_bins |p̂|²/2 (pressures averaged, not
+//! source spectra). One factorisation per band (at the band centre) serves all of them;
+//! the difference to per-bin factorisations is measured (vortex pair: −0.23 dB with the tone
+//! and its two Hann side bins at ±25 % frequency).
+//!
+//! ## Verification ([`verify`]; `railnoise verify quadrupole|vortex-pair`)
+//!
+//! Measured with the test binary's coarse settings (`cargo test -p railnoise-lighthill
+//! --test verification -- --nocapture`) and the CLI defaults:
+//!
+//! | case | coarse (test) | CLI default |
+//! |---|---|---|
+//! | Gaussian quadrupole, kσ = 1, FE octant ball + IE order 4: far field (50σ) rel. error | 8.9e-3 (3 604 DOFs) | 4.1e-3 (13 044 DOFs) |
+//! | directivity max error | 0.18 dB | 0.065 dB |
+//! | co-rotating Lamb–Oseen pair, kr₀ = 0.1, complex p̂ at 40 and 100 r₀ | 0.076 (18 363 DOFs) | 0.075 |
+//! | U⁸: fitted exponent over 10, 20, 40 m/s (closed form 7.880, roll-off of the Gaussian) | 7.879 | |
+//! | taper: convected vortex cut by the box, re the pair's level | −24.9 dB (untapered +9.8 dB) | |
+//!
+//! The vortex pair is a **prescribed** analytic field (two Lamb–Oseen vortices rotating at
+//! Ω = Γ/(4πr₀²)) sampled on a grid and fed through the accumulator, mapping and a 2-D FE
+//! slab (y–z plane, rigid x faces, cylindrical infinite elements), not the LES's own pair:
+//! the LES's viscosity and outflow would let the cores merge within a few turns. The
+//! closed form is Müller & Obermeier's rotating quadrupole
+//! p̂ = −iρΓ⁴/(64π³r₀⁴c²) H₂⁽²⁾(kr) e^{−2iθ} ([`exact::corotating_pair`]).
+//!
+//! ## Cost
+//!
+//! * Accumulation: per sample, cells × bins × 6 complex multiply-adds per open block
+//!   (parallel over cells); on the 36 864-cell vortex-pair grid, 128 samples take 0.9–3 s
+//!   (dev profile, shared machine).
+//! * Mapping ([`SourceMapping::new`], once per mesh and region): the acoustic cells that
+//!   overlap the region, with a Gauss rule of ⌈h_cell/Δx_LES⌉ + 1 points per direction
+//!   (≤ 16) so the quadrature samples every LES cell; 0.12–1.2 s for 34k–343k points.
+//! * Right-hand side per bin and block: O(points × nodes per cell); 1e-3 s for the
+//!   quadrupole's 34k points, ≈ 1.3 s for the vortex slab (its outer cells take 16³ points).
+//!   It grows linearly with the LES cells in the region and the number of bins × blocks;
+//!   the factorisation (once per band) is the acoustic chain's.
+//!
+//! ## Current limitations
+//!
+//! * Low-frequency quadrupoles: at kσ ≲ 0.1 the radiated field is a small remainder of a
+//!   near field ≈ 2/(kR)² larger at the FE boundary, so the FE's near-field error is
+//!   amplified (kσ = 0.03: 55 % far-field error on the coarse mesh, 0.4 % near field).
+//!   Refine the mesh or put receivers where the near field has decayed; the U⁸ test stays
+//!   at kσ ≥ 0.12.
+//! * The Welch band level of a tone solved bin by bin at the bins' own ω is biased by the
+//!   Hann side bins (+0.5 dB for a tone at a bin centre); the band factorisation removes
+//!   that bias for tones but not for broadband sources (there it is the approximation).
+//! * The right-hand side re-tabulates each acoustic cell's quadrature per bin (no stored
+//!   gradients, to keep memory low): expensive for coarse acoustic cells over a fine LES.
+//! * The LES cells must be at least as fine as the acoustic mesh's features of the source;
+//!   the interpolation is trilinear and the derivatives second order.
+//! * Errors inside `FlowObserver::observe` are reported as `FlowError::Inconsistent` with
+//!   this crate's message (the flow crate's trait fixes the error type).
+//! * No reader for external (OpenFOAM, VTK) velocity series yet; no wall model, so the
+//!   LES's resolved cut-off (railnoise-flow's `WheelRailCase::resolution`) bounds the bins.
+//! * The seed's aero stage (LES → accumulator → BandSolver in `railnoise run`) is not
+//!   wired in yet.
+
+mod accumulator;
+pub mod domain;
+mod error;
+pub mod exact;
+mod mapping;
+mod region;
+pub mod verify;
+mod welch;
+
+pub use accumulator::{BlockSpectrum, LighthillAccumulator, Tensor6};
+pub use error::LighthillError;
+pub use mapping::{divergence, LighthillSource, SourceMapping};
+pub use region::{tukey, SourceRegion};
+pub use welch::WelchPlan;

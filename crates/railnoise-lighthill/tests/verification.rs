@@ -1,0 +1,71 @@
+//! The chain against exact solutions: Gaussian quadrupole, co-rotating vortex pair, U⁸
+//! scaling, and the taper. Coarse settings (the CLI's defaults are finer); tolerances sit
+//! about 1.5× above the measured values quoted in each test.
+
+use railnoise_lighthill::verify::{
+    quadrupole, speed_sweep, taper_leak, vortex_pair, QuadrupoleOptions, VortexPairOptions,
+};
+
+fn coarse_pair() -> VortexPairOptions {
+    VortexPairOptions {
+        cells_per_r0: 2.0,
+        grid_cells_per_r0: 6.0,
+        ie_order: 6,
+        blocks: 2,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn gaussian_quadrupole_far_field() {
+    let o = QuadrupoleOptions {
+        radius_sigmas: 3.0,
+        cells_per_sigma: 2.0,
+        grid_cells_per_sigma: 6.0,
+        ..Default::default()
+    };
+    let r = quadrupole(&o).unwrap();
+    println!("{r:?}");
+    // measured 8.9e-3, 0.18 dB, 7.9e-3
+    assert!(r.rel_error_far_field < 0.015, "{}", r.rel_error_far_field);
+    assert!(
+        r.directivity_max_error_db < 0.3,
+        "{}",
+        r.directivity_max_error_db
+    );
+    assert!(r.rel_error_near < 0.012, "{}", r.rel_error_near);
+}
+
+#[test]
+fn corotating_vortex_pair() {
+    let r = vortex_pair(&coarse_pair()).unwrap();
+    println!("{r:?}");
+    // measured 0.076, 0.48 dB (Hann leakage into the side bins solved at their own ω),
+    // band approximation −0.23 dB
+    assert!(r.rel_error < 0.11, "{}", r.rel_error);
+    assert!(r.level_error_db < 0.7, "{}", r.level_error_db);
+    assert!(
+        r.band_approximation_db.abs() < 0.4,
+        "{}",
+        r.band_approximation_db
+    );
+}
+
+#[test]
+fn u8_scaling() {
+    let r = speed_sweep(&[10.0, 20.0, 40.0], 0.1).unwrap();
+    println!("{r:?}");
+    // measured 7.8793 against the closed form's 7.8797; level error 1.19 dB (lowest speed)
+    assert!((r.exponent - r.exact_exponent).abs() < 0.02, "{r:?}");
+    assert!((r.exact_exponent - 8.0).abs() < 0.2, "{r:?}");
+    assert!(r.level_error_db < 1.8, "{r:?}");
+}
+
+#[test]
+fn taper_suppresses_truncation() {
+    let r = taper_leak(&coarse_pair(), 20.0).unwrap();
+    println!("{r:?}");
+    // measured: −24.9 dB re the pair's radiation with the taper, +9.8 dB without
+    assert!(r.tapered_db < -20.0, "{r:?}");
+    assert!(r.untapered_db - r.tapered_db > 30.0, "{r:?}");
+}
