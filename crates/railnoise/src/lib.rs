@@ -56,6 +56,7 @@ pub mod band_solver;
 pub mod pipeline;
 pub mod plots;
 pub mod scenario;
+pub mod stages;
 pub mod store;
 pub mod structures;
 pub mod surface_velocity;

@@ -7,19 +7,20 @@
 
 use std::path::{Path, PathBuf};
 
-use railnoise_core::{BandSet, CoreError, Quantity, Receiver, Spectrum};
+use railnoise_core::{BandSet, CoreError, Quantity, Spectrum};
 use railnoise_post::{PostError, Weighting};
 use railnoise_rolling::contact::correlated_filter_band_db;
 use railnoise_rolling::radiation::passby_geometry;
 use railnoise_rolling::roughness::{energy_sum, to_frequency_bands};
 use railnoise_rolling::{
-    cnossos, hertz, BandConversion, BandTransfer, BeamTheory, ContinuousTrack, DiscreteTrack,
-    Elastic, HertzContact, HertzInput, LoadPosition, ModalWheel, PassBy, RailBeam, RollingError,
+    cnossos, hertz, BandTransfer, BeamTheory, ContinuousTrack, DiscreteTrack, Elastic,
+    HertzContact, HertzInput, LoadPosition, ModalWheel, PassBy, RailBeam, RollingError,
     RollingModel, SourceGeometry, Support, TableRoughness, TrackModel,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::scenario::{ContactFilterChoice, ContactModel, TrackModelChoice};
 use crate::{Scenario, ScenarioError};
 
 /// Errors of a pipeline run.
@@ -54,7 +55,7 @@ pub enum PipelineError {
 }
 
 /// A spectrum with its A-weighted overall level, for the JSON tables.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct LabelledSpectrum {
     /// What it is.
     pub name: String,
@@ -67,7 +68,7 @@ pub struct LabelledSpectrum {
 }
 
 /// The sound pressure at one receiver.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ReceiverResult {
     /// Receiver set.
     pub set: String,
@@ -88,7 +89,7 @@ pub struct ReceiverResult {
 }
 
 /// The CNOSSOS-EU comparison at the scenario's speed.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CnossosComparison {
     /// CNOSSOS total effective roughness L_R,TOT, dB re 1 µm.
     pub roughness: LabelledSpectrum,
@@ -107,7 +108,7 @@ pub struct CnossosComparison {
 }
 
 /// Everything a rolling run produces.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RollingResults {
     /// Scenario title.
     pub title: String,
@@ -123,6 +124,11 @@ pub struct RollingResults {
     pub roughness: LabelledSpectrum,
     /// Bands where the roughness table's end value was held.
     pub roughness_held_bands_hz: Vec<f64>,
+    /// The effective roughness by each of the three wavelength → frequency rules.
+    pub roughness_by_rule: Vec<LabelledSpectrum>,
+    /// Per wavelength band: wavelength (m), rail, wheel, combined, contact filter, effective
+    /// roughness (dB re 1 µm).
+    pub roughness_wavelength_rows: Vec<[f64; 6]>,
     /// Per-band transfers per unit roughness.
     pub transfers: Vec<BandTransfer>,
     /// Force (dB re 1 N), and wheel, rail and slab velocities (dB re 1e-9 m/s).
@@ -139,6 +145,25 @@ pub struct RollingResults {
     pub passby_dba: f64,
     /// The CNOSSOS-EU comparison (1/3 octaves within 50 Hz–10 kHz only).
     pub cnossos: Option<CnossosComparison>,
+    /// Directivity on each receiver arc.
+    pub directivity: Vec<Directivity>,
+}
+
+/// Overall A-weighted SPL on one receiver arc, per component, in angle order.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Directivity {
+    /// Receiver set.
+    pub set: String,
+    /// Angles from the horizontal field side (+y) towards up (+z), degrees.
+    pub angles_deg: Vec<f64>,
+    /// Rail, dB(A).
+    pub rail_dba: Vec<f64>,
+    /// Wheel, dB(A).
+    pub wheel_dba: Vec<f64>,
+    /// Slab, dB(A).
+    pub slab_dba: Vec<f64>,
+    /// Total, dB(A).
+    pub total_dba: Vec<f64>,
 }
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> PipelineError {
@@ -255,25 +280,24 @@ pub fn rolling_model(s: &Scenario) -> Result<(RollingModel, HertzContact), Pipel
     let rail = rail_beam(s);
     let d = s.fastener.spacing;
     let sup = support_per_fastener(s);
-    let track = match r.track_model.as_str() {
-        "euler-bernoulli-continuous" => TrackModel::Continuous(ContinuousTrack::new(
-            rail,
-            per_metre(&sup, d),
-            BeamTheory::EulerBernoulli,
-        )?),
-        "timoshenko-continuous" => TrackModel::Continuous(ContinuousTrack::new(
-            rail,
-            per_metre(&sup, d),
-            BeamTheory::Timoshenko,
-        )?),
-        _ => TrackModel::Discrete(DiscreteTrack::new(
-            rail,
-            sup,
-            d,
-            r.discrete_supports as usize,
-            LoadPosition::MidSpan,
-        )?),
-    };
+    let track =
+        match r.track_model {
+            TrackModelChoice::EulerBernoulliContinuous => TrackModel::Continuous(
+                ContinuousTrack::new(rail, per_metre(&sup, d), BeamTheory::EulerBernoulli)?,
+            ),
+            TrackModelChoice::TimoshenkoContinuous => TrackModel::Continuous(ContinuousTrack::new(
+                rail,
+                per_metre(&sup, d),
+                BeamTheory::Timoshenko,
+            )?),
+            TrackModelChoice::TimoshenkoDiscrete => TrackModel::Discrete(DiscreteTrack::new(
+                rail,
+                sup,
+                d,
+                r.discrete_supports as usize,
+                LoadPosition::MidSpan,
+            )?),
+        };
     let wheel = ModalWheel::new(
         s.wheel.unsprung_mass,
         0.5 * s.wheel.diameter,
@@ -282,10 +306,9 @@ pub fn rolling_model(s: &Scenario) -> Result<(RollingModel, HertzContact), Pipel
         r.wheel_modes.clone(),
     )?;
     let h = hertz_contact(s)?;
-    let contact_receptance = if s.contact.model == "hertz" {
-        h.receptance()
-    } else {
-        s.contact.receptance
+    let contact_receptance = match s.contact.model {
+        ContactModel::Hertz => h.receptance(),
+        ContactModel::Fixed => s.contact.receptance,
     };
     Ok((
         RollingModel {
@@ -315,11 +338,11 @@ pub(crate) fn contact_filter(
     h: &HertzContact,
 ) -> Result<Box<dyn Fn(i32) -> f64>, PipelineError> {
     let a = h.semi_axis_x;
-    Ok(match s.rolling.contact_filter.as_str() {
-        "analytic" => Box::new(move |w| correlated_filter_band_db(w, a)),
-        "none" => Box::new(|_| 0.0),
-        name => {
-            let t = TableRoughness::cnossos_contact_filter(name)?;
+    Ok(match &s.rolling.contact_filter {
+        ContactFilterChoice::Analytic => Box::new(move |w| correlated_filter_band_db(w, a)),
+        ContactFilterChoice::None => Box::new(|_| 0.0),
+        ContactFilterChoice::Cnossos(name) => {
+            let t = TableRoughness::cnossos_contact_filter(name.as_str())?;
             Box::new(move |w| t.level_held(w).0)
         }
     })
@@ -345,7 +368,11 @@ pub fn effective_roughness_bands(
     )?)
 }
 
-fn labelled(name: &str, s: &Spectrum, sound: bool) -> Result<LabelledSpectrum, PipelineError> {
+pub(crate) fn labelled(
+    name: &str,
+    s: &Spectrum,
+    sound: bool,
+) -> Result<LabelledSpectrum, PipelineError> {
     let overall_dba = if sound {
         Some(railnoise_post::overall_db(s, Weighting::A)?)
     } else {
@@ -359,7 +386,7 @@ fn labelled(name: &str, s: &Spectrum, sound: bool) -> Result<LabelledSpectrum, P
     })
 }
 
-fn spectrum_from(
+pub(crate) fn spectrum_from(
     bands: &BandSet,
     q: Quantity,
     energies: impl Iterator<Item = f64>,
@@ -454,99 +481,52 @@ fn json(value: &impl Serialize) -> String {
     serde_json::to_string_pretty(value).expect("results serialise to JSON")
 }
 
-/// Run the analytic rolling path of `s`. `base_dir` resolves relative roughness CSV paths;
-/// with `out`, each stage's tables are written into it as the stage finishes.
+/// Run the analytic rolling path of `s` without a store (every stage computed) and write its
+/// tables into `writer`. `base_dir` resolves relative roughness CSV paths.
 pub fn run_rolling(
     s: &Scenario,
     base_dir: &Path,
     writer: &mut Writer,
 ) -> Result<RollingResults, PipelineError> {
-    s.validate()?;
-    let bands = s.bands.band_set()?;
-    let v = s.operation.speed_m_per_s();
-    let (model, h) = rolling_model(s)?;
+    let (results, _) = crate::stages::run_stages(s, base_dir, None)?;
+    write_tables(&results, &s.bands.band_set()?, writer)?;
+    Ok(results)
+}
 
-    // Stage 1: roughness on wavelength bands.
-    let rail_r = resolve_roughness(s, &s.roughness.rail, true, base_dir)?;
-    let wheel_r = resolve_roughness(s, &s.roughness.wheel, false, base_dir)?;
-    let combined = energy_sum("combined", &rail_r, &wheel_r);
-    let filter = contact_filter(s, &h)?;
-    let effective = combined.with_offsets("effective", &filter);
+/// Write the CSV tables of a run on `bands` (formatting only: every number comes from `r`).
+pub fn write_tables(
+    r: &RollingResults,
+    bands: &BandSet,
+    writer: &mut Writer,
+) -> Result<(), PipelineError> {
+    let strings = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<String>>();
     {
-        let rows: Vec<Vec<String>> = combined
-            .levels
+        let rows: Vec<Vec<String>> = r
+            .roughness_wavelength_rows
             .iter()
-            .zip(&effective.levels)
-            .map(|(&(w, lc), &(_, le))| {
-                vec![
-                    format!("{:.6}", 10f64.powf(w as f64 / 10.0)),
-                    f(rail_r.level_held(w).0),
-                    f(wheel_r.level_held(w).0),
-                    f(lc),
-                    f(filter(w)),
-                    f(le),
-                ]
+            .map(|row| {
+                let mut v = vec![format!("{:.6}", row[0])];
+                v.extend(row[1..].iter().map(|&x| f(x)));
+                v
             })
             .collect();
-        let headers: Vec<String> = [
+        let headers = strings(&[
             "wavelength_m",
             "rail_db",
             "wheel_db",
             "combined_db",
             "contact_filter_db",
             "effective_db",
-        ]
-        .iter()
-        .map(|x| x.to_string())
-        .collect();
+        ]);
         writer.write("roughness.csv", &csv_table(&headers, &rows))?;
     }
-
-    // Stage 2: roughness on frequency bands (the chosen rule and the two alternatives).
-    let rule = s.rolling.band_conversion;
-    let rf = to_frequency_bands(&effective, v, &bands, rule)?;
-    let roughness = labelled("effective_roughness_db", &rf.spectrum, false)?;
     {
-        let mut cols = vec![roughness.clone()];
-        for (name, r) in [
-            ("band_overlap_db", BandConversion::BandOverlap),
-            (
-                "energy_log_interpolation_db",
-                BandConversion::EnergyLogInterpolation,
-            ),
-            (
-                "level_linear_interpolation_db",
-                BandConversion::LevelLinearInterpolation,
-            ),
-        ] {
-            let alt = to_frequency_bands(&effective, v, &bands, r)?;
-            cols.push(labelled(name, &alt.spectrum, false)?);
-        }
-        let refs: Vec<&LabelledSpectrum> = cols.iter().collect();
-        writer.write("excitation.csv", &band_csv(&bands, &refs))?;
+        let mut cols = vec![&r.roughness];
+        cols.extend(r.roughness_by_rule.iter());
+        writer.write("excitation.csv", &band_csv(bands, &cols))?;
     }
-    let ms_r: Vec<f64> = rf.spectrum.energies();
-
-    // Stage 3: dynamics and radiation per unit roughness.
-    let receivers: Vec<(String, Receiver)> = s
-        .receivers
-        .iter()
-        .flat_map(|set| {
-            set.receivers
-                .iter()
-                .map(move |r| (set.name.clone(), r.clone()))
-        })
-        .collect();
-    let plain: Vec<Receiver> = receivers.iter().map(|(_, r)| r.clone()).collect();
-    let pb = PassBy {
-        distance: s.rolling.passby.distance,
-        height: s.rolling.passby.height,
-        axles: s.rolling.passby.axles,
-        length: s.rolling.passby.train_length,
-    };
-    let transfers = model.band_transfers(&bands, &plain, Some(&pb))?;
     {
-        let headers: Vec<String> = [
+        let headers = strings(&[
             "band_hz",
             "wheel_receptance_m_per_n",
             "rail_receptance_m_per_n",
@@ -556,11 +536,9 @@ pub fn run_rolling(
             "rail_power_transfer_db",
             "wheel_power_transfer_db",
             "slab_power_transfer_db",
-        ]
-        .iter()
-        .map(|x| x.to_string())
-        .collect();
-        let rows: Vec<Vec<String>> = transfers
+        ]);
+        let rows: Vec<Vec<String>> = r
+            .transfers
             .iter()
             .zip(bands.iter())
             .map(|(t, b)| {
@@ -579,140 +557,31 @@ pub fn run_rolling(
             .collect();
         writer.write("transfer.csv", &csv_table(&headers, &rows))?;
     }
-
-    // Stage 4: force and vibration.
-    let at = |sel: &dyn Fn(&BandTransfer) -> f64| -> Vec<f64> {
-        transfers
-            .iter()
-            .zip(&ms_r)
-            .map(|(t, m)| sel(t) * m)
-            .collect()
-    };
-    let response = vec![
-        labelled(
-            "force_db_re_1N",
-            &spectrum_from(&bands, Quantity::Force, at(&|t| t.force).into_iter())?,
-            false,
-        )?,
-        labelled(
-            "wheel_velocity_db",
-            &spectrum_from(
-                &bands,
-                Quantity::Velocity,
-                at(&|t| t.wheel_velocity).into_iter(),
-            )?,
-            false,
-        )?,
-        labelled(
-            "rail_velocity_db",
-            &spectrum_from(
-                &bands,
-                Quantity::Velocity,
-                at(&|t| t.rail_velocity).into_iter(),
-            )?,
-            false,
-        )?,
-        labelled(
-            "slab_velocity_db",
-            &spectrum_from(
-                &bands,
-                Quantity::Velocity,
-                at(&|t| t.slab_velocity).into_iter(),
-            )?,
-            false,
-        )?,
-    ];
     writer.write(
         "response.csv",
-        &band_csv(&bands, &response.iter().collect::<Vec<_>>()),
+        &band_csv(bands, &r.response.iter().collect::<Vec<_>>()),
     )?;
-
-    // Stage 5: sound power of one contact, and per unit roughness.
-    let rail_w = spectrum_from(
-        &bands,
-        Quantity::SoundPower,
-        at(&|t| t.rail_power).into_iter(),
-    )?;
-    let wheel_w = spectrum_from(
-        &bands,
-        Quantity::SoundPower,
-        at(&|t| t.wheel_power).into_iter(),
-    )?;
-    let slab_w = spectrum_from(
-        &bands,
-        Quantity::SoundPower,
-        at(&|t| t.slab_power).into_iter(),
-    )?;
-    let total_w = Spectrum::energy_sum(&[&rail_w, &wheel_w, &slab_w])?;
-    let sound_power = vec![
-        labelled("rail_db", &rail_w, true)?,
-        labelled("wheel_db", &wheel_w, true)?,
-        labelled("slab_db", &slab_w, true)?,
-        labelled("total_db", &total_w, true)?,
-    ];
-    let unit = |sel: &dyn Fn(&BandTransfer) -> f64| {
-        spectrum_from(
-            &bands,
-            Quantity::SoundPower,
-            transfers.iter().map(|t| 1e-12 * sel(t)),
-        )
-    };
-    let transfer_db = vec![
-        labelled("rail_transfer_db", &unit(&|t| t.rail_power)?, false)?,
-        labelled("wheel_transfer_db", &unit(&|t| t.wheel_power)?, false)?,
-        labelled("slab_transfer_db", &unit(&|t| t.slab_power)?, false)?,
-    ];
     {
-        let mut cols: Vec<&LabelledSpectrum> = sound_power.iter().collect();
-        cols.extend(transfer_db.iter());
-        writer.write("sound_power.csv", &band_csv(&bands, &cols))?;
-    }
-
-    // Stage 6: receivers.
-    let mut rec_out = Vec::with_capacity(receivers.len());
-    for (i, (set, r)) in receivers.iter().enumerate() {
-        let comp = |c: usize| {
-            spectrum_from(
-                &bands,
-                Quantity::SoundPressure,
-                transfers
-                    .iter()
-                    .zip(&ms_r)
-                    .map(move |(t, m)| t.receivers[i][c] * m),
-            )
-        };
-        let (sr, sw, ss) = (comp(0)?, comp(1)?, comp(2)?);
-        let st = Spectrum::energy_sum(&[&sr, &sw, &ss])?;
-        rec_out.push(ReceiverResult {
-            set: set.clone(),
-            name: r.name.clone(),
-            y: r.y,
-            z: r.z,
-            rail: labelled("rail", &sr, true)?,
-            wheel: labelled("wheel", &sw, true)?,
-            slab: labelled("slab", &ss, true)?,
-            total: labelled("total", &st, true)?,
-        });
+        let mut cols: Vec<&LabelledSpectrum> = r.sound_power.iter().collect();
+        cols.extend(r.transfer_db.iter());
+        writer.write("sound_power.csv", &band_csv(bands, &cols))?;
     }
     {
-        let mut headers: Vec<String> = ["set", "receiver", "y_m", "z_m", "component"]
-            .iter()
-            .map(|x| x.to_string())
-            .collect();
+        let mut headers = strings(&["set", "receiver", "y_m", "z_m", "component"]);
         headers.extend(bands.iter().map(|b| format!("{}_hz", b.label())));
         headers.push("overall_db".into());
         headers.push("overall_dBA".into());
         let mut rows = vec![];
-        for r in &rec_out {
-            for c in [&r.rail, &r.wheel, &r.slab, &r.total] {
+        for x in &r.receivers {
+            for c in [&x.rail, &x.wheel, &x.slab, &x.total] {
                 let mut row = vec![
-                    r.set.clone(),
-                    r.name.clone(),
-                    f(r.y),
-                    f(r.z),
+                    x.set.clone(),
+                    x.name.clone(),
+                    f(x.y),
+                    f(x.z),
                     c.name.clone(),
                 ];
-                row.extend(c.levels_db.iter().map(|&x| f(x)));
+                row.extend(c.levels_db.iter().map(|&v| f(v)));
                 row.push(f(c.overall_db));
                 row.push(c.overall_dba.map(f).unwrap_or_default());
                 rows.push(row);
@@ -720,35 +589,11 @@ pub fn run_rolling(
         }
         writer.write("receivers.csv", &csv_table(&headers, &rows))?;
     }
-
-    // Stage 7: ISO 3095 pass-by.
-    let pcomp = |c: usize| {
-        spectrum_from(
-            &bands,
-            Quantity::SoundPressure,
-            transfers
-                .iter()
-                .zip(&ms_r)
-                .map(move |(t, m)| t.passby.map_or(0.0, |p| p[c]) * m),
-        )
-    };
-    let (pr, pw, ps) = (pcomp(0)?, pcomp(1)?, pcomp(2)?);
-    let pt = Spectrum::energy_sum(&[&pr, &pw, &ps])?;
-    let passby = vec![
-        labelled("rail_db", &pr, true)?,
-        labelled("wheel_db", &pw, true)?,
-        labelled("slab_db", &ps, true)?,
-        labelled("total_db", &pt, true)?,
-    ];
-    let passby_dba = passby[3].overall_dba.unwrap_or(f64::NAN);
     writer.write(
         "passby.csv",
-        &band_csv(&bands, &passby.iter().collect::<Vec<_>>()),
+        &band_csv(bands, &r.passby.iter().collect::<Vec<_>>()),
     )?;
-
-    // Stage 8: the CNOSSOS-EU mode on the same roughness.
-    let cn = cnossos_comparison(s, base_dir, &bands, &transfers, &pb)?;
-    if let Some(c) = &cn {
+    if let Some(c) = &r.cnossos {
         let cols = [
             &c.roughness,
             &c.track,
@@ -756,31 +601,9 @@ pub fn run_rolling(
             &c.analytic_track,
             &c.analytic_wheel,
         ];
-        writer.write("cnossos.csv", &band_csv(&bands, &cols))?;
+        writer.write("cnossos.csv", &band_csv(bands, &cols))?;
     }
-
-    let results = RollingResults {
-        title: s.title.clone(),
-        speed_kmh: s.operation.speed_kmh,
-        bands_hz: bands.iter().map(|b| b.nominal_hz).collect(),
-        hertz: h,
-        contact_receptance: model.contact_receptance,
-        roughness,
-        roughness_held_bands_hz: rf
-            .held_bands
-            .iter()
-            .filter_map(|&i| bands.get(i).map(|b| b.nominal_hz))
-            .collect(),
-        transfers,
-        response,
-        sound_power,
-        transfer_db,
-        receivers: rec_out,
-        passby,
-        passby_dba,
-        cnossos: cn,
-    };
-    Ok(results)
+    Ok(())
 }
 
 /// The CNOSSOS-EU emission at the scenario's speed and the analytic path on the same total
@@ -801,7 +624,7 @@ pub fn cnossos_comparison(
     }
     let rail_r = resolve_roughness(s, &s.roughness.rail, true, base_dir)?;
     let wheel_r = resolve_roughness(s, &s.roughness.wheel, false, base_dir)?;
-    let a3 = TableRoughness::cnossos_contact_filter(&s.rolling.cnossos_contact_filter)?;
+    let a3 = TableRoughness::cnossos_contact_filter(s.rolling.cnossos_contact_filter.as_str())?;
     let e = cnossos::emission(
         &rail_r,
         &wheel_r,
@@ -809,8 +632,8 @@ pub fn cnossos_comparison(
         s.operation.speed_m_per_s(),
         bands,
         s.rolling.band_conversion,
-        &s.rolling.cnossos_track,
-        &s.rolling.cnossos_wheel,
+        s.rolling.cnossos_track.as_str(),
+        s.rolling.cnossos_wheel.as_str(),
         1.0,
     )?;
     let ms = e.roughness.energies();
@@ -1001,13 +824,7 @@ pub fn write_reports(
         let labels: Vec<String> = r
             .bands_hz
             .iter()
-            .map(|f| {
-                if *f >= 1000.0 {
-                    format!("{}k", f / 1000.0)
-                } else {
-                    format!("{f}")
-                }
-            })
+            .map(|f| crate::plots::hz_label(*f))
             .collect();
         let p = dir.join("components.svg");
         crate::plots::shares_svg(
@@ -1022,6 +839,34 @@ pub fn write_reports(
             message: m,
         })?;
         writer.files.push(p);
+        for (i, d) in r.directivity.iter().enumerate() {
+            let name = directivity_file(i);
+            let p = dir.join(&name);
+            let curves = [
+                ("total", &d.total_dba),
+                ("rail", &d.rail_dba),
+                ("wheel", &d.wheel_dba),
+                ("slab", &d.slab_dba),
+            ];
+            let curves: Vec<crate::plots::PolarCurve<'_>> = curves
+                .iter()
+                .map(|(n, l)| crate::plots::PolarCurve {
+                    name: n,
+                    angles_deg: &d.angles_deg,
+                    levels: l,
+                })
+                .collect();
+            crate::plots::polar_svg(
+                &p,
+                &format!("Directivity on arc `{}`, overall dB(A)", d.set),
+                &curves,
+            )
+            .map_err(|m| PipelineError::Io {
+                file: p.display().to_string(),
+                message: m,
+            })?;
+            writer.files.push(p);
+        }
     }
     let mut names = writer.files.clone();
     names.push(PathBuf::from("summary.json"));
@@ -1032,10 +877,27 @@ pub fn write_reports(
     Ok(())
 }
 
+fn directivity_file(i: usize) -> String {
+    if i == 0 {
+        "directivity.svg".into()
+    } else {
+        format!("directivity_{i}.svg")
+    }
+}
+
+/// Text from the scenario in a Markdown table cell: no HTML, no cell breaks.
+fn md_text(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('|', "\\|")
+        .replace(['\n', '\r'], " ")
+}
+
 fn report_md(r: &RollingResults, sm: &Summary) -> String {
     use std::fmt::Write as _;
     let mut m = String::new();
-    let _ = writeln!(m, "# railnoise run: {}\n", r.title);
+    let _ = writeln!(m, "# railnoise run: {}\n", md_text(&r.title));
     let _ = writeln!(
         m,
         "Analytic (TWINS-style) rolling-noise path of `railnoise-rolling` at {} km/h; \
@@ -1094,6 +956,21 @@ fn report_md(r: &RollingResults, sm: &Summary) -> String {
             r.roughness_held_bands_hz
         );
     }
+    let _ = writeln!(m, "## Plots\n");
+    let _ = writeln!(
+        m,
+        "![Sound power of one contact per component](spectra.svg)\n\n\
+         ![ISO 3095 pass-by per component](passby.svg)\n\n\
+         ![Component split of the sound power per band](components.svg)\n"
+    );
+    for (i, d) in r.directivity.iter().enumerate() {
+        let _ = writeln!(
+            m,
+            "![Directivity on arc {}]({})\n",
+            md_text(&d.set),
+            directivity_file(i)
+        );
+    }
     let _ = writeln!(m, "## Receivers (overall, dB(A))\n");
     let _ = writeln!(m, "| set | receiver | y, m | z, m | rail | wheel | slab | total |\n|---|---|---|---|---|---|---|---|");
     for x in &r.receivers {
@@ -1101,8 +978,8 @@ fn report_md(r: &RollingResults, sm: &Summary) -> String {
         let _ = writeln!(
             m,
             "| {} | {} | {:.2} | {:.3} | {:.1} | {:.1} | {:.1} | {:.1} |",
-            x.set,
-            x.name,
+            md_text(&x.set),
+            md_text(&x.name),
             x.y,
             x.z,
             a(&x.rail),
@@ -1110,6 +987,28 @@ fn report_md(r: &RollingResults, sm: &Summary) -> String {
             a(&x.slab),
             a(&x.total)
         );
+    }
+    for d in &r.directivity {
+        let _ = writeln!(
+            m,
+            "\n## Directivity on arc `{}` (overall, dB(A))\n",
+            md_text(&d.set)
+        );
+        let _ = writeln!(
+            m,
+            "| angle | rail | wheel | slab | total |\n|---|---|---|---|---|"
+        );
+        for (i, a) in d.angles_deg.iter().enumerate() {
+            let at = |v: &[f64]| v.get(i).copied().unwrap_or(f64::NAN);
+            let _ = writeln!(
+                m,
+                "| {a:.0}° | {:.1} | {:.1} | {:.1} | {:.1} |",
+                at(&d.rail_dba),
+                at(&d.wheel_dba),
+                at(&d.slab_dba),
+                at(&d.total_dba)
+            );
+        }
     }
     let _ = writeln!(m, "\n## Files\n");
     let _ = writeln!(m, "| file | contents |\n|---|---|");
@@ -1127,6 +1026,8 @@ fn report_md(r: &RollingResults, sm: &Summary) -> String {
         ("spectra.svg", "sound power spectra per component"),
         ("passby.svg", "pass-by spectra per component"),
         ("components.svg", "component split of the sound power per band"),
+        ("directivity.svg", "overall dB(A) per component on the receiver arc (polar)"),
+        ("store/", "the stages' artifacts, keyed by their inputs (a rerun reads them back)"),
     ] {
         let _ = writeln!(m, "| `{f}` | {what} |");
     }

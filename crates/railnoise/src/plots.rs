@@ -25,6 +25,35 @@ fn plot_err(path: &Path, e: impl std::fmt::Display) -> String {
     format!("{}: {e}", path.display())
 }
 
+/// Nominal octave centres (31.5 Hz … 16 kHz) within `[f0, f1]`: one tick an octave keeps the
+/// labels apart at any range (every 1/3-octave centre made "900" and "1000" run together).
+pub fn octave_ticks(f0: f64, f1: f64) -> Vec<f64> {
+    const OCTAVES: [f64; 10] = [
+        31.5, 63.0, 125.0, 250.0, 500.0, 1000.0, 2000.0, 4000.0, 8000.0, 16000.0,
+    ];
+    let ticks: Vec<f64> = OCTAVES
+        .iter()
+        .copied()
+        .filter(|f| *f >= f0 && *f <= f1)
+        .collect();
+    if ticks.len() >= 2 {
+        ticks
+    } else {
+        vec![f0, f1]
+    }
+}
+
+/// "125", "1k", "31.5", "2.5k".
+pub fn hz_label(f: f64) -> String {
+    if f >= 1000.0 {
+        format!("{}k", (f / 100.0).round() / 10.0)
+    } else if (f - f.round()).abs() < 1e-9 {
+        format!("{f:.0}")
+    } else {
+        format!("{f:.1}")
+    }
+}
+
 /// Level spectra against band centre on a logarithmic frequency axis.
 pub fn spectra_svg(
     path: &Path,
@@ -54,12 +83,15 @@ pub fn spectra_svg(
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
-        .build_cartesian_2d((f0..f1).log_scale(), lo..hi)
+        .build_cartesian_2d(
+            (f0..f1).log_scale().with_key_points(octave_ticks(f0, f1)),
+            lo..hi,
+        )
         .map_err(|e| plot_err(path, e))?;
     chart
         .configure_mesh()
         .light_line_style(WHITE)
-        .x_label_formatter(&|x| format!("{x:.0}"))
+        .x_label_formatter(&|x| hz_label(*x))
         .x_desc("frequency, Hz")
         .y_desc(y_label)
         .draw()
@@ -156,4 +188,125 @@ pub fn shares_svg(
         .draw()
         .map_err(|e| plot_err(path, e))?;
     root.present().map_err(|e| plot_err(path, e))
+}
+
+/// One curve of a polar plot: levels (dB) at angles (degrees from +y towards +z).
+pub struct PolarCurve<'a> {
+    /// Legend label.
+    pub name: &'a str,
+    /// Angles, degrees.
+    pub angles_deg: &'a [f64],
+    /// Levels, dB.
+    pub levels: &'a [f64],
+}
+
+/// Directivity on a half circle (0–180°): radius = level above the lowest ring, rings every
+/// 5 dB, spokes every 30°. Angles are measured from the horizontal field side (+y, right)
+/// towards up (+z).
+pub fn polar_svg(path: &Path, title: &str, curves: &[PolarCurve<'_>]) -> Result<(), String> {
+    let finite = curves
+        .iter()
+        .flat_map(|c| c.levels.iter().copied())
+        .filter(|x| x.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    let (lo, hi) = if lo.is_finite() {
+        let hi = (hi / 5.0).ceil() * 5.0;
+        let lo = ((lo / 5.0).floor() * 5.0 - 5.0)
+            .max(hi - 40.0)
+            .min(hi - 10.0);
+        (lo, hi)
+    } else {
+        (0.0, 10.0)
+    };
+    let span = hi - lo;
+    let root = SVGBackend::new(path, (800, 500)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(20)
+        .build_cartesian_2d(-1.25f64..1.25f64, -0.12f64..1.25f64)
+        .map_err(|e| plot_err(path, e))?;
+    let grey = RGBColor(190, 190, 190);
+    let to_xy = |a_deg: f64, r: f64| (r * a_deg.to_radians().cos(), r * a_deg.to_radians().sin());
+    // Rings every 5 dB, labelled on the right-hand baseline.
+    let mut ring = lo;
+    while ring <= hi + 1e-9 {
+        let r = (ring - lo) / span;
+        let pts: Vec<(f64, f64)> = (0..=90).map(|i| to_xy(2.0 * i as f64, r)).collect();
+        chart
+            .draw_series(std::iter::once(PathElement::new(pts, grey.stroke_width(1))))
+            .map_err(|e| plot_err(path, e))?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("{ring:.0}"),
+                (r - 0.03, -0.04),
+                ("sans-serif", 12),
+            )))
+            .map_err(|e| plot_err(path, e))?;
+        ring += 5.0;
+    }
+    for a in (0..=180).step_by(30) {
+        let a = a as f64;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(0.0, 0.0), to_xy(a, 1.0)],
+                grey.stroke_width(1),
+            )))
+            .map_err(|e| plot_err(path, e))?;
+        let (x, y) = to_xy(a, 1.1);
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("{a:.0}°"),
+                (x - 0.04, y + 0.02),
+                ("sans-serif", 13),
+            )))
+            .map_err(|e| plot_err(path, e))?;
+    }
+    for (i, c) in curves.iter().enumerate() {
+        let colour = COLOURS[i % COLOURS.len()];
+        let pts: Vec<(f64, f64)> = c
+            .angles_deg
+            .iter()
+            .zip(c.levels)
+            .filter(|(a, l)| a.is_finite() && l.is_finite())
+            .map(|(a, l)| to_xy(*a, ((l - lo) / span).clamp(0.0, 1.0)))
+            .collect();
+        chart
+            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
+            .map_err(|e| plot_err(path, e))?
+            .label(c.name)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        chart
+            .draw_series(pts.iter().map(|p| Circle::new(*p, 3, colour.filled())))
+            .map_err(|e| plot_err(path, e))?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| plot_err(path, e))?;
+    root.present().map_err(|e| plot_err(path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn octave_ticks_are_apart_and_labelled_once() {
+        let t = octave_ticks(100.0 / 1.2, 5000.0 * 1.2);
+        assert_eq!(t, vec![125.0, 250.0, 500.0, 1000.0, 2000.0, 4000.0]);
+        let labels: Vec<String> = t.iter().map(|f| hz_label(*f)).collect();
+        assert_eq!(labels, ["125", "250", "500", "1k", "2k", "4k"]);
+        assert_eq!(hz_label(31.5), "31.5");
+        assert_eq!(hz_label(2500.0), "2.5k");
+        // A range narrower than an octave still gets its two ends.
+        assert_eq!(octave_ticks(300.0, 400.0), vec![300.0, 400.0]);
+    }
 }

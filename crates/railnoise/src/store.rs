@@ -25,9 +25,10 @@
 //!
 //! # File format
 //!
-//! `<dir>/<stage>/<hash>.json`: one header line
-//! `railnoise-artifact 1 <stage> <hash> <payload length> <payload sha256>\n`, then the payload,
-//! the value serialised by `serde_json` (floats round-trip bit-exactly).
+//! `<dir>/<stage>/<hash>.art`: one header line
+//! `railnoise-artifact 2 <stage> <hash> <payload length> <payload sha256>\n`, then the payload,
+//! the value in MessagePack (`rmp-serde`, structs as maps): every `f64` round-trips
+//! bit-exactly, NaN and ±∞ included, which JSON cannot hold.
 
 use std::collections::HashMap;
 use std::fs::{self, File, OpenOptions};
@@ -45,7 +46,7 @@ use thiserror::Error;
 /// The first word of every artifact file.
 const MAGIC: &str = "railnoise-artifact";
 /// The artifact file format's version.
-const FORMAT_VERSION: u32 = 1;
+const FORMAT_VERSION: u32 = 2;
 /// Domain separation of the key hash (bump to invalidate every store at once).
 const KEY_DOMAIN: &str = "railnoise-stage-key/1";
 
@@ -91,10 +92,21 @@ pub enum StoreError {
         stage: String,
         /// `inputs` or `output`.
         what: &'static str,
-        /// serde_json's error.
+        /// The serialiser's error.
         #[source]
-        source: serde_json::Error,
+        source: SerializeError,
     },
+}
+
+/// The serialiser's error behind [`StoreError::Serialize`].
+#[derive(Debug, Error)]
+pub enum SerializeError {
+    /// Of the key's inputs (canonical JSON).
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+    /// Of the artifact (MessagePack).
+    #[error(transparent)]
+    MessagePack(#[from] rmp_serde::encode::Error),
 }
 
 /// The address of one stage's artifact: the stage name and a stable hex hash of its inputs.
@@ -118,10 +130,10 @@ impl StageKey {
         upstream: &[&StageKey],
     ) -> Result<StageKey, StoreError> {
         check_stage_name(stage)?;
-        let serialise = |source| StoreError::Serialize {
+        let serialise = |source: serde_json::Error| StoreError::Serialize {
             stage: stage.to_string(),
             what: "inputs",
-            source,
+            source: source.into(),
         };
         // Through `Value`: its maps are sorted, so a `HashMap` in the inputs hashes the same
         // whatever its iteration order.
@@ -280,7 +292,7 @@ impl ArtifactStore {
 
     /// Where the artifact of `key` lives (whether or not it exists).
     pub fn path_of(&self, key: &StageKey) -> PathBuf {
-        self.dir.join(&key.stage).join(format!("{}.json", key.hash))
+        self.dir.join(&key.stage).join(format!("{}.art", key.hash))
     }
 
     /// Whether an artifact for `key` is on disk. Cheap: it does not read or verify the file
@@ -307,7 +319,7 @@ impl ArtifactStore {
         match decode(key, &bytes) {
             Ok(value) => Ok(Some(value)),
             Err(problem) => {
-                let aside = path.with_extension("json.corrupt");
+                let aside = path.with_extension("art.corrupt");
                 tracing::warn!(
                     "artifact {} ({}) is corrupted: {problem}; recomputing it (the bad file is \
                      kept as {})",
@@ -328,10 +340,10 @@ impl ArtifactStore {
     /// Store `value` as the artifact of `key`, atomically (temporary file, fsync, rename).
     pub fn put<T: Serialize>(&self, key: &StageKey, value: &T) -> Result<(), StoreError> {
         check_stage_name(&key.stage)?;
-        let payload = serde_json::to_vec(value).map_err(|source| StoreError::Serialize {
+        let payload = rmp_serde::to_vec_named(value).map_err(|source| StoreError::Serialize {
             stage: key.stage.clone(),
             what: "output",
-            source,
+            source: source.into(),
         })?;
         let header = format!(
             "{MAGIC} {FORMAT_VERSION} {} {} {} {}\n",
@@ -489,7 +501,7 @@ fn decode<T: DeserializeOwned>(key: &StageKey, bytes: &[u8]) -> Result<T, String
     if *sum != sha256_hex(payload) {
         return Err("payload checksum mismatch".into());
     }
-    serde_json::from_slice(payload).map_err(|e| format!("payload does not parse: {e}"))
+    rmp_serde::from_slice(payload).map_err(|e| format!("payload does not parse: {e}"))
 }
 
 #[cfg(test)]
@@ -632,7 +644,17 @@ mod tests {
         let key = StageKey::new("bands", 1, &"in", &[]).unwrap();
         assert!(!store.contains(&key));
         assert_eq!(store.get::<Vec<f64>>(&key).unwrap(), None);
-        let v = vec![0.1_f64, 1.0 / 3.0, f64::MIN_POSITIVE, 1e-310, -2.5e300];
+        let v = vec![
+            0.1_f64,
+            1.0 / 3.0,
+            f64::MIN_POSITIVE,
+            1e-310,
+            -2.5e300,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
         store.put(&key, &v).unwrap();
         assert!(store.contains(&key));
         let back: Vec<f64> = store.get(&key).unwrap().unwrap();
@@ -655,7 +677,7 @@ mod tests {
         };
         // A flipped payload byte, a truncation, an empty file, another key's file, garbage.
         let mut flipped = good.clone();
-        let last = flipped.len() - 2;
+        let last = flipped.len() - 1;
         flipped[last] ^= 0x01;
         let other = StageKey::new("bands", 1, &"other", &[]).unwrap();
         store.put(&other, &v).unwrap();
@@ -664,13 +686,13 @@ mod tests {
             good[..good.len() - 3].to_vec(),
             Vec::new(),
             fs::read(store.path_of(&other)).unwrap(),
-            b"\x00\xff garbage\n[1,2]".to_vec(),
+            b"\x00\xff garbage\n\x92\x01\x02".to_vec(),
         ];
         for (i, bad) in cases.into_iter().enumerate() {
             fs::write(&path, &bad).unwrap();
             assert_eq!(store.get::<Vec<f64>>(&key).unwrap(), None, "case {i}");
             assert!(!path.exists(), "case {i}: not moved aside");
-            assert!(path.with_extension("json.corrupt").exists(), "case {i}");
+            assert!(path.with_extension("art.corrupt").exists(), "case {i}");
         }
         // A sound file of another type is a parse failure: recomputed too.
         store.put(&key, &"a string").unwrap();

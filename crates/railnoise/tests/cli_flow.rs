@@ -94,10 +94,14 @@ fn flow_runs_writes_outputs_and_resumes() {
 fn a_bad_les_grid_setting_is_one_line_and_a_failure() {
     let dir = std::env::temp_dir().join(format!("railnoise-cli-flow-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let mut s = railnoise::Scenario::seed();
-    s.les.grid.frame = "tunnel".into();
+    let text = railnoise::Scenario::seed().to_toml_string();
+    assert!(text.contains("frame = \"seed\""));
     let file = dir.join("bad.toml");
-    std::fs::write(&file, s.to_toml_string()).unwrap();
+    std::fs::write(
+        &file,
+        text.replace("frame = \"seed\"", "frame = \"tunnel\""),
+    )
+    .unwrap();
     let out = railnoise()
         .args(["flow", file.to_str().unwrap(), "--steps", "1"])
         .output()

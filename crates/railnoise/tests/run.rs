@@ -121,7 +121,7 @@ fn run_reads_a_scenario_with_a_user_roughness_csv_and_a_scenario_table() {
             wavelengths_m: vec![0.1, 0.08, 0.063],
             levels_db: vec![-10.0, -12.0, -14.0],
         });
-    s.rolling.track_model = "euler-bernoulli-continuous".into();
+    s.rolling.track_model = railnoise::scenario::TrackModelChoice::EulerBernoulliContinuous;
     s.operation.speed_kmh = 250.0;
     let file = dir.join("s.toml");
     std::fs::write(&file, s.to_toml_string()).unwrap();
@@ -273,16 +273,8 @@ fn rolling_section_checks_name_the_key() {
     type Edit = Box<dyn Fn(&mut Scenario)>;
     let cases: Vec<(Edit, &str)> = vec![
         (
-            Box::new(|s| s.rolling.track_model = "winkler".into()),
-            "rolling.track_model",
-        ),
-        (
             Box::new(|s| s.rolling.frequencies_per_band = 0),
             "rolling.frequencies_per_band",
-        ),
-        (
-            Box::new(|s| s.rolling.contact_filter = "ideal".into()),
-            "rolling.contact_filter",
         ),
         (
             Box::new(|s| s.rolling.rail_radiating_radius = -0.1),
@@ -291,10 +283,6 @@ fn rolling_section_checks_name_the_key() {
         (
             Box::new(|s| s.rolling.wheel_modes[0].modal_mass = 0.0),
             "rolling.wheel_modes[0].modal_mass",
-        ),
-        (
-            Box::new(|s| s.rolling.cnossos_track = "ballast".into()),
-            "rolling.cnossos_track",
         ),
         (
             Box::new(|s| s.rolling.passby.train_length = f64::NAN),
@@ -320,14 +308,46 @@ fn rolling_section_checks_name_the_key() {
             other => panic!("{key}: {other:?}"),
         }
     }
+    // The choices are types: a value outside the set is refused when the file is read,
+    // naming the key and the allowed set.
+    let seed = Scenario::seed().to_toml_string();
+    for (from, to, key, allowed) in [
+        (
+            "track_model = \"timoshenko-continuous\"",
+            "track_model = \"winkler\"",
+            "rolling.track_model",
+            "euler-bernoulli-continuous",
+        ),
+        (
+            "contact_filter = \"analytic\"",
+            "contact_filter = \"ideal\"",
+            "rolling.contact_filter",
+            "50kN-920mm",
+        ),
+        (
+            "cnossos_track = \"monoblock-soft\"",
+            "cnossos_track = \"ballast\"",
+            "rolling.cnossos_track",
+            "direct-fastening",
+        ),
+    ] {
+        assert!(seed.contains(from), "{from}");
+        match Scenario::from_toml_str(&seed.replace(from, to), "s.toml") {
+            Err(ScenarioError::Parse { message, .. }) => {
+                assert!(message.contains(&format!("({key})")), "{key}: {message}");
+                assert!(message.contains(allowed), "{key}: {message}");
+            }
+            other => panic!("{key}: {other:?}"),
+        }
+    }
 }
 
 #[test]
 fn hertz_contact_model_and_discrete_track_run_through_the_pipeline() {
     use railnoise::pipeline::{run_rolling, Writer};
     let mut s = railnoise::Scenario::seed();
-    s.contact.model = "hertz".into();
-    s.rolling.track_model = "timoshenko-discrete".into();
+    s.contact.model = railnoise::scenario::ContactModel::Hertz;
+    s.rolling.track_model = railnoise::scenario::TrackModelChoice::TimoshenkoDiscrete;
     s.rolling.discrete_supports = 40;
     s.rolling.frequencies_per_band = 1;
     s.bands.from_hz = 200.0;

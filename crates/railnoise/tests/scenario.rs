@@ -55,11 +55,22 @@ fn out_of_range_value_names_key_value_and_range() {
     assert!(
         matches!(s.validate(), Err(ScenarioError::OutOfRange { ref key, .. }) if key == "operation.speed_kmh")
     );
-    let mut s = Scenario::seed();
-    s.contact.model = "rigid".into();
-    assert!(
-        matches!(s.validate(), Err(ScenarioError::UnknownChoice { ref key, .. }) if key == "contact.model")
-    );
+    // A choice outside its set is refused when the file is read, naming the key and the set.
+    let text = Scenario::seed()
+        .to_toml_string()
+        .replace("model = \"fixed\"", "model = \"rigid\"");
+    match Scenario::from_toml_str(&text, "rigid.toml") {
+        Err(ScenarioError::Parse { file, message }) => {
+            assert_eq!(file, "rigid.toml");
+            assert!(message.contains("(contact.model)"), "{message}");
+            assert!(message.contains("`rigid`"), "{message}");
+            assert!(
+                message.contains("fixed") && message.contains("hertz"),
+                "{message}"
+            );
+        }
+        other => panic!("expected a parse error, got {other:?}"),
+    }
 }
 
 #[test]

@@ -80,7 +80,7 @@ fn flat_roughness(level_db: f64) -> Scenario {
     }
     s.roughness.rail = "flat-rail".into();
     s.roughness.wheel = "flat-wheel".into();
-    s.rolling.contact_filter = "none".into();
+    s.rolling.contact_filter = railnoise::scenario::ContactFilterChoice::None;
     s
 }
 

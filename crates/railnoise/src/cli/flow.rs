@@ -46,10 +46,9 @@ pub fn case_of(s: &Scenario) -> WheelRailCase {
         height: g.height,
         slab_depth: g.slab_depth,
         rail_y: WheelRailCase::seed().rail_y,
-        frame: if g.frame == "train" {
-            Frame::Train
-        } else {
-            Frame::Seed
+        frame: match g.frame {
+            railnoise::scenario::GridFrame::Train => Frame::Train,
+            railnoise::scenario::GridFrame::Seed => Frame::Seed,
         },
         smagorinsky: l.smagorinsky,
         van_driest: g.van_driest,

@@ -93,10 +93,26 @@ pub fn main() -> std::process::ExitCode {
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("railnoise: error: {e}");
+            eprintln!("railnoise: error: {}", error_chain(e.as_ref()));
             std::process::ExitCode::FAILURE
         }
     }
+}
+
+/// The error and its sources on one line, `outer: cause: root cause`; a source whose text
+/// the message already contains is not repeated.
+pub fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        let part = s.to_string();
+        if !part.is_empty() && !text.contains(&part) {
+            text.push_str(": ");
+            text.push_str(&part);
+        }
+        source = s.source();
+    }
+    text.replace('\n', "; ")
 }
 
 fn init_tracing(level: &str) {

@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::validate::{choice, positive, range};
+use super::choices::GridFrame;
+use super::validate::{positive, range};
 use crate::ScenarioError;
 
 /// The box, grid and outputs of the wheel–rail LES. Every field has a default, so a
@@ -26,7 +27,7 @@ pub struct LesGrid {
     /// Slab top below the rail top (rail height 176 mm plus fastening), m.
     pub slab_depth: f64,
     /// "seed" (wheel, rail, slab at rest, as the paper) or "train" (rolling wheel, moving ground).
-    pub frame: String,
+    pub frame: GridFrame,
     /// Van Driest damping of the Smagorinsky length near walls.
     pub van_driest: bool,
     /// Probe (CSV) row every this many steps.
@@ -47,7 +48,7 @@ impl Default for LesGrid {
             half_width: 0.35,
             height: 1.1,
             slab_depth: 0.21,
-            frame: "seed".into(),
+            frame: GridFrame::Seed,
             van_driest: false,
             probe_every: 1,
             vtk_every: 500,
@@ -66,7 +67,6 @@ impl LesGrid {
         range("les.grid.half_width", self.half_width, 0.1, 10.0)?;
         range("les.grid.height", self.height, 0.95, 20.0)?;
         range("les.grid.slab_depth", self.slab_depth, 0.18, 1.0)?;
-        choice("les.grid.frame", &self.frame, &["seed", "train"])?;
         positive("les.grid.probe_every", self.probe_every as f64, 1e9)?;
         range("les.grid.vtk_every", self.vtk_every as f64, 0.0, 1e9)?;
         range(

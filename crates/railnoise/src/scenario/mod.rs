@@ -7,6 +7,7 @@
 //!
 //! Each stage adds its own section in its own file of this module.
 
+mod choices;
 mod les;
 mod rolling;
 mod seed;
@@ -14,6 +15,10 @@ mod validate;
 
 use serde::{Deserialize, Serialize};
 
+pub use choices::{
+    CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice, ContactModel, GridFrame,
+    ModelChoice, RailProfile, TrackModelChoice,
+};
 pub use les::LesGrid;
 pub use rolling::{PassBySettings, Rolling, RoughnessTable};
 pub use seed::*;
@@ -52,6 +57,38 @@ pub struct Scenario {
     pub receivers: Vec<railnoise_core::ReceiverSet>,
     /// The analytic rolling-noise path.
     pub rolling: Rolling,
+    /// Which rolling-noise chain `railnoise run` runs (`--model` overrides it).
+    #[serde(default)]
+    pub model: ModelChoice,
+}
+
+/// The dotted key (`contact.model`) of the `key = value` line at byte `at`, from the last
+/// table header above it; `None` when the line is no such line (a header, a multi-line value).
+fn dotted_key_at(text: &str, at: usize) -> Option<String> {
+    let head = text.get(..at.min(text.len()))?;
+    let line_start = head.rfind('\n').map_or(0, |i| i + 1);
+    let line = text.get(line_start..)?.lines().next()?;
+    let (key, _) = line.split_once('=')?;
+    let key = key.trim();
+    let valid = |k: &str| {
+        !k.is_empty()
+            && k.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
+    };
+    if !valid(key) {
+        return None;
+    }
+    let section = head
+        .get(..line_start)?
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    Some(match section {
+        Some(s) if valid(&s) => format!("{s}.{key}"),
+        _ => key.to_string(),
+    })
 }
 
 impl Scenario {
@@ -65,7 +102,10 @@ impl Scenario {
                     let before = &text[..span.start.min(text.len())];
                     let line = before.matches('\n').count() + 1;
                     let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-                    format!("line {line}, column {col}: ")
+                    match dotted_key_at(text, span.start) {
+                        Some(key) => format!("line {line}, column {col} ({key}): "),
+                        None => format!("line {line}, column {col}: "),
+                    }
                 })
                 .unwrap_or_default();
             ScenarioError::Parse {

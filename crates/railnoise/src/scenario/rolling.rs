@@ -5,6 +5,10 @@
 use railnoise_rolling::{BandConversion, WheelMode};
 use serde::{Deserialize, Serialize};
 
+use super::choices::{
+    CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice, TrackModelChoice,
+};
+
 /// A roughness spectrum given in the scenario; name it in `roughness.rail` or `roughness.wheel`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -36,7 +40,7 @@ pub struct PassBySettings {
 #[serde(deny_unknown_fields)]
 pub struct Rolling {
     /// Track model: "euler-bernoulli-continuous", "timoshenko-continuous" or "timoshenko-discrete".
-    pub track_model: String,
+    pub track_model: TrackModelChoice,
     /// Number of supports of the discrete model.
     pub discrete_supports: u32,
     /// Frequencies per band (uniform in lg f) at which the track and radiation factors are
@@ -47,7 +51,7 @@ pub struct Rolling {
     pub band_conversion: BandConversion,
     /// Contact filter: "analytic" (from the Hertz patch), "none", or a CNOSSOS A3 table
     /// ("50kN-360mm", "50kN-680mm", "25kN-920mm", "50kN-920mm", "100kN-920mm").
-    pub contact_filter: String,
+    pub contact_filter: ContactFilterChoice,
     /// Rail head (crown) transverse radius, m. Seed: 0.3 (CHN60).
     pub rail_head_radius: f64,
     /// Wheel tread transverse curvature, 1/m (0 = flat/conical tread, < 0 concave).
@@ -70,11 +74,11 @@ pub struct Rolling {
     pub wheel_modes: Vec<WheelMode>,
     /// CNOSSOS-EU track transfer for the comparison: "monoblock-soft", "monoblock-medium",
     /// "monoblock-hard", "biblock-soft", "biblock-medium", "biblock-hard", "wood", "direct-fastening".
-    pub cnossos_track: String,
+    pub cnossos_track: CnossosTrack,
     /// CNOSSOS-EU wheel transfer: "920mm", "840mm", "680mm", "1200mm".
-    pub cnossos_wheel: String,
+    pub cnossos_wheel: CnossosWheel,
     /// CNOSSOS-EU contact filter A3 for the comparison.
-    pub cnossos_contact_filter: String,
+    pub cnossos_contact_filter: CnossosContactFilter,
     /// The ISO 3095 pass-by.
     pub passby: PassBySettings,
     /// Roughness spectra given in the scenario.
@@ -86,11 +90,11 @@ impl Rolling {
     /// The seed's settings.
     pub fn seed() -> Rolling {
         Rolling {
-            track_model: "timoshenko-continuous".into(),
+            track_model: TrackModelChoice::TimoshenkoContinuous,
             discrete_supports: 101,
             frequencies_per_band: 8,
             band_conversion: BandConversion::BandOverlap,
-            contact_filter: "analytic".into(),
+            contact_filter: ContactFilterChoice::Analytic,
             rail_head_radius: 0.3,
             wheel_transverse_curvature: 0.0,
             rail_radiating_radius: 0.088,
@@ -100,9 +104,11 @@ impl Rolling {
             wheel_tread_width: 0.135,
             wheel_hub_radius: 0.12,
             wheel_modes: railnoise_rolling::ModalWheel::default_920mm(2000.0).modes,
-            cnossos_track: "monoblock-soft".into(),
-            cnossos_wheel: "920mm".into(),
-            cnossos_contact_filter: "50kN-920mm".into(),
+            cnossos_track: CnossosTrack::try_from("monoblock-soft")
+                .unwrap_or_else(|e| panic!("{e}")),
+            cnossos_wheel: CnossosWheel::try_from("920mm").unwrap_or_else(|e| panic!("{e}")),
+            cnossos_contact_filter: CnossosContactFilter::try_from("50kN-920mm")
+                .unwrap_or_else(|e| panic!("{e}")),
             passby: PassBySettings {
                 distance: 7.5,
                 height: 1.2,
@@ -114,24 +120,13 @@ impl Rolling {
     }
 }
 
-/// Track model names of `rolling.track_model`.
-pub const TRACK_MODELS: [&str; 3] = [
-    "euler-bernoulli-continuous",
-    "timoshenko-continuous",
-    "timoshenko-discrete",
-];
-
 impl Rolling {
     /// Range checks; errors name the TOML key.
     pub(super) fn check(&self, s: &crate::Scenario) -> Result<(), crate::ScenarioError> {
-        use super::validate::{choice, positive, range};
-        use railnoise_rolling::cnossos::{TRACK_TRANSFER_NAMES, WHEEL_TRANSFER_NAMES};
-        use railnoise_rolling::roughness::{
-            CONTACT_FILTER_NAMES, RAIL_ROUGHNESS_NAMES, WHEEL_ROUGHNESS_NAMES,
-        };
+        use super::validate::{positive, range};
+        use railnoise_rolling::roughness::{RAIL_ROUGHNESS_NAMES, WHEEL_ROUGHNESS_NAMES};
         let names =
             |t: &[(&'static str, &'static str)]| t.iter().map(|(n, _)| *n).collect::<Vec<_>>();
-        choice("rolling.track_model", &self.track_model, &TRACK_MODELS)?;
         range(
             "rolling.discrete_supports",
             self.discrete_supports as f64,
@@ -144,9 +139,6 @@ impl Rolling {
             1.0,
             512.0,
         )?;
-        let mut filters = vec!["analytic", "none"];
-        filters.extend(names(&CONTACT_FILTER_NAMES));
-        choice("rolling.contact_filter", &self.contact_filter, &filters)?;
         positive("rolling.rail_head_radius", self.rail_head_radius, 100.0)?;
         range(
             "rolling.wheel_transverse_curvature",
@@ -192,21 +184,6 @@ impl Rolling {
             range(&k("loss_factor"), m.loss_factor, 0.0, 2.0)?;
             range(&k("nodal_diameters"), m.nodal_diameters as f64, 0.0, 50.0)?;
         }
-        choice(
-            "rolling.cnossos_track",
-            &self.cnossos_track,
-            &names(&TRACK_TRANSFER_NAMES),
-        )?;
-        choice(
-            "rolling.cnossos_wheel",
-            &self.cnossos_wheel,
-            &names(&WHEEL_TRANSFER_NAMES),
-        )?;
-        choice(
-            "rolling.cnossos_contact_filter",
-            &self.cnossos_contact_filter,
-            &names(&CONTACT_FILTER_NAMES),
-        )?;
         let p = &self.passby;
         positive("rolling.passby.distance", p.distance, 1000.0)?;
         range("rolling.passby.height", p.height, -10.0, 100.0)?;

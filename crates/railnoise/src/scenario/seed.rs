@@ -3,6 +3,8 @@
 use railnoise_core::BandFraction;
 use serde::{Deserialize, Serialize};
 
+use super::choices::{ContactModel, RailProfile};
+
 /// Operating condition.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -53,7 +55,7 @@ pub struct Wheel {
 #[serde(deny_unknown_fields)]
 pub struct Rail {
     /// Profile name. Seed: "chn60".
-    pub profile: String,
+    pub profile: RailProfile,
     /// Cross-section area, m². Seed: 7.745e-3.
     pub area: f64,
     /// Second moment of area for vertical bending, I_y, m⁴. Seed: 3.217e-5.
@@ -113,7 +115,7 @@ pub struct Contact {
     /// Contact receptance a_c, m/N, used when `model = "fixed"`. Seed: 1e-9.
     pub receptance: f64,
     /// "fixed" (the seed's constant a_c) or "hertz" (linearised Hertz stiffness).
-    pub model: String,
+    pub model: ContactModel,
 }
 
 /// Combined wheel–rail roughness.
@@ -218,7 +220,7 @@ impl crate::Scenario {
                 material: steel(2.06e11, 7830.0, 1e-4),
             },
             rail: Rail {
-                profile: "chn60".into(),
+                profile: RailProfile::Chn60,
                 area: 7.745e-3,
                 second_moment: 3.217e-5,
                 mass_per_length: 60.64,
@@ -251,7 +253,7 @@ impl crate::Scenario {
             },
             contact: Contact {
                 receptance: 1e-9,
-                model: "fixed".into(),
+                model: ContactModel::Fixed,
             },
             roughness: Roughness {
                 rail: "iso3095-limit".into(),
@@ -281,6 +283,7 @@ impl crate::Scenario {
             },
             receivers: railnoise_core::ReceiverSet::seed(),
             rolling: super::Rolling::seed(),
+            model: super::ModelChoice::default(),
         }
     }
 }

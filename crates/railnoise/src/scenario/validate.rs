@@ -25,18 +25,6 @@ pub(super) fn positive(key: &str, value: f64, hi: f64) -> Result<(), ScenarioErr
     Ok(())
 }
 
-pub(super) fn choice(key: &str, value: &str, allowed: &[&str]) -> Result<(), ScenarioError> {
-    if allowed.contains(&value) {
-        Ok(())
-    } else {
-        Err(ScenarioError::UnknownChoice {
-            key: key.into(),
-            value: value.into(),
-            allowed: allowed.join(", "),
-        })
-    }
-}
-
 fn material(key: &str, m: &Material) -> Result<(), ScenarioError> {
     positive(&format!("{key}.youngs_modulus"), m.youngs_modulus, 1e13)?;
     positive(&format!("{key}.density"), m.density, 3e4)?;
@@ -62,7 +50,6 @@ impl Scenario {
         material("wheel.material", &w.material)?;
 
         let r = &self.rail;
-        choice("rail.profile", &r.profile, &["chn60"])?;
         positive("rail.area", r.area, 0.1)?;
         positive("rail.second_moment", r.second_moment, 1e-2)?;
         positive("rail.mass_per_length", r.mass_per_length, 1000.0)?;
@@ -83,7 +70,6 @@ impl Scenario {
 
         self.rolling.check(self)?;
         positive("contact.receptance", self.contact.receptance, 1e-3)?;
-        choice("contact.model", &self.contact.model, &["fixed", "hertz"])?;
 
         self.air.validate().map_err(ScenarioError::from)?;
 
