@@ -57,6 +57,7 @@ pub mod output;
 pub mod pipeline;
 pub mod plots;
 pub mod scenario;
+pub mod stages;
 pub mod store;
 pub mod structures;
 pub mod surface_velocity;
