@@ -80,6 +80,53 @@
 //! bottom is fixed. Wheel: the mesh crate's CRH3-type profile revolved,
 //! hex20/wedge15, its bore tied to an axle node carrying the unsprung mass.
 //!
+//! ## The infinite periodic track ([`periodic`], [`PeriodicTrack`])
+//!
+//! One fastener span (x from −L/2 to L/2, the fastener at x = 0: rail,
+//! pads and slab strip, [`PeriodicTrack::seed`]) is a [`PeriodicCell`] whose
+//! end-face nodes are paired by (y, z) (a node without a partner, or a
+//! component constrained on one face only, is a
+//! [`StructureError::PeriodicFaces`]). Bloch waves `u(x + L) = e^{−iκL} u(x)`:
+//! under e^{+iωt} Re κ > 0 travels towards +x and Im κ < 0 decays towards
+//! +x; the decay rate is `−20 lg(e) Im κ = −8.686 Im κ` dB/m. The cell
+//! operator is `T(κ)ᴴ D(ω) T(κ)` (`u_R = e^{−iκL} u_L`,
+//! [`PeriodicCell::bloch_operator`]). Per frequency the cell is condensed to
+//! its faces (one sparse LU of the interior, the face dynamic stiffness
+//! S), and the response of the infinite track to a point force anywhere in
+//! span 0 follows either
+//! * by the inverse Floquet transform `u_m = (L/2π) ∫ û(κ) e^{−iκmL} dκ`
+//!   over the Brillouin zone, trapezoid rule ([`PeriodicCell::floquet`]):
+//!   N points are exactly a ring of N spans, so the error falls
+//!   geometrically, as `e^{−|Im κ₁| L N}` of the least-decaying wave κ₁
+//!   (tested: the measured ratio within 10 % of the predicted one); or
+//! * exactly, by cyclic reduction of the face chain to the stiffness of
+//!   the two semi-infinite tracks beside span 0 ([`PeriodicCell::infinite`],
+//!   the default): it needs log₂ of the spans a wave takes to die, so it
+//!   stays cheap when the quadrature would need 10⁴–10⁵ κ points (the
+//!   rail's lateral waves on vertical-only pads decay by ~0.01 dB/m).
+//!
+//! The interior of any span n follows from its two faces, so
+//! [`PeriodicTrack::span_displacement`] gives the full nodal field of span
+//! n and [`PeriodicTrack::surface_normal_velocity`] the radiating faces'
+//! normal velocity over several spans; [`PeriodicTrack::transfer`] the
+//! rail-top receptance at any distance; [`Condensed::bloch_waves`] κ(ω) of
+//! the waves (eigenvalues of the right propagator); and
+//! [`PeriodicTrack::pinned_pinned_frequency`] the antiperiodic (κ = π/L)
+//! vertical mode that keeps the rail still above the fastener.
+//! [`PeriodicReceptance`] is core's `Receptance` on it, so the FE chain can
+//! take it in place of the 8-span table.
+//!
+//! Verified ([`periodic_beam`], `railnoise verify periodic-beam`): an
+//! Euler–Bernoulli beam on springs every L (Hermite cubics, support at the
+//! middle node) against its closed forms (lattice sums of the free-beam
+//! Green's function for the Bloch response, Mead's transfer matrix for
+//! cos κL, the closed form integrated over κ for the infinite beam):
+//! fourth order in h, 2.3e-7 at 64 elements per span. The solid rail on
+//! rigid ground against the discrete-support Timoshenko model: pinned–pinned
+//! 955.3 Hz against 952.9 Hz; mid-span point receptance within 1 dB and
+//! EN 15461 decay rate within 12 % at 200 and 700 Hz (up to 2.8 dB near
+//! the pinned–pinned peak, where the solid section differs from a beam).
+//!
 //! ## Cost
 //!
 //! Assembly is O(cells) and parallel. A direct sparse complex LU of a slender
@@ -123,6 +170,16 @@
 //!   every 5.2 m: above ~400 Hz its receptance shows standing waves that an
 //!   infinite track has not (see the tests and the report).
 //! * Rigid links tie translations only; the axle node has no rotational DOFs.
+//! * The periodic cell's condensation is dense on the faces (n_f ≈ 500 DOFs
+//!   per face for the rail, more with the slab): each frequency costs a
+//!   sparse solve with 2n_f right-hand sides and ~15 dense n_f³ doubling
+//!   steps, so the periodic sweep is slower per frequency than the cached
+//!   Krylov sweep of the 8-span model (it has no Krylov model of its own).
+//!   The Floquet trapezoid rule needs ln(1/tol)/(|Im κ₁| L) points, far too
+//!   many for the lightly damped lateral waves; it is there to show the
+//!   transform and its rate, the exact condensation is the default. Scenario
+//!   `track.model = "periodic"` is not wired yet (only the CLI and
+//!   [`PeriodicReceptance`]).
 //! * The Krylov basis size is fixed per model (300); its accuracy is checked
 //!   against the direct solve on small models (and on the default wheel by
 //!   the bench's direct mode) only. The cache holds one model: a change of

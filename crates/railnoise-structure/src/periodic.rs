@@ -181,6 +181,42 @@ impl FaceResponse {
     }
 }
 
+impl FaceResponse {
+    /// Displacements of faces `from..=to` (in order), each propagated from its
+    /// neighbour once (the exact response) or summed over κ (Floquet).
+    pub fn faces(&self, from: i64, to: i64) -> Vec<Vec<c64>> {
+        match self {
+            FaceResponse::Exact { pr, pl, .. } => {
+                let mut out: Vec<Vec<c64>> = Vec::new();
+                let mut m = from;
+                while m <= to {
+                    let next = match out.last() {
+                        Some(prev) if m >= 2 => mat_vec(pr, prev),
+                        _ if m <= 0 && to >= m => {
+                            // left side: walk from face 0 down to `m`, then reverse
+                            let stop = to.min(0);
+                            let mut left = vec![self.face(stop)];
+                            for _ in m..stop {
+                                let u = mat_vec(pl, left.last().map_or(&[][..], |v| v));
+                                left.push(u);
+                            }
+                            left.reverse();
+                            m = stop + 1;
+                            out.extend(left);
+                            continue;
+                        }
+                        _ => self.face(m),
+                    };
+                    out.push(next);
+                    m += 1;
+                }
+                out
+            }
+            FaceResponse::Floquet { .. } => (from..=to).map(|m| self.face(m)).collect(),
+        }
+    }
+}
+
 fn mat_vec(a: &Mat<c64>, x: &[c64]) -> Vec<c64> {
     let mut y = vec![Z; a.nrows()];
     for (j, xj) in x.iter().enumerate() {
@@ -554,6 +590,48 @@ impl PeriodicCell {
     ) -> Result<Vec<c64>, StructureError> {
         let (ul, ur) = (field.face(n), field.face(n + 1));
         self.cell_vector(c, load, n == 0, &ul, &ur)
+    }
+
+    /// The response at one reduced cell DOF `dof` of span n, given the
+    /// displacements of faces n and n + 1 (O(n_f), no cell vector).
+    pub fn dof_response(
+        &self,
+        c: &Condensed,
+        load: usize,
+        n: i64,
+        ul: &[c64],
+        ur: &[c64],
+        dof: usize,
+    ) -> Result<c64, StructureError> {
+        let slot = *self.slot.get(dof).ok_or_else(|| StructureError::BadIndex {
+            what: "periodic cell DOF".into(),
+            index: dof,
+            count: self.slot.len(),
+        })?;
+        if load >= c.n_loads {
+            return Err(StructureError::BadIndex {
+                what: "periodic cell load".into(),
+                index: load,
+                count: c.n_loads,
+            });
+        }
+        let nf = c.nf;
+        Ok(match slot {
+            Slot::Boundary(b) if b < nf => ul[b],
+            Slot::Boundary(b) => ur[b - nf],
+            Slot::Interior(k) => {
+                let n_i = c.n_i;
+                let mut v = if n == 0 {
+                    c.x[(2 * nf + load) * n_i + k]
+                } else {
+                    Z
+                };
+                for (b, ub) in ul.iter().chain(ur).enumerate() {
+                    v -= c.x[b * n_i + k] * ub;
+                }
+                v
+            }
+        })
     }
 
     /// The Bloch response of the cell at real κ for load `load` (the

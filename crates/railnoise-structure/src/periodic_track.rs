@@ -108,12 +108,14 @@ impl PeriodicTrack {
                         right.push(b);
                     }
                     (None, None) => {}
-                    _ => return Err(mismatch(
-                        r,
-                        format!(
+                    _ => {
+                        return Err(mismatch(
+                            r,
+                            format!(
                             "component {c} is constrained on one end face only (partner node {l})"
                         ),
-                    )),
+                        ))
+                    }
                 }
             }
         }
@@ -288,49 +290,51 @@ impl PeriodicTrack {
                 Ok((n as i64, self.rail_top_dof(local)?))
             })
             .collect::<Result<_, StructureError>>()?;
+        let red = &self.cell.reduction;
+        let at: Vec<(i64, usize)> = at
+            .into_iter()
+            .map(|(n, dof)| {
+                red.reduced(dof)
+                    .map(|r| (n, r))
+                    .ok_or_else(|| StructureError::BadIndex {
+                        what: "output DOF (constrained)".into(),
+                        index: dof,
+                        count: red.n_full(),
+                    })
+            })
+            .collect::<Result<_, _>>()?;
+        let lo = at.iter().map(|a| a.0).min().unwrap_or(0);
+        let hi = at.iter().map(|a| a.0).max().unwrap_or(0) + 1;
         frequencies_hz
             .par_iter()
             .map(|&f| {
                 let sol = self.solve(f, &[load], method)?;
+                let faces = sol.fields[0].faces(lo, hi);
                 at.iter()
-                    .map(|&(n, dof)| self.displacement(&sol, 0, dof, n))
+                    .map(|&(n, r)| {
+                        let k = (n - lo) as usize;
+                        self.cell
+                            .dof_response(&sol.condensed, 0, n, &faces[k], &faces[k + 1], r)
+                    })
                     .collect()
             })
             .collect()
     }
 
-    /// Point receptance at x_load in the span and the decay rate (dB/m) of
-    /// the least-decaying Bloch wave, per frequency.
+    /// Point receptance at the rail top at x_load in the span, per frequency.
     pub fn point_receptance(
         &self,
         frequencies_hz: &[f64],
         x_load: f64,
         method: FloquetMethod,
-        progress: impl Fn() + Sync,
-    ) -> Result<(ReceptanceTable, Vec<f64>), StructureError> {
-        use rayon::prelude::*;
-        let load = self.rail_top_dof(x_load)?;
-        let rows: Vec<(c64, f64)> = frequencies_hz
-            .par_iter()
-            .map(|&f| {
-                let sol = self.solve(f, &[load], method)?;
-                let a = self.displacement(&sol, 0, load, 0)?;
-                let decay = sol
-                    .condensed
-                    .bloch_waves()?
-                    .first()
-                    .map_or(f64::NAN, |w| w.decay_db_per_m);
-                progress();
-                Ok((a, decay))
-            })
-            .collect::<Result<_, StructureError>>()?;
+    ) -> Result<ReceptanceTable, StructureError> {
+        let a = self.transfer(frequencies_hz, x_load, &[0.0], method)?;
         let pts: Vec<(f64, c64)> = frequencies_hz
             .iter()
-            .zip(&rows)
-            .map(|(&f, r)| (f, r.0))
+            .zip(&a)
+            .map(|(&f, r)| (f, r[0]))
             .collect();
-        let table = ReceptanceTable::new(&format!("{} periodic FE", self.name), &pts)?;
-        Ok((table, rows.iter().map(|r| r.1).collect()))
+        ReceptanceTable::new(&format!("{} periodic FE", self.name), &pts)
     }
 
     /// The pinned–pinned frequency, Hz: of the undamped antiperiodic

@@ -11,7 +11,9 @@ use railnoise_structure::{
 
 const FREQS: [f64; 6] = [100.0, 300.0, 600.0, 1000.0, 1500.0, 2500.0];
 
-fn rigid_rail_params() -> TrackParameters {
+/// The rigid-foundation rail; `section` is the section element size (the
+/// CLI uses 0.03 m; 0.06 m keeps the CI tests fast).
+fn rigid_rail(section: f64) -> TrackParameters {
     TrackParameters {
         rail: ElasticMaterial::new("rail", 2.1e11, 0.3, 7850.0, 0.02).unwrap(),
         fastener_stiffness: 6e7,
@@ -20,7 +22,7 @@ fn rigid_rail_params() -> TrackParameters {
         spans: 8,
         foundation: Foundation::Rigid,
         element_size: 0.1,
-        section_element_size: 0.03,
+        section_element_size: section,
         slab_element_size: 0.3,
     }
 }
@@ -99,10 +101,15 @@ fn floquet_trapezoid_converges_geometrically_at_the_least_decaying_wave_rate() {
 
 #[test]
 fn condensed_bloch_response_equals_the_direct_bloch_operator_solve() {
-    let t = PeriodicTrack::seed(&rigid_rail_params(), FastenerLayout::Springs(4)).unwrap();
+    let t = PeriodicTrack::seed(&rigid_rail(0.06), FastenerLayout::Springs(4)).unwrap();
     let dof = t.rail_top_dof(-0.5 * t.length()).unwrap();
     let f = t.unit_load(dof).unwrap();
-    for (freq, kl) in [(400.0, 0.3), (1200.0, -0.8)] {
+    let cases: &[(f64, f64)] = if slow() {
+        &[(400.0, 0.3), (1200.0, -0.8)]
+    } else {
+        &[(1200.0, -0.8)]
+    };
+    for &(freq, kl) in cases {
         let kappa = kl * std::f64::consts::PI / t.length();
         let c = t.cell.condense(freq, std::slice::from_ref(&f)).unwrap();
         let u = t.cell.bloch_response(&c, 0, kappa).unwrap();
@@ -122,11 +129,24 @@ fn condensed_bloch_response_equals_the_direct_bloch_operator_solve() {
     }
 }
 
+fn slow() -> bool {
+    std::env::var("RAILNOISE_SLOW_TESTS").is_ok_and(|v| v == "1")
+}
+
 #[test]
 fn solid_rigid_rail_against_discrete_timoshenko() {
     use railnoise_core::Receptance;
-    use railnoise_rolling::track::{DiscreteTrack, Elastic, LoadPosition, RailBeam, Support};
-    let t = PeriodicTrack::seed(&rigid_rail_params(), FastenerLayout::Springs(4)).unwrap();
+    use railnoise_rolling::track::{
+        en15461_decay_rate, en15461_positions, DiscreteTrack, Elastic, LoadPosition, RailBeam,
+        Support,
+    };
+    // the CLI's section mesh in the slow run, a coarse one in CI
+    let (section, freqs, tol_db): (f64, &[f64], f64) = if slow() {
+        (0.03, &[100.0, 200.0, 400.0, 700.0, 1000.0, 1500.0], 3.0)
+    } else {
+        (0.06, &[700.0], 3.0)
+    };
+    let t = PeriodicTrack::seed(&rigid_rail(section), FastenerLayout::Springs(4)).unwrap();
     eprintln!("cell dofs {} face {}", t.cell.n_dofs(), t.cell.n_face());
     let rail = RailBeam {
         youngs_modulus: 2.1e11,
@@ -146,28 +166,99 @@ fn solid_rigid_rail_against_discrete_timoshenko() {
         },
         lower: None,
     };
-    let an = DiscreteTrack::new(rail, sup, 0.65, 201, LoadPosition::MidSpan).unwrap();
-    let freqs = [100.0, 200.0, 400.0, 700.0, 1000.0, 1500.0];
-    let tm = std::time::Instant::now();
-    let (fe, decay) = t
-        .point_receptance(&freqs, -0.5 * t.length(), FloquetMethod::Exact, || {})
+    let d = t.length();
+    let an = DiscreteTrack::new(rail, sup, d, 201, LoadPosition::MidSpan).unwrap();
+    let positions = en15461_positions(d);
+    let fe = t
+        .transfer(freqs, -0.5 * d, &positions, FloquetMethod::Exact)
         .unwrap();
-    eprintln!("periodic sweep {:?}", tm.elapsed());
     for (i, &f) in freqs.iter().enumerate() {
         let a = an.receptance(f).unwrap();
-        let sol = an.solve(f).unwrap();
-        let d = 0.65;
-        let dr = 20.0 * (sol.at(20.0 * d).norm() / sol.at(40.0 * d).norm()).log10() / (20.0 * d);
-        let p = fe.points[i];
+        let dr_an = an.decay_rate_en15461(f).unwrap();
+        let dr_fe = en15461_decay_rate(&positions, &fe[i]);
+        let db = 20.0 * (fe[i][0].norm() / a.norm()).log10();
         eprintln!(
-            "{f} Hz: |a| FE {:.4e} analytic {:.4e} ({:+.2} dB); decay FE {:.3} analytic {:.3} dB/m",
-            p.magnitude,
+            "{f} Hz: |a| FE {:.4e} analytic {:.4e} ({db:+.2} dB); decay FE {dr_fe:.3} \
+             analytic {dr_an:.3} dB/m",
+            fe[i][0].norm(),
             a.norm(),
-            20.0 * (p.magnitude / a.norm()).log10(),
-            decay[i],
-            dr
+        );
+        assert!(db.abs() < tol_db, "{f} Hz: {db} dB");
+        assert!(
+            (dr_fe / dr_an).log2().abs() < 0.5,
+            "{f} Hz: decay FE {dr_fe} vs analytic {dr_an} dB/m"
         );
     }
+}
+
+#[test]
+fn pinned_pinned_frequency_matches_timoshenko() {
+    use railnoise_structure::TimoshenkoBeam;
+    let t = PeriodicTrack::seed(&rigid_rail(0.06), FastenerLayout::Springs(4)).unwrap();
     let fpp = t.pinned_pinned_frequency(900.0).unwrap();
-    eprintln!("pinned-pinned {fpp} Hz");
+    let e = 2.1e11;
+    let b = TimoshenkoBeam::new(e, e / 2.6, 7850.0, 7.745e-3, 3.217e-5, 0.4, 0.65).unwrap();
+    let (f_t, _) = b.pinned_pinned_hz(1);
+    eprintln!("pinned-pinned: FE {fpp:.1} Hz, Timoshenko {f_t:.1} Hz");
+    assert!((fpp / f_t - 1.0).abs() < 0.02, "{fpp} vs {f_t}");
+}
+
+#[test]
+fn error_variants() {
+    use railnoise_structure::StructureError;
+    let beam = PeriodicBeam::default();
+    assert!(matches!(
+        beam.cell(7),
+        Err(StructureError::OutOfRange { ref field, .. }) if field.contains("elements")
+    ));
+    let cell = beam.cell(8).unwrap();
+    let c = cell.condense(500.0, &[]).unwrap();
+    assert!(matches!(
+        cell.floquet(&c, 0, 7),
+        Err(StructureError::OutOfRange { ref field, .. }) if field == "floquet points"
+    ));
+    assert!(matches!(
+        cell.infinite(&c, 0),
+        Err(StructureError::BadIndex { .. })
+    ));
+    // a face DOF listed twice
+    assert!(matches!(
+        railnoise_structure::PeriodicCell::new(
+            cell.matrices.clone(),
+            cell.reduction.clone(),
+            0.65,
+            vec![0, 1],
+            vec![0, 17],
+        ),
+        Err(StructureError::PeriodicFaces { .. })
+    ));
+    let t = PeriodicTrack::seed(&rigid_rail(0.06), FastenerLayout::Springs(4)).unwrap();
+    assert!(matches!(
+        t.rail_top_dof(1.0),
+        Err(StructureError::OutOfRange { .. })
+    ));
+}
+
+#[test]
+fn end_faces_that_do_not_match_are_an_error() {
+    use railnoise_structure::{ElasticMaterial, StructuralModel, StructureError};
+    // a hex8 bar over x in [-0.5, 0.5] whose right face is shifted in z
+    let mut nodes = Vec::new();
+    for &x in &[-0.5, 0.0, 0.5] {
+        for &(y, z) in &[(0.0, 0.0), (0.1, 0.0), (0.1, 0.1), (0.0, 0.1)] {
+            let dz = if x > 0.4 { 0.01 } else { 0.0 };
+            nodes.push([x, y, z + dz]);
+        }
+    }
+    let mut space = railnoise_fem::FeSpace::new(nodes, 3).unwrap();
+    let conn: Vec<usize> = (0..2)
+        .flat_map(|e| (0..8).map(move |k| 4 * e + k))
+        .collect();
+    space
+        .add_cells("bar", railnoise_fem::ElementType::Hex8, conn)
+        .unwrap();
+    let steel = ElasticMaterial::new("bar", 2.1e11, 0.3, 7850.0, 0.0).unwrap();
+    let model = StructuralModel::new(space, vec![("bar".into(), steel)]).unwrap();
+    let e = PeriodicTrack::from_model("bar", model, 1.0, 0.05, vec![]);
+    assert!(matches!(e, Err(StructureError::PeriodicFaces { .. })));
 }

@@ -1,6 +1,7 @@
 //! `railnoise receptance rail|rigid-rail --model periodic`: the infinite
 //! periodic track from one fastener span (Floquet–Bloch), point receptance
-//! and the decay rate of the least-decaying Bloch wave per frequency.
+//! and the track decay rate (EN 15461's estimator on the infinite track's
+//! rail-top transfer receptances) per frequency.
 
 use clap::{Args, ValueEnum};
 use railnoise::structures::{periodic_track, TrackFoundation};
@@ -84,13 +85,18 @@ pub fn run(
         t.cell.n_face(),
         freqs.len()
     );
-    let bar = indicatif::ProgressBar::new(freqs.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frequencies {elapsed}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let (table, decay) = t.point_receptance(freqs, x_load, method, || bar.inc(1))?;
-    bar.finish_and_clear();
+    // the track decay rate: EN 15461's estimator on the rail-top transfer
+    // receptances of the infinite track (position 0 is the point receptance)
+    let positions = railnoise_rolling::track::en15461_positions(t.length());
+    let rows = t.transfer(freqs, x_load, &positions, method)?;
+    let decay: Vec<f64> = rows
+        .iter()
+        .map(|r| railnoise_rolling::track::en15461_decay_rate(&positions, r))
+        .collect();
+    let pts: Vec<(f64, railnoise_core::c64)> =
+        freqs.iter().zip(&rows).map(|(&f, r)| (f, r[0])).collect();
+    let table =
+        railnoise_structure::ReceptanceTable::new(&format!("{} periodic FE", t.name), &pts)?;
     if json {
         let points: Vec<serde_json::Value> = table
             .points
