@@ -117,6 +117,53 @@
 //! prefer quadratic elements with curved geometry, symmetry planes and an
 //! envelope close to the sources.
 //!
+//! ## Reduced models: 2.5D and axisymmetric ([`reduced`], [`two_half_d`], [`axisymmetric`])
+//!
+//! Where the 3-D air cannot be meshed at 5 kHz, two reductions separate the
+//! problem into 2-D ones on a plane tri6 mesh (coordinates (a, b, 0) of the
+//! FE space's xy plane):
+//!
+//! * **2.5D** (a body invariant along x, e.g. the rail and slab): (a, b) =
+//!   (y, z); p = (1/2π)∫ p̂(κ) e^{−iκx} dκ, and per axial wavenumber κ
+//!   (∇²_yz + k_eff²) p̂ = source with k_eff = √(k² − κ²), Im k_eff ≤ 0
+//!   (k_eff = −i√(κ² − k²) for κ > k, decaying). Weak form
+//!   ∫(∇N_i·∇p̂ − k_eff² N_i p̂) dA + IE = −iωρ∮ N_i v̂_n dl + iωρQ N_i(x_s).
+//!   The inverse transform uses [`two_half_d::WavenumberRule`]: κ = k cos θ on
+//!   [0, k] and κ = k cosh t beyond, which turns the ln|k_eff| branch-point
+//!   behaviour at κ = ±k into θ ln θ; Gauss–Legendre then converges at
+//!   fourth order (measured N = 16, 32, 64, 128: 1.2e-2, 6.4e-4, 4.2e-5,
+//!   2.7e-6 on the point over the plane at 250 Hz). The evanescent tail is cut
+//!   where its decay reaches 12 decades at the nearest receiver.
+//! * **Axisymmetric** (a body of revolution about z, e.g. the wheel): (a, b) =
+//!   (r, z); p = Σ_n p_n cos nφ, per order n
+//!   ∫(∇N_i·∇p_n + n²/r² N_i p_n − k² N_i p_n) r dA + IE = −iωρ∮ N_i v_n r dl;
+//!   for n ≥ 1 the axis nodes (and their IE DOFs) are held at zero. A point
+//!   source at (r_s, z_s) loads order n with iωρQ N_i/c_n, c_0 = 2π, c_n = π.
+//!
+//! Infinite elements in the plane ([`plane_infinite`]): the conjugated
+//! Astley–Leis elements of [`infinite`] on line2/line3 base edges, rays from a
+//! pole of the plane, radial basis ψ_j = ρ^γ g_j with γ = ½ (2.5D, cylindrical
+//! waves in k_eff) or γ = 1 (axisymmetric, spherical waves, measure r dA, and
+//! an extra K_n = ∫ w q / r² r dA). The system is K + n²K_n + ikC − k²M with
+//! all four real matrices assembled once per mesh; per κ or n only values are
+//! re-combined on one pattern and one symbolic LU is reused.
+//!
+//! Verification (tests `tests/reduced.rs`, CLI `railnoise verify
+//! point-over-plane --method 2.5d` and `railnoise verify axisymmetric-sphere
+//! --order N`):
+//!
+//! | case | measured |
+//! |---|---|
+//! | pulsating cylinder, ka = 2, κ/k = 0, 0.8, 1.5 (evanescent), h = 0.1 m, IE order 6 | 4.6e-4, 8.2e-5, 1.2e-3 at receivers 0.75–4 m |
+//! | point over rigid plane, 250 Hz, 8 P2/λ, 699 DOFs, 64 κ | 7.9e-4 (κ rule alone 6.4e-4, 2-D FE per κ, weighted, 4.7e-4) |
+//! | breathing sphere (n = 0), ka = 2, 4 → 12 P2/λ | nodal L2 2.0e-3 → 2.5e-4, rate 3.2 |
+//! | sphere in P_2^2 cos 2φ (n = 2), same meshes | 3.1e-3 → 4.7e-4, rate 2.9 |
+//! | off-axis point source, orders 0..N summed, 150 Hz | N = 0: 0.71, 1: 0.16, 2: 2.3e-2, 4: 5.8e-3, 6: 2.3e-3, then the FE floor 2.0e-3 |
+//!
+//! Cost: per 2-D problem an LU of a 2-D P2 matrix (fill ~ N log N); one
+//! factorisation per κ (2.5D) or per n (axisymmetric), each serving every
+//! source and receiver at that κ or n.
+//!
 //! ## Current limitations
 //!
 //! * One element type per infinite-element face set; mixed triangle/quad
@@ -139,18 +186,31 @@
 //!   monotone under refinement. Its receiver errors are.
 //! * The FE convergence of P2 tetrahedra and the ka = 8 cases are tested only
 //!   with `RAILNOISE_SLOW_TESTS=1`.
+//! * Reduced models: the 2-D infinite elements carry H₀⁽²⁾(k_eff s) only
+//!   asymptotically, so the κ nodes nearest the branch point (k_eff R ≪ 1,
+//!   where the field is logarithmic) are the least accurate; the θ
+//!   substitution weights them by k_eff. The κ count grows with
+//!   k·(source length/2 + receiver distance) (the integrand's phase), so
+//!   far receivers at high frequency need many factorisations; no
+//!   stationary-phase far-field shortcut yet. Plane meshes come from the
+//!   Delaunay triangulator; only boundary nodes on the envelope circle (and
+//!   listed circles) are moved onto the true curve.
 //! * No Dirichlet (pressure-release) boundary, no periodic or coupled (u–p)
 //!   interfaces: those live in the coupling crate.
 
+pub mod axisymmetric;
 mod error;
 pub mod exact;
 pub mod field;
 pub mod infinite;
 mod locate;
 pub mod model;
+pub mod plane_infinite;
+pub mod reduced;
 pub mod sources;
 pub mod surface;
 pub mod sweep;
+pub mod two_half_d;
 pub mod verify;
 
 pub use locate::PointLocator;

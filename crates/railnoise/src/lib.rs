@@ -55,6 +55,7 @@ pub mod axle_box;
 pub mod band_solver;
 pub mod pipeline;
 pub mod plots;
+pub mod radiation_2p5d;
 pub mod scenario;
 pub mod structures;
 pub mod surface_velocity;

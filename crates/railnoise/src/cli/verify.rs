@@ -22,6 +22,12 @@ pub enum VerifyCmd {
     Cylinder(CylinderArgs),
     /// Point monopole above a rigid plane: FE + infinite elements against source + image.
     ImageSource(super::verify_acoustic::AcousticArgs),
+    /// Point monopole above a rigid plane by the 2.5D path (2-D FE per axial wavenumber) against source + image.
+    #[command(name = "point-over-plane")]
+    PointOverPlane(super::verify_radiation::PointOverPlaneArgs),
+    /// Sphere vibrating in circumferential order N by the axisymmetric path against h_N(kr) P_N^N.
+    #[command(name = "axisymmetric-sphere")]
+    AxisymmetricSphere(super::verify_radiation::AxisymmetricSphereArgs),
     /// 3-D Taylor–Green vortex: kinetic energy, −dK/dt and 2νΩ history, peak dissipation, throughput.
     Tgv(super::verify_flow::TgvArgs),
     /// Lid-driven cavity to steady state: centre-line profiles (and RMS against Ghia et al. 1982).
@@ -56,6 +62,8 @@ pub fn run(cmd: VerifyCmd) -> CliResult {
         VerifyCmd::ImageSource(a) => {
             super::verify_acoustic::run_case(railnoise_helmholtz::verify::Case::ImageSource, a)
         }
+        VerifyCmd::PointOverPlane(a) => super::verify_radiation::point_over_plane_cmd(a),
+        VerifyCmd::AxisymmetricSphere(a) => super::verify_radiation::axisymmetric_sphere_cmd(a),
         VerifyCmd::Tgv(a) => super::verify_flow::tgv(a),
         VerifyCmd::Cavity(a) => super::verify_flow::cavity(a),
         VerifyCmd::CylinderWake(a) => super::verify_flow::cylinder(a),
