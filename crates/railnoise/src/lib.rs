@@ -56,6 +56,7 @@ pub mod band_solver;
 pub mod output;
 pub mod pipeline;
 pub mod plots;
+pub mod radiation_2p5d;
 pub mod scenario;
 pub mod stages;
 pub mod store;

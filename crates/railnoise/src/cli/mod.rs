@@ -15,6 +15,7 @@ mod verify;
 mod verify_acoustic;
 mod verify_flow;
 mod verify_periodic;
+mod verify_radiation;
 mod verify_structure;
 mod wheel_modes;
 
