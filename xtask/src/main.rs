@@ -33,7 +33,7 @@ enum Cmd {
         /// Output folder for report.md and the CSV tables.
         #[arg(long, default_value = "target/validation")]
         out: std::path::PathBuf,
-        /// Run only these suites (core, post, rolling, helmholtz, fem, flow, mesh, structure).
+        /// Run only these suites (core, post, rolling, helmholtz, fem, flow, mesh, structure, seed).
         #[arg(long)]
         only: Vec<String>,
     },

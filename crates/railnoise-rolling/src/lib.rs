@@ -38,6 +38,15 @@
 //! a contact filter falls steeply). Bands beyond the table hold the end value with a
 //! `tracing::warn!`; v ≤ 0 is [`RollingError::NonPositiveSpeed`].
 //!
+//! **Long-wave track irregularity** ([`irregularity`]): the German low- and high-disturbance
+//! vertical profile spectra S_v(Ω) = A_v Ω_c²/((Ω² + Ω_r²)(Ω² + Ω_c²)) (A_v = 4.032e-7 /
+//! 1.080e-6 m·rad, Ω_c = 0.8246 rad/m, Ω_r = 0.0206 rad/m; Zhai, *Vehicle–Track Coupled
+//! Dynamics*, 2020; ORE/ERRI B176; `shared/reference/irregularity/`), read as **one-sided**
+//! (two-sided would be +3 dB), integrated exactly over each base-10 wavelength band and given
+//! in dB re 1 µm on the bands 5.01 m … 0.316 m; [`irregularity::with_irregularity`] adds them by
+//! energy to an acoustic table (which holds its 2 m end value above 2 m; the irregularity adds
+//! nothing below 0.316 m). At 350 km/h the 5 m band reaches 20 Hz.
+//!
 //! ## 2. Contact ([`contact`])
 //!
 //! Hertz theory after Johnson, *Contact Mechanics* (1985) §4.2: relative curvatures
@@ -69,8 +78,14 @@
 //!   DR = 10 lg(e)/Σ(|A(x_n)|²/|A(x_0)|²)Δx_n over a 29-point grid ([`track::en15461_decay_rate`]).
 //! * Pinned–pinned frequency: the simply supported Timoshenko span ([`track::pinned_pinned_frequency`]).
 //! * Wheel: a_w = −1/(Mω²) + Σ_n 1/(m_n(ω_n²(1 + iη_n) − ω²)) with the rigid unsprung mass M
-//!   and modes of modal mass m_n at the contact ([`wheel::ModalWheel`]);
-//!   [`wheel::ModalWheel::default_920mm`] is an **illustrative** modal set, not CRH3 data.
+//!   and modes of modal mass m_n at the contact ([`wheel::ModalWheel`]). Named sets
+//!   ([`wheel::WheelModalSet`]): `fe-seed` (default), the seed's FE wheel's modes below 6 kHz
+//!   with m_n = 1/φ_n(c)² of the mass-normalised shapes (degenerate pairs merged), radiating
+//!   modal masses m_rad = β_n S_family/∫ψ_n² dS from the FE surface, family and nodal
+//!   diameters from the shapes (`railnoise::wheel_modes`; the table
+//!   `fixtures/wheel/fe_seed_wheel_modes.csv` is committed, so no FE solve is needed);
+//!   `illustrative-920mm`, [`wheel::ModalWheel::default_920mm`], a literature-pattern set, not
+//!   CRH3 data.
 //!
 //! ## 4. Force, response and radiation ([`model`], [`radiation`])
 //!
@@ -120,9 +135,15 @@
 //! * Vertical dynamics only: no lateral wheel/rail receptances or cross terms, so the
 //!   wheel's axial modes are excited only through their (assumed) vertical modal mass; TWINS
 //!   also uses the lateral force, so the wheel component is likely underestimated.
-//! * The default wheel modes are illustrative literature-pattern values, not the CRH3
-//!   wheel's; no rotating-wheel (split mode) or axle coupling; the rigid-body wheel motion
-//!   does not radiate.
+//! * The default wheel modes come from the seed's FE wheel (40 mm hex20, bore tied to the
+//!   axle point mass; its own mesh convergence is not checked here), with one loss factor (the
+//!   wheel material's) for every mode; mode families and nodal diameters are identified
+//!   automatically (dominant surface motion, dominant rim harmonic), nodal circles not at all.
+//!   With it the rail carries 48 % of the A-weighted rolling sound power at 350 km/h against the
+//!   seed's 73–74 % (the illustrative set: 37 %). No rotating-wheel (split mode) or axle
+//!   coupling; the rigid-body wheel motion does not radiate.
+//! * The track irregularity spectra are literature classes (German low/high disturbance), not
+//!   measurements of a Chinese slab line; their one-sided reading is an assumption (±3 dB).
 //! * Radiation efficiencies are analytic approximations (cylinder, piston, multipole
 //!   interpolation), not BEM; no ground reflection effect on the rail's dipole, no
 //!   directivity, no shielding by the vehicle body, no air absorption.

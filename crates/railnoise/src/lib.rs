@@ -29,7 +29,15 @@
 //! 152.7 dB measured, 149.8 dB simulated, 40 Hz peak): roughness → force → axle acceleration
 //! `A = −ω² H_axle p`, with the analytic receptances or with the FE wheel and FE slab track
 //! built by [`structures`] (the one scenario → `SeedStructure` mapping). `railnoise axle-box`
-//! runs it; `cargo xtask validate --only structure` reports it beside the seed's figures.
+//! runs it; `cargo xtask validate --only structure` reports it beside the seed's figures, and
+//! `cargo xtask validate --only seed` writes the field-validation table (axle box, near field,
+//! component shares).
+//!
+//! ## The analytic wheel from the FE wheel
+//!
+//! [`wheel_modes`] turns the FE wheel's modes into the analytic path's modal wheel (modal
+//! masses at the contact, radiating modal masses from the surface); `railnoise wheel-modes`
+//! writes the table that `railnoise_rolling::WheelModalSet::FeSeed` reads.
 //!
 //! ## Surface vibration
 //!
@@ -44,8 +52,9 @@
 //!   `docs/architecture.md` for the stage list. `railnoise run` runs the analytic rolling
 //!   path only (no FE, no aerodynamic noise yet).
 //! * The axle-box FE path interprets the seed's "unsprung mass 2000 kg" as a point mass on
-//!   the wheel's axle node, on top of the FE wheel's own mass, and holds the 2 m end level of
-//!   the CNOSSOS roughness for longer wavelengths (bands below 31.5 Hz at 225 km/h).
+//!   the wheel's axle node, on top of the FE wheel's own mass. The axle-box roughness adds the
+//!   German low-disturbance track irregularity by default (5 m … 0.316 m); `railnoise run`
+//!   does not add it yet (at 350 km/h it would raise the 100–250 Hz bands).
 //! * The surface-velocity bands are solved at the band centre only (no in-band average), and
 //!   the force spectrum comes from the analytic receptances, not the FE ones.
 //! * A rerun of `railnoise run` recomputes everything: the analytic path takes well under a second, so no

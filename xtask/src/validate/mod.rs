@@ -12,6 +12,7 @@ mod helmholtz;
 mod mesh;
 mod post;
 mod rolling;
+mod seed;
 mod structure;
 
 use std::fmt::Write as _;
@@ -85,6 +86,7 @@ pub fn run(out: &Path, only: &[String]) -> Result<usize, String> {
         ("flow", flow::sections),
         ("mesh", mesh::sections),
         ("structure", structure::sections),
+        ("seed", seed::sections),
     ];
     let suites: Vec<(&str, Suite)> = suites
         .into_iter()

@@ -91,11 +91,12 @@ pub fn sections() -> Result<Vec<Section>, String> {
         title: "Structure: axle-box vibration at 225 km/h (seed §2.3)".into(),
         text: format!(
             "The seed scenario's combined roughness (CNOSSOS rail `iso3095-limit` + wheel \
-             `disc-braked`, contact filter, f = v/λ at 225 km/h) drives p = R/(a_w + a_r + a_c); \
+             `disc-braked`, plus the German low-disturbance track irregularity on 5 m … 0.316 m, \
+             contact filter, f = v/λ at 225 km/h) drives p = R/(a_w + a_r + a_c); \
              the axle box follows the axle, A = −ω² H_axle p, averaged over 3 frequencies per \
              1/3-octave band for the FE model. Levels are dB re 1e-6 m/s², summed over 20 Hz–5 kHz \
-             (the seed does not state its range). Bands below 31.5 Hz need wavelengths longer than \
-             the 2 m of the CNOSSOS table, whose end level is held. The seed's measured spectrum is \
+             (the seed does not state its range). The sensitivity cases (ISO-only, high \
+             disturbance) are in `--only seed`. The seed's measured spectrum is \
              that of a CR400BF on CRTS III track with its own (unpublished) roughness, so the \
              overall level is informative only; the 40 Hz peak is the P2 resonance of the unsprung \
              mass on the track stiffness, which both models reproduce (tolerance one band either \

@@ -1,0 +1,271 @@
+//! The seed's field validation at 225 km/h (seed §2.2, CR400BF on CRTS III slab track):
+//! axle-box vibration (Fig. 5) and near-field noise over 200–4000 Hz (Fig. 6), measured / seed /
+//! railnoise side by side, and the rolling sound-power shares of the components (§4.3.2) for
+//! the FE-derived and the illustrative wheel modal sets.
+//!
+//! `cargo xtask validate --only seed` writes `seed_validation.csv`, `seed_component_shares.csv`
+//! and the report section. The near-field row comes from the analytic path: the FE chain
+//! (`railnoise run --model fe`) is not on main yet.
+
+use super::{Comparison, Section, Table};
+use railnoise::axle_box::{
+    axle_box_vibration, AxleBoxOptions, AxleBoxResult, SEED_MEASURED_DB, SEED_PEAK_HZ,
+    SEED_SIMULATED_DB,
+};
+use railnoise::pipeline::{run_rolling, RollingResults, Writer};
+use railnoise::Scenario;
+use railnoise_rolling::{TrackIrregularity, WheelModalSet};
+
+/// Seed §2.2: near-field total SPL over 200–4000 Hz, measured and simulated, dB re 20 µPa.
+const NEAR_FIELD_MEASURED_DB: f64 = 119.5;
+const NEAR_FIELD_SIMULATED_DB: f64 = 115.3;
+/// Seed §2.2: the total noise spectrum peaks at these bands, Hz.
+const NEAR_FIELD_PEAKS_HZ: [f64; 2] = [800.0, 1600.0];
+/// Seed §4.3.2: rail, wheel, slab shares of the rolling sound power, % (mid of the ranges).
+const SEED_SHARES: [f64; 3] = [73.5, 25.5, 0.1];
+
+fn axle_box(irregularity: Option<TrackIrregularity>) -> Result<AxleBoxResult, String> {
+    let opts = AxleBoxOptions {
+        irregularity,
+        ..AxleBoxOptions::default()
+    };
+    axle_box_vibration(
+        &Scenario::seed(),
+        std::path::Path::new("."),
+        &opts,
+        |_, _| {},
+    )
+    .map_err(|e| e.to_string())
+}
+
+fn rolling(s: &Scenario) -> Result<RollingResults, String> {
+    let mut w = Writer::new(None).map_err(|e| e.to_string())?;
+    run_rolling(s, std::path::Path::new("."), &mut w).map_err(|e| e.to_string())
+}
+
+fn f1(x: f64) -> String {
+    format!("{x:.1}")
+}
+
+/// Rail, wheel, slab shares (%) of the A-weighted rolling sound power.
+fn shares(r: &RollingResults) -> [f64; 3] {
+    let e: Vec<f64> = r.sound_power[..3]
+        .iter()
+        .map(|x| 10f64.powf(x.overall_dba.unwrap_or(f64::NAN) / 10.0))
+        .collect();
+    let sum: f64 = e.iter().sum();
+    [100.0 * e[0] / sum, 100.0 * e[1] / sum, 100.0 * e[2] / sum]
+}
+
+pub fn sections() -> Result<Vec<Section>, String> {
+    // Axle box: the default (German low disturbance) and the two sensitivity cases.
+    let low = axle_box(Some(TrackIrregularity::GermanLowDisturbance))?;
+    let high = axle_box(Some(TrackIrregularity::GermanHighDisturbance))?;
+    let iso = axle_box(None)?;
+
+    // Near field at 225 km/h: the seed scenario at the field speed, receiver V5 (1 m from the
+    // centre line, axle height 0.502 m), rolling only, bands 200–4000 Hz.
+    let mut s = Scenario::seed();
+    s.operation.speed_kmh = 225.0;
+    s.les.inlet_speed_kmh = 225.0;
+    s.bands.from_hz = 200.0;
+    s.bands.to_hz = 4000.0;
+    let near = rolling(&s)?;
+    let v5 = near
+        .receivers
+        .iter()
+        .find(|r| r.set == "vertical-1m" && r.name == "V5")
+        .ok_or("no receiver vertical-1m V5")?;
+    let total = &v5.total;
+    let mut peaks: Vec<(f64, f64)> = (1..total.levels_db.len().saturating_sub(1))
+        .filter(|&i| {
+            total.levels_db[i] > total.levels_db[i - 1]
+                && total.levels_db[i] > total.levels_db[i + 1]
+        })
+        .map(|i| (near.bands_hz[i], total.levels_db[i]))
+        .collect();
+    peaks.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let peak_text: Vec<String> = peaks.iter().take(2).map(|p| format!("{}", p.0)).collect();
+
+    let peaks_seed = NEAR_FIELD_PEAKS_HZ.map(|f| f.to_string()).join("; ");
+    let headers = [
+        "quantity",
+        "measured",
+        "seed_simulated",
+        "railnoise",
+        "railnoise_iso3095_only",
+        "railnoise_high_disturbance",
+        "unit",
+        "railnoise_path",
+    ];
+    let rows = vec![
+        vec![
+            "axle-box acceleration 20–5000 Hz".into(),
+            f1(SEED_MEASURED_DB),
+            f1(SEED_SIMULATED_DB),
+            f1(low.overall_db),
+            f1(iso.overall_db),
+            f1(high.overall_db),
+            "dB re 1e-6 m/s²".into(),
+            "analytic (rigid axle)".into(),
+        ],
+        vec![
+            "axle-box acceleration ≥ 100 Hz".into(),
+            "—".into(),
+            "—".into(),
+            f1(low.overall_from_100hz_db),
+            f1(iso.overall_from_100hz_db),
+            f1(high.overall_from_100hz_db),
+            "dB re 1e-6 m/s²".into(),
+            "analytic (rigid axle)".into(),
+        ],
+        vec![
+            "axle-box main peak".into(),
+            format!("{SEED_PEAK_HZ}"),
+            format!("{SEED_PEAK_HZ}"),
+            format!("{}", low.low_frequency_peak_hz),
+            format!("{}", iso.low_frequency_peak_hz),
+            format!("{}", high.low_frequency_peak_hz),
+            "Hz".into(),
+            "analytic (rigid axle)".into(),
+        ],
+        vec![
+            "near-field SPL 200–4000 Hz (1 m, 0.502 m)".into(),
+            f1(NEAR_FIELD_MEASURED_DB),
+            f1(NEAR_FIELD_SIMULATED_DB),
+            f1(total.overall_db),
+            f1(total.overall_db),
+            f1(total.overall_db),
+            "dB re 20 µPa".into(),
+            "ANALYTIC, rolling only (FE chain not on main)".into(),
+        ],
+        vec![
+            "near-field spectrum peaks".into(),
+            peaks_seed.clone(),
+            peaks_seed.clone(),
+            peak_text.join("; "),
+            peak_text.join("; "),
+            peak_text.join("; "),
+            "Hz".into(),
+            "ANALYTIC, rolling only (FE chain not on main)".into(),
+        ],
+    ];
+
+    let comparisons = vec![
+        Comparison {
+            quantity: "axle-box level 20–5000 Hz, German low disturbance (default) vs measured"
+                .into(),
+            measured: low.overall_db,
+            reference: SEED_MEASURED_DB,
+            unit: "dB re 1e-6 m/s²".into(),
+            source: "seed §2.2, Fig. 5".into(),
+            tolerance: None,
+        },
+        Comparison {
+            quantity: "axle-box level 20–5000 Hz, German low disturbance (default) vs seed".into(),
+            measured: low.overall_db,
+            reference: SEED_SIMULATED_DB,
+            unit: "dB re 1e-6 m/s²".into(),
+            source: "seed §2.2, Fig. 5".into(),
+            tolerance: None,
+        },
+        Comparison {
+            quantity: "near-field SPL 200–4000 Hz (analytic, rolling only) vs measured".into(),
+            measured: total.overall_db,
+            reference: NEAR_FIELD_MEASURED_DB,
+            unit: "dB re 20 µPa".into(),
+            source: "seed §2.2, Fig. 6".into(),
+            tolerance: None,
+        },
+        Comparison {
+            quantity: "near-field SPL 200–4000 Hz (analytic, rolling only) vs seed".into(),
+            measured: total.overall_db,
+            reference: NEAR_FIELD_SIMULATED_DB,
+            unit: "dB re 20 µPa".into(),
+            source: "seed §2.2, Fig. 6".into(),
+            tolerance: None,
+        },
+    ];
+
+    // Component shares of the rolling sound power at the seed's 350 km/h, per wheel modal set.
+    let mut share_rows = vec![vec![
+        "seed (FE, §4.3.2)".to_string(),
+        "73–74".into(),
+        "25–26".into(),
+        "0.1".into(),
+    ]];
+    let mut share_cmp = Vec::new();
+    for set in WheelModalSet::ALL {
+        let mut s = Scenario::seed();
+        s.rolling.wheel_modal_set = set;
+        s.rolling.wheel_modes.clear();
+        let sh = shares(&rolling(&s)?);
+        share_rows.push(vec![
+            format!("railnoise analytic, wheel `{}`", set.name()),
+            format!("{:.1}", sh[0]),
+            format!("{:.1}", sh[1]),
+            format!("{:.2}", sh[2]),
+        ]);
+        for (k, name) in ["rail", "wheel", "slab"].iter().enumerate() {
+            share_cmp.push(Comparison {
+                quantity: format!(
+                    "{name} share of the rolling sound power, 350 km/h, wheel `{}`",
+                    set.name()
+                ),
+                measured: sh[k],
+                reference: SEED_SHARES[k],
+                unit: "%".into(),
+                source: "seed §4.3.2".into(),
+                tolerance: None,
+            });
+        }
+    }
+
+    let text = format!(
+        "The seed's field case (§2.2): CR400BF at 225 km/h on CRTS III slab track, sensors near the \
+         axle box. Reproduce with `cargo xtask validate --only seed`; the axle-box rows also with \
+         `railnoise axle-box [--irregularity german-low-disturbance|german-high-disturbance|none] --json`.\n\n\
+         **Roughness of the axle-box rows.** ISO 3095 limit rail + disc-braked wheel (CNOSSOS-EU), \
+         analytic contact filter, plus the long-wave vertical track irregularity on the \
+         wavelength bands 5 m … 0.316 m (`railnoise_rolling::irregularity`): the German \
+         low-disturbance spectrum by default, as a class for a well-kept high-speed line, chosen \
+         before comparing (the Chinese ballastless-track spectrum lies ~5 dB below it at λ ≥ 2 m); \
+         high disturbance and ISO-only are sensitivity cases. No spectrum is tuned to the \
+         measurement: that the high-disturbance case lands on the measured level is not a reason \
+         to choose it. The seed does not state its roughness, nor the band range of its \"total \
+         vibration level\" (taken as 20–5000 Hz). The seed's own acceptance is |Δ| < 3 dB against \
+         measurement: the default is off by {:+.1} dB, ISO-only by {:+.1} dB.\n\n\
+         **Near field.** Rolling noise only (the seed's total adds the aerodynamic part, dominant \
+         below 300 Hz in its Fig. 6), analytic path (TWINS-style radiation, hemispherical \
+         spreading) at receiver V5, 1 m from the centre line at axle height; the FE chain \
+         (`railnoise run --model fe`) is not on main, so this row is **analytic**. Above 200 Hz at \
+         225 km/h the roughness wavelengths are below 0.31 m, where the irregularity is not added.\n\n\
+         **Component shares** (A-weighted sound power of one contact, seed scenario at 350 km/h, \
+         100–5000 Hz) for the wheel modal sets: `fe-seed` (the default, from the FE wheel's modes, \
+         `fixtures/wheel/fe_seed_wheel_modes.csv`) and `illustrative-920mm` (literature pattern).",
+        low.overall_db - SEED_MEASURED_DB,
+        iso.overall_db - SEED_MEASURED_DB,
+    );
+    let mut comparisons = comparisons;
+    comparisons.extend(share_cmp);
+    Ok(vec![Section {
+        title: "Seed validation at 225 km/h: axle box, near field, component shares".into(),
+        text,
+        comparisons,
+        tables: vec![
+            Table {
+                name: "seed_validation".into(),
+                headers: headers.iter().map(|s| s.to_string()).collect(),
+                rows,
+            },
+            Table {
+                name: "seed_component_shares".into(),
+                headers: ["case", "rail_%", "wheel_%", "slab_%"]
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect(),
+                rows: share_rows,
+            },
+        ],
+    }])
+}
