@@ -62,9 +62,11 @@
 
 pub mod axle_box;
 pub mod band_solver;
+pub mod output;
 pub mod pipeline;
 pub mod plots;
 pub mod scenario;
+pub mod store;
 pub mod structures;
 pub mod surface_velocity;
 pub mod wheel_modes;
