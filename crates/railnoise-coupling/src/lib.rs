@@ -43,7 +43,54 @@
 //! n_q air quadrature points (checked against [`one_way::MAX_TRANSFER_BYTES`]);
 //! each source is O(n_q × nodes per face), no factorisation.
 //!
+//! ## Strong u–p coupling ([`strong`], the seed's eq. 2)
+//!
+//! On a conforming interface (coincident nodes, same face elements), with n
+//! out of the fluid and R = ∮ N_f n N_sᵀ dΓ:
+//!
+//! [K_s + iK_η + iωC_s − ω²M_s, −Rᵀ; −ω²ρ_f R, K_f + ikC_f − k²M_f + IE] [u; p] = [f_s; f_f].
+//!
+//! −Rᵀp is the fluid's traction +p n on the structure; −ω²ρ_f R u the wall
+//! condition ∂p/∂n = −iωρ_f v·n = ω²ρ_f u·n in the acoustic weak form
+//! (derivation in [`strong`]). [`strong::StrongCoupling`] builds the
+//! monolithic pattern once from the structure crate's reduced matrices and
+//! helmholtz's `AcousticModel` (its own `fill_system`, infinite elements
+//! included) and refills values per frequency; fem's `SparseLu` factorises it.
+//! A node of either side without a partner is a
+//! [`CouplingError::NonConformingInterface`].
+//!
+//! ## Verification (`railnoise verify piston|shell`)
+//!
+//! * [`piston`]: baffled circular piston, on-axis pressure against
+//!   p(z) = ρc v0 (e^{−ikz} − e^{−ik√(z²+a²)}), the velocity transferred from
+//!   a non-conforming hex20 disc onto a Q2 half-ball with infinite elements
+//!   (ka = 2, R = 1.5a, IE order 8; dev profile):
+//!
+//! | cells per 45° | DOFs | on-axis rel. error | solve s |
+//! |---|---|---|---|
+//! | 3 | 2 248 | 4.8e-4 | 1.1 |
+//! | 4 | 4 418 | 1.2e-4 | 2.9 |
+//! | 7 | 16 626 | 4.2e-5 | 31.5 |
+//!
+//!   The last pair gives a rate of 1.8 in h: the velocity jump at the rim
+//!   (an edge singularity of p) limits it below the Q2 rate of 3.
+//! * [`shell`]: steel spherical shell (a = 0.5 m, h = a/25) breathing (n = 0)
+//!   under a uniform inner pressure, in air and in water, strong coupling
+//!   against the exact elastodynamic thick-shell solution with the exact
+//!   radiation impedance −iρc h₀(ka)/h₀′(ka) (so no thin-shell error enters;
+//!   Junger & Feit's membrane model would differ by O(h/a) ≈ 4 %). At ka = 2,
+//!   8 Q2 cells per 90°: u_r error 3.0e-4 (air) / 3.5e-4 (water), pressure
+//!   5.2e-5 / 4.9e-5; in water p(a)/p_in = 0.19 (strong fluid loading).
+//!
 //! ## Current limitations
+//!
+//! * The shell case covers the breathing mode only; `--mode 1` (the first
+//!   oscillating mode) is refused with an error naming the option.
+//! * Item "one-way against strong within 0.1 dB on the seed structure" is not
+//!   done: it needs the seed's body-fitted air mesh around the rail.
+//! * railnoise-core's `Air` accepts densities up to 100 kg/m³: the water
+//!   shell builds its acoustic model with water's c only and passes ρ_f to
+//!   the coupling block (the acoustic operator does not depend on ρ).
 //!
 //! * The transfer is closest-point interpolation at the air quadrature points
 //!   plus a uniform volume-velocity correction, not a full mortar projection:
@@ -55,6 +102,9 @@
 
 mod error;
 pub mod one_way;
+pub mod piston;
+pub mod shell;
+pub mod strong;
 
 pub use error::CouplingError;
 pub use one_way::{OneWayTransfer, SurfaceMotion, SurfaceVelocitySource, TransferOptions};

@@ -12,6 +12,7 @@ mod surface;
 mod track;
 mod verify;
 mod verify_acoustic;
+mod verify_coupling;
 mod verify_flow;
 mod verify_structure;
 

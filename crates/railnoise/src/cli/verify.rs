@@ -29,6 +29,9 @@ pub enum VerifyCmd {
     /// Cylinder wake through the immersed boundary: Strouhal number and drag coefficient.
     #[command(name = "cylinder-wake")]
     CylinderWake(super::verify_flow::CylinderArgs),
+    /// Baffled circular piston: on-axis pressure against its closed form, the velocity
+    /// transferred from a non-conforming disc by the one-way coupling.
+    Piston(super::verify_coupling::PistonArgs),
 }
 
 pub fn run(cmd: VerifyCmd) -> CliResult {
@@ -59,6 +62,7 @@ pub fn run(cmd: VerifyCmd) -> CliResult {
         VerifyCmd::Tgv(a) => super::verify_flow::tgv(a),
         VerifyCmd::Cavity(a) => super::verify_flow::cavity(a),
         VerifyCmd::CylinderWake(a) => super::verify_flow::cylinder(a),
+        VerifyCmd::Piston(a) => super::verify_coupling::piston(a),
     }
 }
 

@@ -1,0 +1,334 @@
+//! Verification of the strong coupling: a fluid-loaded elastic spherical
+//! shell (`railnoise verify shell`).
+//!
+//! A steel shell b ≤ r ≤ a (a = 0.5 m, thickness a/25), vacuum inside, is
+//! driven by a uniform pressure p_in on its inner surface and radiates into
+//! air or water outside (breathing mode, n = 0). Junger & Feit's thin-shell
+//! model (membrane, ring frequency Ω² = 2E/((1−ν)ρ_s a²)) would carry an
+//! O(h/a) ≈ 4 % thickness error against a solid model; here the reference is
+//! instead the *exact* elastodynamic solution of the thick shell, so the
+//! measured error is the FE and coupling error alone:
+//!
+//! u_r = A j₁(k_L r) + B y₁(k_L r),  σ_rr = (λ+2μ) u_r′ + 2λ u_r / r,
+//!
+//! σ_rr(b) = −p_in, σ_rr(a) = −p(a), p(a) = Z_0 iω u_r(a), with the exact
+//! specific radiation impedance of the n = 0 mode
+//! Z_0 = −iρ_f c_f h₀(k a)/h₀′(k a) (h = h⁽²⁾, outgoing under e^{+iωt}), and
+//! outside p(r) = p(a) h₀(kr)/h₀(ka).
+//!
+//! The FE model: the shell octant (Q2 hexahedra, symmetry planes u_x = 0,
+//! u_y = 0, u_z = 0), the fluid shell a ≤ r ≤ 1.5a on the same surface grid
+//! (conforming), spherical infinite elements of order 1 (exact for n = 0),
+//! solved as one [`StrongCoupling`] system. Measured: the largest relative
+//! error of u_r over the wetted nodes and of p at receivers in the FE region
+//! (r = 1.25a) and the infinite-element region (r = 10a, 50a).
+//!
+//! Water (ρ 1000 kg/m³, c 1500 m/s) is outside the range of railnoise-core's
+//! `Air`: the acoustic model is built with c only (its operator does not
+//! depend on ρ) and ρ_f enters through the coupling block.
+
+use std::f64::consts::FRAC_PI_2;
+use std::time::Instant;
+
+use railnoise_core::{c64, Air};
+use railnoise_fem::{FaceValues, FeSpace, Par, QuadratureRule, MAX_NODES};
+use railnoise_helmholtz::infinite::Envelope;
+use railnoise_helmholtz::model::{fe_space_from_mesh, AcousticModel, InfiniteBoundary, ModelSpec};
+use railnoise_mesh::generate::{cells_for_arc, spherical_shell, SphereSector};
+use railnoise_mesh::CellType;
+use railnoise_structure::{ElasticMaterial, StructuralModel};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_range, CouplingError};
+use crate::strong::StrongCoupling;
+
+/// Outer radius of the shell, m.
+pub const SHELL_RADIUS: f64 = 0.5;
+
+const I: c64 = c64 { re: 0.0, im: 1.0 };
+
+/// The surrounding fluid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Fluid {
+    /// The seed's air: ρ 1.225 kg/m³, c 340 m/s.
+    Air,
+    /// Water: ρ 1000 kg/m³, c 1500 m/s.
+    Water,
+}
+
+impl Fluid {
+    /// (density kg/m³, speed of sound m/s).
+    pub fn properties(self) -> (f64, f64) {
+        match self {
+            Fluid::Air => {
+                let a = Air::default();
+                (a.density, a.speed_of_sound)
+            }
+            Fluid::Water => (1000.0, 1500.0),
+        }
+    }
+}
+
+/// Options of `railnoise verify shell`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ShellOptions {
+    /// The fluid outside.
+    pub fluid: Fluid,
+    /// Circumferential mode: 0 (breathing).
+    pub mode: usize,
+    /// k a in the fluid, (0, 6].
+    pub ka: f64,
+    /// Elements per wavelength in the fluid (element size λ/E, at most a/4).
+    pub elements_per_wavelength: f64,
+}
+
+impl Default for ShellOptions {
+    fn default() -> Self {
+        ShellOptions {
+            fluid: Fluid::Air,
+            mode: 0,
+            ka: 2.0,
+            elements_per_wavelength: 8.0,
+        }
+    }
+}
+
+/// The answer of `railnoise verify shell`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShellReport {
+    /// Largest of the errors below.
+    pub rel_error: f64,
+    /// Largest relative error of the radial displacement on the wetted surface.
+    pub rel_error_displacement: f64,
+    /// Largest relative error of the pressure at the receivers.
+    pub rel_error_pressure: f64,
+    /// |Z_0 iω u_r(a)| / p_in of the exact solution: how much the fluid loads the shell.
+    pub fluid_loading: f64,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Unknowns of the monolithic system.
+    pub dofs: usize,
+    /// Seconds: meshes, assembly and the coupled pattern.
+    pub assemble_s: f64,
+    /// Seconds: fill, factorisation and solve.
+    pub solve_s: f64,
+    /// The options run.
+    pub options: ShellOptions,
+}
+
+/// Check the options; the error names the CLI option.
+pub fn check_options(o: &ShellOptions) -> Result<(), CouplingError> {
+    if o.mode != 0 {
+        return Err(CouplingError::OutOfRange {
+            field: "--mode".into(),
+            value: o.mode as f64,
+            allowed: "0 (the breathing mode; n = 1 is not implemented yet)".into(),
+        });
+    }
+    check_range("--ka", o.ka, 1e-2, 6.0)?;
+    check_range(
+        "--elements-per-wavelength",
+        o.elements_per_wavelength,
+        2.0,
+        40.0,
+    )?;
+    Ok(())
+}
+
+/// Spherical Bessel functions j₁, y₁ and their derivatives at x > 0.
+fn bessel1(x: f64) -> (f64, f64, f64, f64) {
+    let (s, c) = x.sin_cos();
+    let j0 = s / x;
+    let y0 = -c / x;
+    let j1 = s / (x * x) - c / x;
+    let y1 = -c / (x * x) - s / x;
+    (j1, j0 - 2.0 * j1 / x, y1, y0 - 2.0 * y1 / x)
+}
+
+/// h₀⁽²⁾(x) and its derivative.
+fn hankel0(x: f64) -> (c64, c64) {
+    // h0 = i e^{−ix}/x, h0' = −h1 = −(j1 − i y1)
+    let e = (-I * x).exp();
+    let h0 = I * e / x;
+    let (j1, _, y1, _) = bessel1(x);
+    (h0, -(c64::new(j1, 0.0) - I * y1))
+}
+
+/// The exact thick-shell, fluid-loaded breathing solution: (u_r(a), p(r)).
+struct Breathing {
+    a: f64,
+    k_l: f64,
+    lam: f64,
+    mu: f64,
+    coef: (c64, c64),
+    k_f: f64,
+    p_a: c64,
+}
+
+impl Breathing {
+    fn new(
+        m: &ElasticMaterial,
+        b: f64,
+        a: f64,
+        omega: f64,
+        rho_f: f64,
+        c_f: f64,
+        p_in: f64,
+    ) -> Self {
+        let (lam, mu) = m.lame();
+        let k_l = omega / ((lam + 2.0 * mu) / m.density).sqrt();
+        let k_f = omega / c_f;
+        let (h0, dh0) = hankel0(k_f * a);
+        let z0 = -I * rho_f * c_f * h0 / dh0;
+        let stress = |r: f64| {
+            let (j1, dj1, y1, dy1) = bessel1(k_l * r);
+            (
+                (lam + 2.0 * mu) * k_l * dj1 + 2.0 * lam * j1 / r,
+                (lam + 2.0 * mu) * k_l * dy1 + 2.0 * lam * y1 / r,
+                j1,
+                y1,
+            )
+        };
+        let (sjb, syb, _, _) = stress(b);
+        let (sja, sya, j1a, y1a) = stress(a);
+        // [sjb syb; sja + iωZ j1a, sya + iωZ y1a] (A, B) = (−p_in, 0)
+        let m11 = c64::new(sjb, 0.0);
+        let m12 = c64::new(syb, 0.0);
+        let m21 = sja + I * omega * z0 * j1a;
+        let m22 = sya + I * omega * z0 * y1a;
+        let det = m11 * m22 - m12 * m21;
+        let rhs = c64::new(-p_in, 0.0);
+        let ca = rhs * m22 / det;
+        let cb = -rhs * m21 / det;
+        let u_a = ca * j1a + cb * y1a;
+        Breathing {
+            a,
+            k_l,
+            lam,
+            mu,
+            coef: (ca, cb),
+            k_f,
+            p_a: z0 * I * omega * u_a,
+        }
+    }
+    fn u_r(&self, r: f64) -> c64 {
+        let (j1, _, y1, _) = bessel1(self.k_l * r);
+        self.coef.0 * j1 + self.coef.1 * y1
+    }
+    fn pressure(&self, r: f64) -> c64 {
+        self.p_a * hankel0(self.k_f * r).0 / hankel0(self.k_f * self.a).0
+    }
+}
+
+/// Run the shell case.
+pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
+    check_options(o)?;
+    let t0 = Instant::now();
+    let a = SHELL_RADIUS;
+    let b = a - a / 25.0;
+    let outer = 1.5 * a;
+    let (rho_f, c_f) = o.fluid.properties();
+    let k = o.ka / a;
+    let omega = k * c_f;
+    let frequency_hz = omega / (2.0 * std::f64::consts::PI);
+    let size = (2.0 * std::f64::consts::PI / k / o.elements_per_wavelength).min(0.25 * a);
+    let mut nq = cells_for_arc(outer, FRAC_PI_2, size)?;
+    nq += nq % 2;
+    let n_r = (((outer - a) / size).ceil() as usize).max(1);
+    let ct = CellType::Hex27;
+    // structure: the steel shell octant, symmetry planes
+    let steel = ElasticMaterial::new("shell", 2.1e11, 0.3, 7850.0, 0.0)?;
+    let s_mesh = spherical_shell(b, a, nq, 1, SphereSector::Octant, ct)?;
+    let s_space = FeSpace::from_mesh(&s_mesh, 3)?;
+    let mut model = StructuralModel::new(s_space.clone(), vec![("shell".into(), steel)])?;
+    for (set, comp) in [("symmetry_x0", 0), ("symmetry_y0", 1), ("symmetry_z0", 2)] {
+        let nodes = s_space.face_set_nodes(set)?;
+        model.fix_nodes(&nodes, &[comp])?;
+    }
+    let assembled = model.assemble()?;
+    // fluid: conforming shell outside, IE order 1
+    let f_mesh = spherical_shell(a, outer, nq, n_r, SphereSector::Octant, ct)?;
+    let air = Air {
+        speed_of_sound: c_f,
+        ..Air::default()
+    };
+    let acoustic = AcousticModel::new(
+        fe_space_from_mesh(&f_mesh)?,
+        ModelSpec {
+            air,
+            absorption_np_per_m: 0.0,
+            admittance: vec![],
+            infinite: Some(InfiniteBoundary {
+                face_set: "outer".into(),
+                envelope: Envelope::Spherical { centre: [0.0; 3] },
+                order: 1,
+            }),
+        },
+    )?;
+    let coupled = StrongCoupling::new(&s_space, &assembled, "outer", &acoustic, "inner", rho_f)?;
+    // the load: p_in on the inner surface (its face normal points to the centre)
+    let p_in = 1.0;
+    let mut load = vec![c64::new(0.0, 0.0); s_space.n_dofs()];
+    for fb in s_space.face_set("inner")? {
+        let et = fb.element();
+        let nn = et.n_nodes();
+        let mut fv = FaceValues::new(et, QuadratureRule::for_element(et, 2)?)?;
+        let mut xs = [[0.0; 3]; MAX_NODES];
+        for f in 0..fb.len() {
+            let nodes = fb.nodes(f);
+            s_space.gather_coords(nodes, &mut xs[..nn]);
+            fv.reinit(f, &xs[..nn])?;
+            for q in 0..fv.n_points() {
+                let n = fv.normal(q);
+                for (i, &node) in nodes.iter().enumerate() {
+                    let w = -p_in * fv.shape(q, i) * fv.jxw(q);
+                    for d in 0..3 {
+                        load[s_space.dof(node, d)] += w * n[d];
+                    }
+                }
+            }
+        }
+    }
+    let assemble_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let mut solver = coupled.analysed_solver(Par::rayon(0))?;
+    let sol = coupled.solve(&acoustic, &assembled, frequency_hz, &load, &[], &mut solver)?;
+    let solve_s = t1.elapsed().as_secs_f64();
+    let exact = Breathing::new(&steel, b, a, omega, rho_f, c_f, p_in);
+    let ua = exact.u_r(a);
+    let mut err_u: f64 = 0.0;
+    for n in s_space.face_set_nodes("outer")? {
+        let x = s_space.nodes()[n];
+        let r = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+        let ur: c64 = (0..3)
+            .map(|d| sol.displacement[s_space.dof(n, d)] * (x[d] / r))
+            .sum();
+        err_u = err_u.max((ur - ua).norm() / ua.norm());
+    }
+    let mut err_p: f64 = 0.0;
+    for r in [1.25 * a, 10.0 * a, 50.0 * a] {
+        let u = [1.0, 0.7, 0.4];
+        let l: f64 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+        let x = [
+            r * u[0] / l.sqrt(),
+            r * u[1] / l.sqrt(),
+            r * u[2] / l.sqrt(),
+        ];
+        let p = acoustic.evaluate(&sol.pressure, x)?;
+        let pe = exact.pressure(r);
+        err_p = err_p.max((p - pe).norm() / pe.norm());
+    }
+    let _ = (exact.lam, exact.mu);
+    Ok(ShellReport {
+        rel_error: err_u.max(err_p),
+        rel_error_displacement: err_u,
+        rel_error_pressure: err_p,
+        fluid_loading: exact.p_a.norm() / p_in,
+        frequency_hz,
+        dofs: coupled.n_dofs(),
+        assemble_s,
+        solve_s,
+        options: *o,
+    })
+}
