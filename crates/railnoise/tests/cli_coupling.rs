@@ -1,4 +1,4 @@
-//! The coupling verification commands: `railnoise verify piston`.
+//! The coupling verification commands: `railnoise verify piston|shell`.
 
 mod common;
 use common::{json, railnoise};
@@ -43,4 +43,20 @@ fn bad_piston_options_are_one_line_errors() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(word), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn verify_shell_prints_the_issue_fields() {
+    // measured 3.5e-4 (u_r) and 4.9e-5 (pressure) in water at the defaults
+    let v = json(&[
+        "verify", "shell", "--fluid", "water", "--mode", "0", "--json",
+    ]);
+    assert!(v["rel_error"].as_f64().unwrap() < 1e-3, "{v}");
+    assert!(v["fluid_loading"].as_f64().unwrap() > 0.1, "{v}");
+    let out = railnoise()
+        .args(["verify", "shell", "--mode", "1"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--mode"));
 }

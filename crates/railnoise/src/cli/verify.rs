@@ -32,6 +32,9 @@ pub enum VerifyCmd {
     /// Baffled circular piston: on-axis pressure against its closed form, the velocity
     /// transferred from a non-conforming disc by the one-way coupling.
     Piston(super::verify_coupling::PistonArgs),
+    /// Fluid-loaded elastic spherical shell (air or water): strong u–p coupling against the
+    /// exact solution.
+    Shell(super::verify_coupling::ShellArgs),
 }
 
 pub fn run(cmd: VerifyCmd) -> CliResult {
@@ -63,6 +66,7 @@ pub fn run(cmd: VerifyCmd) -> CliResult {
         VerifyCmd::Cavity(a) => super::verify_flow::cavity(a),
         VerifyCmd::CylinderWake(a) => super::verify_flow::cylinder(a),
         VerifyCmd::Piston(a) => super::verify_coupling::piston(a),
+        VerifyCmd::Shell(a) => super::verify_coupling::shell(a),
     }
 }
 

@@ -1,8 +1,9 @@
-//! `railnoise verify piston`: the structure–air coupling (railnoise-coupling)
-//! against exact solutions.
+//! `railnoise verify piston|shell`: the structure–air coupling
+//! (railnoise-coupling) against exact solutions.
 
 use clap::Args;
 use railnoise_coupling::piston::{self, PistonOptions};
+use railnoise_coupling::shell::{self, Fluid, ShellOptions};
 
 use super::CliResult;
 
@@ -51,6 +52,60 @@ pub fn piston(a: PistonArgs) -> CliResult {
             r.volume_velocity_defect,
             r.assemble_s,
             r.transfer_s,
+            r.solve_s
+        );
+    }
+    Ok(())
+}
+
+#[derive(Args)]
+pub struct ShellArgs {
+    /// The fluid outside the shell: air (ρ 1.225, c 340) or water (ρ 1000, c 1500).
+    #[arg(long, default_value = "air", value_parser = ["air", "water"])]
+    fluid: String,
+    /// Circumferential mode: 0 (breathing; 1 is not implemented yet and is refused).
+    #[arg(long, default_value_t = 0)]
+    mode: usize,
+    /// ka in the fluid (a = 0.5 m), (0, 6].
+    #[arg(long, default_value_t = 2.0)]
+    ka: f64,
+    /// Elements per wavelength in the fluid (element size λ/E, at most a/4).
+    #[arg(long = "elements-per-wavelength", default_value_t = 8.0)]
+    elements_per_wavelength: f64,
+    /// JSON output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Fluid-loaded steel spherical shell, strong u–p coupling against the exact solution.
+pub fn shell(a: ShellArgs) -> CliResult {
+    let r = shell::run(&ShellOptions {
+        fluid: if a.fluid == "water" {
+            Fluid::Water
+        } else {
+            Fluid::Air
+        },
+        mode: a.mode,
+        ka: a.ka,
+        elements_per_wavelength: a.elements_per_wavelength,
+    })?;
+    if a.json {
+        println!("{}", serde_json::to_string(&r)?);
+    } else {
+        println!(
+            "spherical shell in {}, mode {}, ka {} ({:.1} Hz), {} DOFs: relative error {:.3e} \
+             (u_r {:.3e}, pressure {:.3e}); fluid loading p(a)/p_in {:.3e}; assemble {:.3} s, \
+             solve {:.3} s",
+            a.fluid,
+            r.options.mode,
+            r.options.ka,
+            r.frequency_hz,
+            r.dofs,
+            r.rel_error,
+            r.rel_error_displacement,
+            r.rel_error_pressure,
+            r.fluid_loading,
+            r.assemble_s,
             r.solve_s
         );
     }
