@@ -81,13 +81,16 @@
 //!   Junger & Feit's membrane model would differ by O(h/a) ≈ 4 %). At ka = 2,
 //!   8 Q2 cells per 90°: u_r error 3.0e-4 (air) / 3.5e-4 (water), pressure
 //!   5.2e-5 / 4.9e-5; in water p(a)/p_in = 0.19 (strong fluid loading).
+//!   The same run solves the one-way chain (shell in vacuo, its motion
+//!   through [`OneWayTransfer`]): it differs from the strong solution by
+//!   4e-5 dB in air and 0.61 dB in water (`one_way_minus_strong_db`).
 //!
 //! ## Current limitations
 //!
 //! * The shell case covers the breathing mode only; `--mode 1` (the first
 //!   oscillating mode) is refused with an error naming the option.
-//! * Item "one-way against strong within 0.1 dB on the seed structure" is not
-//!   done: it needs the seed's body-fitted air mesh around the rail.
+//! * One-way against strong is compared on the shell (above), not yet on the
+//!   seed's rail and air mesh (that needs the seed's body-fitted air domain).
 //! * railnoise-core's `Air` accepts densities up to 100 kg/m³: the water
 //!   shell builds its acoustic model with water's c only and passes ρ_f to
 //!   the coupling block (the acoustic operator does not depend on ρ).

@@ -40,6 +40,7 @@ use railnoise_structure::{ElasticMaterial, StructuralModel};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_range, CouplingError};
+use crate::one_way::{OneWayTransfer, SurfaceMotion};
 use crate::strong::StrongCoupling;
 
 /// Outer radius of the shell, m.
@@ -103,6 +104,9 @@ pub struct ShellReport {
     pub rel_error_displacement: f64,
     /// Largest relative error of the pressure at the receivers.
     pub rel_error_pressure: f64,
+    /// Largest |L_one-way − L_strong| at the receivers, dB: the one-way chain
+    /// (shell in vacuo, its motion transferred) against the strong coupling.
+    pub one_way_minus_strong_db: f64,
     /// |Z_0 iω u_r(a)| / p_in of the exact solution: how much the fluid loads the shell.
     pub fluid_loading: f64,
     /// Frequency, Hz.
@@ -159,8 +163,6 @@ fn hankel0(x: f64) -> (c64, c64) {
 struct Breathing {
     a: f64,
     k_l: f64,
-    lam: f64,
-    mu: f64,
     coef: (c64, c64),
     k_f: f64,
     p_a: c64,
@@ -205,8 +207,6 @@ impl Breathing {
         Breathing {
             a,
             k_l,
-            lam,
-            mu,
             coef: (ca, cb),
             k_f,
             p_a: z0 * I * omega * u_a,
@@ -306,7 +306,17 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
             .sum();
         err_u = err_u.max((ur - ua).norm() / ua.norm());
     }
+    // one-way: the shell in vacuo, its motion transferred onto the fluid
+    let hs = railnoise_structure::HarmonicSystem::new(&assembled.matrices)?;
+    let mut u_red = assembled.reduction.restrict(&load);
+    hs.solve_in_place(frequency_hz, &mut u_red, Par::rayon(0))?;
+    let u_vacuo = assembled.reduction.expand(&u_red);
+    let transfer = OneWayTransfer::new(&s_space, "outer", acoustic.space(), "inner", rho_f)?;
+    let src = transfer.source(omega, SurfaceMotion::Displacement(&u_vacuo))?;
+    let mut a_solver = acoustic.analysed_solver(Par::rayon(0))?;
+    let one_way = acoustic.solve(frequency_hz, &[&src], &mut a_solver)?;
     let mut err_p: f64 = 0.0;
+    let mut db: f64 = 0.0;
     for r in [1.25 * a, 10.0 * a, 50.0 * a] {
         let u = [1.0, 0.7, 0.4];
         let l: f64 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
@@ -318,12 +328,14 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
         let p = acoustic.evaluate(&sol.pressure, x)?;
         let pe = exact.pressure(r);
         err_p = err_p.max((p - pe).norm() / pe.norm());
+        let p1 = acoustic.evaluate(&one_way, x)?;
+        db = db.max((20.0 * (p1.norm() / p.norm()).log10()).abs());
     }
-    let _ = (exact.lam, exact.mu);
     Ok(ShellReport {
         rel_error: err_u.max(err_p),
         rel_error_displacement: err_u,
         rel_error_pressure: err_p,
+        one_way_minus_strong_db: db,
         fluid_loading: exact.p_a.norm() / p_in,
         frequency_hz,
         dofs: coupled.n_dofs(),
