@@ -320,3 +320,64 @@ fn error_variants() {
     let e = OneWayTransfer::new(&st, "z_min", &air, "z_min", 1.2).unwrap_err();
     assert!(e.to_string().contains("max_gap_ratio"), "{e}");
 }
+
+#[test]
+fn seed_rail_onto_the_seed_air_domain() {
+    // the structure crate's coarse-profile quadratic rail (2 spans, rigid
+    // foundation) onto the mesh crate's body-fitted air domain around the
+    // full-resolution CHN60 profile: the two rails differ by a few mm
+    use railnoise_mesh::{acoustic_domain, AcousticDomainSpec, TrackSpec};
+    use railnoise_structure::{
+        ElasticMaterial, Foundation, SeedStructure, SweepMethod, TrackParameters,
+    };
+    let p = TrackParameters {
+        rail: ElasticMaterial::new("rail", 2.1e11, 0.3, 7850.0, 0.02).unwrap(),
+        fastener_stiffness: 6e7,
+        fastener_damping: 1e4,
+        spacing: 0.65,
+        spans: 2,
+        foundation: Foundation::Rigid,
+        element_size: 0.1,
+        section_element_size: 0.03,
+        slab_element_size: 0.3,
+    };
+    let mut s = SeedStructure::track(&p).unwrap();
+    s.method = SweepMethod::Direct;
+    let spec = TrackSpec {
+        spans: 2,
+        ..TrackSpec::default()
+    };
+    let air_spec = AcousticDomainSpec {
+        h_near: 0.03,
+        h_far: 0.6,
+        h_x: 0.65,
+        ..AcousticDomainSpec::default()
+    };
+    let air = fe_space_from_mesh(&acoustic_domain(&spec, &air_spec).unwrap()).unwrap();
+    let t = OneWayTransfer::new(
+        &s.model.space,
+        "rail_surface",
+        &air,
+        "rail_surface_air",
+        1.225,
+    )
+    .unwrap();
+    // measured 2.4 mm between the coarse and the full profile; areas 0.870, 0.881 m²
+    assert!(t.max_gap() < 5e-3, "gap {}", t.max_gap());
+    assert!((t.air_area() / t.structure_area() - 1.0).abs() < 0.02);
+    let f = 500.0;
+    let omega = 2.0 * std::f64::consts::PI * f;
+    let u = s.harmonic_displacement(f, c64::new(1.0, 0.0)).unwrap();
+    let (q_s, q_raw) = t
+        .volume_velocities(omega, SurfaceMotion::Displacement(&u))
+        .unwrap();
+    let src = t.source(omega, SurfaceMotion::Displacement(&u)).unwrap();
+    // a bending rail: Q is a small residual of ∫|v_n| dS (measured 2.5e-4);
+    // the two discretisations' Q differ by as much, which the correction removes
+    let scale: f64 = src.load().iter().map(|(_, g)| g.norm()).sum();
+    assert!(
+        (q_raw - q_s).norm() < 1e-3 * scale,
+        "{q_raw} vs {q_s}, scale {scale:e}"
+    );
+    assert!((src.air_volume_velocity() - q_s).norm() < 1e-12 * scale);
+}
