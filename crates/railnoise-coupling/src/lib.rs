@@ -74,21 +74,26 @@
 //!
 //!   The last pair gives a rate of 1.8 in h: the velocity jump at the rim
 //!   (an edge singularity of p) limits it below the Q2 rate of 3.
-//! * [`shell`]: steel spherical shell (a = 0.5 m, h = a/25) breathing (n = 0)
-//!   under a uniform inner pressure, in air and in water, strong coupling
+//! * [`shell`]: steel spherical shell (a = 0.5 m, h = a/25), breathing (n = 0)
+//!   under a uniform inner pressure, or in its first oscillating mode (n = 1)
+//!   under p_in cos θ, in air and in water, strong coupling
 //!   against the exact elastodynamic thick-shell solution with the exact
 //!   radiation impedance −iρc h₀(ka)/h₀′(ka) (so no thin-shell error enters;
 //!   Junger & Feit's membrane model would differ by O(h/a) ≈ 4 %). At ka = 2,
 //!   8 Q2 cells per 90°: u_r error 3.0e-4 (air) / 3.5e-4 (water), pressure
 //!   5.2e-5 / 4.9e-5; in water p(a)/p_in = 0.19 (strong fluid loading).
+//!   n = 1 (quarter sector, IE order 2, 9 369 DOFs): u_r 3.5e-6 (air) /
+//!   8.7e-5 (water), pressure 2.8e-6 / 4.0e-6.
 //!   The same run solves the one-way chain (shell in vacuo, its motion
 //!   through [`OneWayTransfer`]): it differs from the strong solution by
-//!   4e-5 dB in air and 0.61 dB in water (`one_way_minus_strong_db`).
+//!   4e-5 dB (n = 0) and 0.0035 dB (n = 1) in air, 0.61 and 2.5 dB in water
+//!   (`one_way_minus_strong_db`): one-way is right for steel in air only.
 //!
 //! ## Current limitations
 //!
-//! * The shell case covers the breathing mode only; `--mode 1` (the first
-//!   oscillating mode) is refused with an error naming the option.
+//! * The shell case covers n = 0 and 1 only, with the pole of n = 1 on the x
+//!   axis; the convergence of the shell errors under refinement is not yet
+//!   measured (the default mesh is already at the size cap a/4).
 //! * One-way against strong is compared on the shell (above), not yet on the
 //!   seed's rail and air mesh (that needs the seed's body-fitted air domain).
 //! * railnoise-core's `Air` accepts densities up to 100 kg/m³: the water

@@ -2,8 +2,10 @@
 //! shell (`railnoise verify shell`).
 //!
 //! A steel shell b ≤ r ≤ a (a = 0.5 m, thickness a/25), vacuum inside, is
-//! driven by a uniform pressure p_in on its inner surface and radiates into
-//! air or water outside (breathing mode, n = 0). Junger & Feit's thin-shell
+//! driven by a pressure on its inner surface and radiates into air or water
+//! outside: uniform p_in (breathing mode, n = 0) or p_in cos θ (first
+//! oscillating mode, n = 1, θ from the x axis; exact solution in
+//! `Oscillating`, two potentials). Junger & Feit's thin-shell
 //! model (membrane, ring frequency Ω² = 2E/((1−ν)ρ_s a²)) would carry an
 //! O(h/a) ≈ 4 % thickness error against a solid model; here the reference is
 //! instead the *exact* elastodynamic solution of the thick shell, so the
@@ -76,7 +78,7 @@ impl Fluid {
 pub struct ShellOptions {
     /// The fluid outside.
     pub fluid: Fluid,
-    /// Circumferential mode: 0 (breathing).
+    /// Circumferential mode: 0 (breathing) or 1 (first oscillating mode).
     pub mode: usize,
     /// k a in the fluid, (0, 6].
     pub ka: f64,
@@ -123,11 +125,11 @@ pub struct ShellReport {
 
 /// Check the options; the error names the CLI option.
 pub fn check_options(o: &ShellOptions) -> Result<(), CouplingError> {
-    if o.mode != 0 {
+    if o.mode > 1 {
         return Err(CouplingError::OutOfRange {
             field: "--mode".into(),
             value: o.mode as f64,
-            allowed: "0 (the breathing mode; n = 1 is not implemented yet)".into(),
+            allowed: "0 (breathing) or 1 (first oscillating mode)".into(),
         });
     }
     check_range("--ka", o.ka, 1e-2, 6.0)?;
@@ -221,6 +223,132 @@ impl Breathing {
     }
 }
 
+/// Radial functions of one spherical Bessel basis function z₁(kr) (j₁ or
+/// y₁): value, first and second derivative in r (from Bessel's equation).
+fn radial(k: f64, r: f64, y: bool) -> (f64, f64, f64) {
+    let (j1, dj1, y1, dy1) = bessel1(k * r);
+    let (f, df) = if y { (y1, k * dy1) } else { (j1, k * dj1) };
+    let d2f = -2.0 / r * df - (k * k - 2.0 / (r * r)) * f;
+    (f, df, d2f)
+}
+
+/// The exact thick-shell, fluid-loaded n = 1 solution under p_in cos θ on the
+/// inner surface (θ from the x axis). u = ∇φ + ∇×∇×(**r**ψ), φ = f(r) cos θ,
+/// ψ = g(r) cos θ, f and g combinations of j₁, y₁ of k_L r and k_T r:
+/// u_r = U cos θ, u_θ = −V sin θ with U = f′ + 2g/r, V = (f + g)/r + g′;
+/// σ_rr = [λ(U′ + 2(U − V)/r) + 2μU′] cos θ, σ_rθ = −μ(U/r + V′ − V/r) sin θ.
+/// Conditions: σ_rr(b) = −p_in, σ_rθ(b) = 0, σ_rr(a) = −Z₁ iω U(a),
+/// σ_rθ(a) = 0, Z₁ = −iρc h₁(ka)/h₁′(ka).
+struct Oscillating {
+    a: f64,
+    k_f: f64,
+    u_a: c64,
+    p_a: c64,
+}
+
+impl Oscillating {
+    fn new(
+        m: &ElasticMaterial,
+        b: f64,
+        a: f64,
+        omega: f64,
+        rho_f: f64,
+        c_f: f64,
+        p_in: f64,
+    ) -> Result<Self, CouplingError> {
+        let (lam, mu) = m.lame();
+        let k_l = omega / ((lam + 2.0 * mu) / m.density).sqrt();
+        let k_t = omega / (mu / m.density).sqrt();
+        let k_f = omega / c_f;
+        let h1 = |x: f64| {
+            let (j1, dj1, y1, dy1) = bessel1(x);
+            (c64::new(j1, -y1), c64::new(dj1, -dy1))
+        };
+        let (h, dh) = h1(k_f * a);
+        let z1 = -I * rho_f * c_f * h / dh;
+        // (U, U', V, V') of basis function i at r: 0, 1 → f = j₁, y₁(k_L r); 2, 3 → g
+        let uv = |i: usize, r: f64| {
+            let (k, y, is_f) = match i {
+                0 => (k_l, false, true),
+                1 => (k_l, true, true),
+                2 => (k_t, false, false),
+                _ => (k_t, true, false),
+            };
+            let (z, dz, d2z) = radial(k, r, y);
+            let (f, df, d2f, g, dg, d2g) = if is_f {
+                (z, dz, d2z, 0.0, 0.0, 0.0)
+            } else {
+                (0.0, 0.0, 0.0, z, dz, d2z)
+            };
+            let u = df + 2.0 * g / r;
+            let du = d2f + 2.0 * dg / r - 2.0 * g / (r * r);
+            let v = (f + g) / r + dg;
+            let dv = df / r - f / (r * r) + dg / r - g / (r * r) + d2g;
+            (u, du, v, dv)
+        };
+        let srr = |(u, du, v, _): (f64, f64, f64, f64), r: f64| {
+            lam * (du + 2.0 * (u - v) / r) + 2.0 * mu * du
+        };
+        let srt = |(u, _, v, dv): (f64, f64, f64, f64), r: f64| u / r + dv - v / r;
+        let mut mat = [[c64::new(0.0, 0.0); 5]; 4];
+        for i in 0..4 {
+            let qb = uv(i, b);
+            let qa = uv(i, a);
+            mat[0][i] = c64::new(srr(qb, b), 0.0);
+            mat[1][i] = c64::new(srt(qb, b), 0.0);
+            mat[2][i] = srr(qa, a) + I * omega * z1 * qa.0;
+            mat[3][i] = c64::new(srt(qa, a), 0.0);
+        }
+        mat[0][4] = c64::new(-p_in, 0.0);
+        let x = gauss4(mat).ok_or(CouplingError::OutOfRange {
+            field: "shell n = 1 exact solution (singular system)".into(),
+            value: omega,
+            allowed: "a frequency off the shell's resonances".into(),
+        })?;
+        let u_a: c64 = (0..4).map(|i| x[i] * uv(i, a).0).sum();
+        Ok(Oscillating {
+            a,
+            k_f,
+            u_a,
+            p_a: z1 * I * omega * u_a,
+        })
+    }
+    fn pressure(&self, r: f64) -> c64 {
+        let h = |x: f64| {
+            let (j1, _, y1, _) = bessel1(x);
+            c64::new(j1, -y1)
+        };
+        self.p_a * h(self.k_f * r) / h(self.k_f * self.a)
+    }
+}
+
+/// Gaussian elimination with partial pivoting of a 4×4 augmented system.
+fn gauss4(mut m: [[c64; 5]; 4]) -> Option<[c64; 4]> {
+    for c in 0..4 {
+        let p = (c..4).max_by(|&i, &j| m[i][c].norm().total_cmp(&m[j][c].norm()))?;
+        if m[p][c].norm() == 0.0 || !m[p][c].norm().is_finite() {
+            return None;
+        }
+        m.swap(c, p);
+        for r in c + 1..4 {
+            let f = m[r][c] / m[c][c];
+            for k in c..5 {
+                let t = m[c][k];
+                m[r][k] -= f * t;
+            }
+        }
+    }
+    let mut x = [c64::new(0.0, 0.0); 4];
+    for r in (0..4).rev() {
+        let mut s = m[r][4];
+        for k in r + 1..4 {
+            s -= m[r][k] * x[k];
+        }
+        x[r] = s / m[r][r];
+    }
+    Some(x)
+}
+
 /// Run the shell case.
 pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
     check_options(o)?;
@@ -239,16 +367,27 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
     let ct = CellType::Hex27;
     // structure: the steel shell octant, symmetry planes
     let steel = ElasticMaterial::new("shell", 2.1e11, 0.3, 7850.0, 0.0)?;
-    let s_mesh = spherical_shell(b, a, nq, 1, SphereSector::Octant, ct)?;
+    // n = 0: the octant; n = 1 (θ from the x axis): the quarter y, z ≥ 0
+    let sector = if o.mode == 0 {
+        SphereSector::Octant
+    } else {
+        SphereSector::Quarter
+    };
+    let s_mesh = spherical_shell(b, a, nq, 1, sector, ct)?;
     let s_space = FeSpace::from_mesh(&s_mesh, 3)?;
     let mut model = StructuralModel::new(s_space.clone(), vec![("shell".into(), steel)])?;
-    for (set, comp) in [("symmetry_x0", 0), ("symmetry_y0", 1), ("symmetry_z0", 2)] {
+    let planes: &[(&str, usize)] = if o.mode == 0 {
+        &[("symmetry_x0", 0), ("symmetry_y0", 1), ("symmetry_z0", 2)]
+    } else {
+        &[("symmetry_y0", 1), ("symmetry_z0", 2)]
+    };
+    for &(set, comp) in planes {
         let nodes = s_space.face_set_nodes(set)?;
         model.fix_nodes(&nodes, &[comp])?;
     }
     let assembled = model.assemble()?;
     // fluid: conforming shell outside, IE order 1
-    let f_mesh = spherical_shell(a, outer, nq, n_r, SphereSector::Octant, ct)?;
+    let f_mesh = spherical_shell(a, outer, nq, n_r, sector, ct)?;
     let air = Air {
         speed_of_sound: c_f,
         ..Air::default()
@@ -262,13 +401,22 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
             infinite: Some(InfiniteBoundary {
                 face_set: "outer".into(),
                 envelope: Envelope::Spherical { centre: [0.0; 3] },
-                order: 1,
+                order: o.mode + 1,
             }),
         },
     )?;
     let coupled = StrongCoupling::new(&s_space, &assembled, "outer", &acoustic, "inner", rho_f)?;
-    // the load: p_in on the inner surface (its face normal points to the centre)
+    // the load: p_in (n = 0) or p_in cos θ (n = 1, θ from the x axis) on the
+    // inner surface, whose face normal points to the centre
     let p_in = 1.0;
+    let mode = o.mode;
+    let angular = move |x: [f64; 3]| {
+        if mode == 0 {
+            1.0
+        } else {
+            x[0] / (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt()
+        }
+    };
     let mut load = vec![c64::new(0.0, 0.0); s_space.n_dofs()];
     for fb in s_space.face_set("inner")? {
         let et = fb.element();
@@ -281,8 +429,9 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
             fv.reinit(f, &xs[..nn])?;
             for q in 0..fv.n_points() {
                 let n = fv.normal(q);
+                let angular = angular(fv.point(q));
                 for (i, &node) in nodes.iter().enumerate() {
-                    let w = -p_in * fv.shape(q, i) * fv.jxw(q);
+                    let w = -p_in * angular * fv.shape(q, i) * fv.jxw(q);
                     for d in 0..3 {
                         load[s_space.dof(node, d)] += w * n[d];
                     }
@@ -295,8 +444,13 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
     let mut solver = coupled.analysed_solver(Par::rayon(0))?;
     let sol = coupled.solve(&acoustic, &assembled, frequency_hz, &load, &[], &mut solver)?;
     let solve_s = t1.elapsed().as_secs_f64();
-    let exact = Breathing::new(&steel, b, a, omega, rho_f, c_f, p_in);
-    let ua = exact.u_r(a);
+    let (ua, p_a, exact_p): (c64, c64, Box<dyn Fn(f64) -> c64>) = if o.mode == 0 {
+        let e = Breathing::new(&steel, b, a, omega, rho_f, c_f, p_in);
+        (e.u_r(a), e.p_a, Box::new(move |r| e.pressure(r)))
+    } else {
+        let e = Oscillating::new(&steel, b, a, omega, rho_f, c_f, p_in)?;
+        (e.u_a, e.p_a, Box::new(move |r| e.pressure(r)))
+    };
     let mut err_u: f64 = 0.0;
     for n in s_space.face_set_nodes("outer")? {
         let x = s_space.nodes()[n];
@@ -304,7 +458,8 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
         let ur: c64 = (0..3)
             .map(|d| sol.displacement[s_space.dof(n, d)] * (x[d] / r))
             .sum();
-        err_u = err_u.max((ur - ua).norm() / ua.norm());
+        // normalised by the mode's amplitude (u_r vanishes where cos θ does)
+        err_u = err_u.max((ur - ua * angular(x)).norm() / ua.norm());
     }
     // one-way: the shell in vacuo, its motion transferred onto the fluid
     let hs = railnoise_structure::HarmonicSystem::new(&assembled.matrices)?;
@@ -326,7 +481,7 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
             r * u[2] / l.sqrt(),
         ];
         let p = acoustic.evaluate(&sol.pressure, x)?;
-        let pe = exact.pressure(r);
+        let pe = exact_p(r) * angular(x);
         err_p = err_p.max((p - pe).norm() / pe.norm());
         let p1 = acoustic.evaluate(&one_way, x)?;
         db = db.max((20.0 * (p1.norm() / p.norm()).log10()).abs());
@@ -336,7 +491,7 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
         rel_error_displacement: err_u,
         rel_error_pressure: err_p,
         one_way_minus_strong_db: db,
-        fluid_loading: exact.p_a.norm() / p_in,
+        fluid_loading: p_a.norm() / p_in,
         frequency_hz,
         dofs: coupled.n_dofs(),
         assemble_s,

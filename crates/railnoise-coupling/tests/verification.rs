@@ -124,7 +124,7 @@ fn fluid_loaded_shell_breathing_mode_against_the_exact_solution() {
 fn strong_coupling_errors() {
     use railnoise_coupling::shell::{check_options, Fluid, ShellOptions};
     assert!(matches!(
-        check_options(&ShellOptions { mode: 1, ..Default::default() }),
+        check_options(&ShellOptions { mode: 2, ..Default::default() }),
         Err(CouplingError::OutOfRange { field, .. }) if field == "--mode"
     ));
     assert!(matches!(
@@ -188,4 +188,34 @@ fn strong_coupling_errors() {
         StrongCoupling::new(&s_space, &assembled, "outer", &fluid(4, 0.5), "inner", 0.0),
         Err(CouplingError::OutOfRange { field, .. }) if field == "fluid_density"
     ));
+}
+
+#[test]
+fn fluid_loaded_shell_first_oscillating_mode_against_the_exact_solution() {
+    use railnoise_coupling::shell::{run, Fluid, ShellOptions};
+    // p_in cos θ inside (θ from x), quarter sector, IE order 2. Measured at
+    // the defaults (8 Q2 cells per 90°, 9 369 DOFs): water u_r 8.7e-5, p
+    // 4.0e-6, one-way 2.5 dB off; air u_r 3.5e-6, p 2.8e-6, one-way 0.0035 dB
+    let fluids: &[Fluid] = if slow() {
+        &[Fluid::Water, Fluid::Air]
+    } else {
+        &[Fluid::Water]
+    };
+    for &fluid in fluids {
+        let r = run(&ShellOptions {
+            fluid,
+            mode: 1,
+            ..Default::default()
+        })
+        .unwrap();
+        assert!(r.rel_error_displacement < 5e-4, "{r:?}");
+        assert!(r.rel_error_pressure < 5e-5, "{r:?}");
+        match fluid {
+            Fluid::Water => {
+                assert!(r.fluid_loading > 0.1, "{r:?}");
+                assert!(r.one_way_minus_strong_db > 0.5, "{r:?}");
+            }
+            Fluid::Air => assert!(r.one_way_minus_strong_db < 0.1, "{r:?}"),
+        }
+    }
 }

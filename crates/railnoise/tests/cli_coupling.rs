@@ -54,7 +54,7 @@ fn verify_shell_prints_the_issue_fields() {
     assert!(v["rel_error"].as_f64().unwrap() < 1e-3, "{v}");
     assert!(v["fluid_loading"].as_f64().unwrap() > 0.1, "{v}");
     let out = railnoise()
-        .args(["verify", "shell", "--mode", "1"])
+        .args(["verify", "shell", "--mode", "2"])
         .output()
         .unwrap();
     assert!(!out.status.success());

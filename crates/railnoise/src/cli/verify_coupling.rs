@@ -63,7 +63,8 @@ pub struct ShellArgs {
     /// The fluid outside the shell: air (ρ 1.225, c 340) or water (ρ 1000, c 1500).
     #[arg(long, default_value = "air", value_parser = ["air", "water"])]
     fluid: String,
-    /// Circumferential mode: 0 (breathing; 1 is not implemented yet and is refused).
+    /// Circumferential mode: 0 (breathing, uniform inner pressure) or 1 (first oscillating
+    /// mode, inner pressure p cos θ).
     #[arg(long, default_value_t = 0)]
     mode: usize,
     /// ka in the fluid (a = 0.5 m), (0, 6].
