@@ -92,8 +92,12 @@
 //! ## Current limitations
 //!
 //! * The shell case covers n = 0 and 1 only, with the pole of n = 1 on the x
-//!   axis; the convergence of the shell errors under refinement is not yet
-//!   measured (the default mesh is already at the size cap a/4).
+//!   axis. Its mesh keeps one Q2 cell through the thickness at every
+//!   refinement: in water, 8 → 10 cells per 90° (`--elements-per-wavelength
+//!   16`) takes the n = 0 u_r error from 3.5e-4 to 1.9e-4 (rate 2.7) but its
+//!   pressure error stays at 4.6e-5, and the n = 1 pressure error rises from
+//!   4.0e-6 to 3.9e-5 (u_r falls from 8.7e-5 to 4.6e-5): below 1e-4
+//!   everywhere, but not yet a clean convergence study.
 //! * One-way against strong is compared on the shell (above), not yet on the
 //!   seed's rail and air mesh (that needs the seed's body-fitted air domain).
 //! * railnoise-core's `Air` accepts densities up to 100 kg/m³: the water
