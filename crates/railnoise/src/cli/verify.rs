@@ -13,6 +13,9 @@ pub enum VerifyCmd {
     NewmarkSdof(super::verify_structure::NewmarkSdofArgs),
     /// Lowest bending modes of a solid-element beam against Timoshenko theory.
     Beam(super::verify_structure::BeamArgs),
+    /// Periodic (Floquet–Bloch) cell FE of an Euler–Bernoulli beam on springs every span,
+    /// against its closed-form Floquet solution.
+    PeriodicBeam(super::verify_periodic::PeriodicBeamArgs),
     /// Pulsating sphere: FE + infinite elements against the exact monopole field.
     Sphere(super::verify_acoustic::AcousticArgs),
     /// Rigid sphere oscillating along x: FE + infinite elements against the exact dipole field.
@@ -22,6 +25,12 @@ pub enum VerifyCmd {
     Cylinder(CylinderArgs),
     /// Point monopole above a rigid plane: FE + infinite elements against source + image.
     ImageSource(super::verify_acoustic::AcousticArgs),
+    /// Point monopole above a rigid plane by the 2.5D path (2-D FE per axial wavenumber) against source + image.
+    #[command(name = "point-over-plane")]
+    PointOverPlane(super::verify_radiation::PointOverPlaneArgs),
+    /// Sphere vibrating in circumferential order N by the axisymmetric path against h_N(kr) P_N^N.
+    #[command(name = "axisymmetric-sphere")]
+    AxisymmetricSphere(super::verify_radiation::AxisymmetricSphereArgs),
     /// 3-D Taylor–Green vortex: kinetic energy, −dK/dt and 2νΩ history, peak dissipation, throughput.
     Tgv(super::verify_flow::TgvArgs),
     /// Lid-driven cavity to steady state: centre-line profiles (and RMS against Ghia et al. 1982).
@@ -41,6 +50,7 @@ pub fn run(cmd: VerifyCmd) -> CliResult {
     match cmd {
         VerifyCmd::NewmarkSdof(a) => super::verify_structure::newmark_sdof(a),
         VerifyCmd::Beam(a) => super::verify_structure::beam(a),
+        VerifyCmd::PeriodicBeam(a) => super::verify_periodic::periodic_beam(a),
         VerifyCmd::Sphere(a) => {
             super::verify_acoustic::run_case(railnoise_helmholtz::verify::Case::Sphere, a)
         }
@@ -62,6 +72,8 @@ pub fn run(cmd: VerifyCmd) -> CliResult {
         VerifyCmd::ImageSource(a) => {
             super::verify_acoustic::run_case(railnoise_helmholtz::verify::Case::ImageSource, a)
         }
+        VerifyCmd::PointOverPlane(a) => super::verify_radiation::point_over_plane_cmd(a),
+        VerifyCmd::AxisymmetricSphere(a) => super::verify_radiation::axisymmetric_sphere_cmd(a),
         VerifyCmd::Tgv(a) => super::verify_flow::tgv(a),
         VerifyCmd::Cavity(a) => super::verify_flow::cavity(a),
         VerifyCmd::CylinderWake(a) => super::verify_flow::cylinder(a),
