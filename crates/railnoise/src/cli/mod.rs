@@ -13,6 +13,7 @@ mod surface;
 mod track;
 mod verify;
 mod verify_acoustic;
+mod verify_coupling;
 mod verify_flow;
 mod verify_periodic;
 mod verify_radiation;
