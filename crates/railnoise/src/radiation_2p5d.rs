@@ -103,6 +103,19 @@ pub struct TrackRadiationBand {
     pub solve_s: f64,
 }
 
+/// The track geometry the FE track of [`crate::structures::seed_track`] is built on.
+pub fn seed_track_spec(s: &crate::Scenario) -> TrackSpec {
+    let st = &s.slab_track;
+    TrackSpec {
+        spans: st.spans as usize,
+        span_m: s.fastener.spacing,
+        slab: [st.slab.width, st.slab.thickness],
+        mortar: [st.mortar.width, st.mortar.thickness],
+        base: [st.base_plate.width, st.base_plate.thickness],
+        ..Default::default()
+    }
+}
+
 /// The 2-D air section of the track: quarter disc y ≥ 0 about (0, ground),
 /// minus the rail and the slab-track block; face sets `arc`, `rail`, `slab`
 /// (the slab track's exposed faces) and `walls` (all non-arc walls).
