@@ -80,7 +80,7 @@ impl Default for TrackRadiationOptions {
             h_rail: 0.01,
             radius: 1.8,
             ie_order: 6,
-            kappa_per_radian: 0.6,
+            kappa_per_radian: 1.0,
             min_kappa: 24,
         }
     }
@@ -216,7 +216,7 @@ fn wall_edges(model: &ReducedModel, set: &str) -> Result<Vec<WallEdge>, Helmholt
     Ok(out)
 }
 
-/// Loads of one component: per 3-D face, x of its centroid, −iωρ v_n A and the
+/// Loads of one component: per 3-D face, x of its centroid, iωρ v_n A and the
 /// (DOF, N_i) of its projection on the section wall.
 struct ComponentLoad {
     x: Vec<f64>,
@@ -267,9 +267,10 @@ fn component_load(
         };
         let mut n = [0.0; MAX_NODES];
         et.shape_values([2.0 * best.2 - 1.0, 0.0, 0.0], &mut n[..ed.dofs.len()]);
-        // the structure's normal points into the air, the acoustic one out of it
+        // the structure's v_n is along its outward normal, into the air: against the
+        // acoustic n (out of the fluid), so −iωρ ∮ v_n^{ac} N_i = +iωρ v_n A N_i
         load.x.push(f.centroid[0]);
-        load.amplitude.push(-factor * f.normal_velocity * f.area);
+        load.amplitude.push(factor * f.normal_velocity * f.area);
         load.weights
             .push(ed.dofs.iter().zip(&n).map(|(&d, &w)| (d, w)).collect());
     }

@@ -52,12 +52,10 @@ fn seed_track_rail_and_slab_at_v1_to_v9() {
         };
         track_pressure(&track, &spec, f, c64::new(1.0, 0.0), &rec, &o).expect("2.5D")
     };
-    let (a, b) = (run(f, 0.5), run(f, 1.5));
-    let c = run(1250.0, 0.6);
-    println!(
-        "1250 Hz: {} DOFs, {} κ, {:.1} s",
-        c.ndof, c.n_kappa, c.solve_s
-    );
+    // measured (8 P2/λ, IE order 6): 0.5 rad⁻¹ (16 κ) vs 1.5 (46 κ) differ by up to 0.5 dB
+    // at V8, so the check compares 1.0 with 2.0; 1250 Hz: 13 918 DOFs, 72 κ at 0.6 rad⁻¹,
+    // 42 s (dev profile, load ≈ 19 on the 2 cores)
+    let (a, b) = (run(f, 1.0), run(f, 2.0));
     println!("{a:?}\n{b:?}");
     for ((name, pa), (_, pb)) in a.components.iter().zip(&b.components) {
         for (i, (x, y)) in pa.iter().zip(pb).enumerate() {
@@ -70,7 +68,7 @@ fn seed_track_rail_and_slab_at_v1_to_v9() {
                 b.n_kappa
             );
             assert!(x.norm() > 0.0 && x.norm().is_finite());
-            assert!((la - lb).abs() < 0.5, "{name} V{}: {la} vs {lb}", i + 1);
+            assert!((la - lb).abs() < 0.2, "{name} V{}: {la} vs {lb}", i + 1);
         }
     }
 }
