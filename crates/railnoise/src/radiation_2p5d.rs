@@ -14,7 +14,8 @@
 //!    2-D section: v̂_n(κ) = Σ_faces v_n A e^{iκx_c} (midpoint rule along x; the
 //!    total flux Σ v_n A is conserved exactly);
 //! 3. per κ of a [`WavenumberRule`] (propagating points ∝ k(L/2 + s_max),
-//!    evanescent tail to the decay cut), one LU of the 2-D system and four
+//!    evanescent tail to the decay cut or the Nyquist wavenumber π/Δx of the
+//!    faces' sampling along x, whichever is lower), one LU of the 2-D system and four
 //!    right-hand sides (rail and slab at ±κ); the receivers' p̂ from the FE
 //!    field or the radial IE expansion;
 //! 4. p(x) = (1/2π)Σ_j w_j [p̂(κ_j) e^{−iκ_j x} + p̂(−κ_j) e^{iκ_j x}].
@@ -27,6 +28,19 @@
 //! rail): it is an x-invariant section, so the wheel's scattering and
 //! shielding of the rail's sound are not in it — the 3-D chain has them.
 //! Receivers with y < 0 are mirrored to |y|.
+//!
+//! Cost (measured, dev profile, the 2 cores shared at load ≈ 19): 315 Hz, 8 P2/λ,
+//! 2 296 DOFs per 2-D problem; 1250 Hz: 13 918 DOFs, 72 κ, 42 s for the band.
+//! The DOFs grow as f² and the κ count as f (the phase k(L/2 + s) of the
+//! integrand), so the band cost grows as f³ or faster: 5 kHz would need
+//! ≈ 2·10⁵ DOFs and ≈ 300 κ — far from the 5-minute target for all
+//! 18 bands. A stationary-phase far-field evaluation (one κ per receiver
+//! direction) or a smaller envelope would be the next step.
+//!
+//! Not done here: the wheel (the axisymmetric model of
+//! [`railnoise_helmholtz::axisymmetric`] exists and is verified, but the FE
+//! wheel's surface velocity is not yet decomposed into circumferential
+//! orders), and the hook into `railnoise run`.
 
 use std::time::Instant;
 
@@ -333,12 +347,19 @@ pub fn track_pressure(
         .fold(f64::INFINITY, f64::min);
     let n_prop = ((o.kappa_per_radian * k * (track.length() / 2.0 + s_max)).ceil() as usize)
         .max(o.min_kappa);
-    let rule = WavenumberRule::new(
-        k,
-        n_prop,
-        n_prop.div_ceil(3),
-        WavenumberRule::evanescent_cut(k, s_min)?,
-    )?;
+    // the faces sample v_n along x at their centroids: above the Nyquist wavenumber π/Δx of
+    // that sampling the transform aliases, so the evanescent tail stops there
+    let mut xs: Vec<f64> = loads
+        .iter()
+        .flat_map(|(_, l)| l.x.iter().copied())
+        .collect();
+    xs.sort_by(f64::total_cmp);
+    xs.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+    let mut gaps: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+    gaps.sort_by(f64::total_cmp);
+    let dx = gaps.get(gaps.len() / 2).copied().unwrap_or(track.length());
+    let kappa_max = WavenumberRule::evanescent_cut(k, s_min)?.min(std::f64::consts::PI / dx);
+    let rule = WavenumberRule::new(k, n_prop, n_prop.div_ceil(3), kappa_max)?;
     let n = model.n_dofs();
     let nc = loads.len();
     let solver0 = model.analysed_solver(Par::Seq)?;
