@@ -14,7 +14,8 @@
 //!    2-D section: v̂_n(κ) = Σ_faces v_n A e^{iκx_c} (midpoint rule along x; the
 //!    total flux Σ v_n A is conserved exactly);
 //! 3. per κ of a [`WavenumberRule`] (propagating points ∝ k(L/2 + s_max),
-//!    evanescent tail to the decay cut), one LU of the 2-D system and four
+//!    evanescent tail to the decay cut or the Nyquist wavenumber π/Δx of the
+//!    faces' sampling along x, whichever is lower), one LU of the 2-D system and four
 //!    right-hand sides (rail and slab at ±κ); the receivers' p̂ from the FE
 //!    field or the radial IE expansion;
 //! 4. p(x) = (1/2π)Σ_j w_j [p̂(κ_j) e^{−iκ_j x} + p̂(−κ_j) e^{iκ_j x}].
@@ -27,6 +28,19 @@
 //! rail): it is an x-invariant section, so the wheel's scattering and
 //! shielding of the rail's sound are not in it — the 3-D chain has them.
 //! Receivers with y < 0 are mirrored to |y|.
+//!
+//! Cost (measured, dev profile, the 2 cores shared at load ≈ 19): 315 Hz, 8 P2/λ,
+//! 2 296 DOFs per 2-D problem; 1250 Hz: 13 918 DOFs, 72 κ, 42 s for the band.
+//! The DOFs grow as f² and the κ count as f (the phase k(L/2 + s) of the
+//! integrand), so the band cost grows as f³ or faster: 5 kHz would need
+//! ≈ 2·10⁵ DOFs and ≈ 300 κ — far from the 5-minute target for all
+//! 18 bands. A stationary-phase far-field evaluation (one κ per receiver
+//! direction) or a smaller envelope would be the next step.
+//!
+//! Not done here: the wheel (the axisymmetric model of
+//! [`railnoise_helmholtz::axisymmetric`] exists and is verified, but the FE
+//! wheel's surface velocity is not yet decomposed into circumferential
+//! orders), and the hook into `railnoise run`.
 
 use std::time::Instant;
 
@@ -80,7 +94,7 @@ impl Default for TrackRadiationOptions {
             h_rail: 0.01,
             radius: 1.8,
             ie_order: 6,
-            kappa_per_radian: 0.6,
+            kappa_per_radian: 1.0,
             min_kappa: 24,
         }
     }
@@ -101,6 +115,19 @@ pub struct TrackRadiationBand {
     pub components: Vec<(String, Vec<c64>)>,
     /// Seconds for the band (structure response excluded).
     pub solve_s: f64,
+}
+
+/// The track geometry the FE track of [`crate::structures::seed_track`] is built on.
+pub fn seed_track_spec(s: &crate::Scenario) -> TrackSpec {
+    let st = &s.slab_track;
+    TrackSpec {
+        spans: st.spans as usize,
+        span_m: s.fastener.spacing,
+        slab: [st.slab.width, st.slab.thickness],
+        mortar: [st.mortar.width, st.mortar.thickness],
+        base: [st.base_plate.width, st.base_plate.thickness],
+        ..Default::default()
+    }
 }
 
 /// The 2-D air section of the track: quarter disc y ≥ 0 about (0, ground),
@@ -203,7 +230,7 @@ fn wall_edges(model: &ReducedModel, set: &str) -> Result<Vec<WallEdge>, Helmholt
     Ok(out)
 }
 
-/// Loads of one component: per 3-D face, x of its centroid, −iωρ v_n A and the
+/// Loads of one component: per 3-D face, x of its centroid, iωρ v_n A and the
 /// (DOF, N_i) of its projection on the section wall.
 struct ComponentLoad {
     x: Vec<f64>,
@@ -254,9 +281,10 @@ fn component_load(
         };
         let mut n = [0.0; MAX_NODES];
         et.shape_values([2.0 * best.2 - 1.0, 0.0, 0.0], &mut n[..ed.dofs.len()]);
-        // the structure's normal points into the air, the acoustic one out of it
+        // the structure's v_n is along its outward normal, into the air: against the
+        // acoustic n (out of the fluid), so −iωρ ∮ v_n^{ac} N_i = +iωρ v_n A N_i
         load.x.push(f.centroid[0]);
-        load.amplitude.push(-factor * f.normal_velocity * f.area);
+        load.amplitude.push(factor * f.normal_velocity * f.area);
         load.weights
             .push(ed.dofs.iter().zip(&n).map(|(&d, &w)| (d, w)).collect());
     }
@@ -319,12 +347,19 @@ pub fn track_pressure(
         .fold(f64::INFINITY, f64::min);
     let n_prop = ((o.kappa_per_radian * k * (track.length() / 2.0 + s_max)).ceil() as usize)
         .max(o.min_kappa);
-    let rule = WavenumberRule::new(
-        k,
-        n_prop,
-        n_prop.div_ceil(3),
-        WavenumberRule::evanescent_cut(k, s_min)?,
-    )?;
+    // the faces sample v_n along x at their centroids: above the Nyquist wavenumber π/Δx of
+    // that sampling the transform aliases, so the evanescent tail stops there
+    let mut xs: Vec<f64> = loads
+        .iter()
+        .flat_map(|(_, l)| l.x.iter().copied())
+        .collect();
+    xs.sort_by(f64::total_cmp);
+    xs.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+    let mut gaps: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+    gaps.sort_by(f64::total_cmp);
+    let dx = gaps.get(gaps.len() / 2).copied().unwrap_or(track.length());
+    let kappa_max = WavenumberRule::evanescent_cut(k, s_min)?.min(std::f64::consts::PI / dx);
+    let rule = WavenumberRule::new(k, n_prop, n_prop.div_ceil(3), kappa_max)?;
     let n = model.n_dofs();
     let nc = loads.len();
     let solver0 = model.analysed_solver(Par::Seq)?;
