@@ -285,6 +285,8 @@ struct SlabCase {
 }
 
 fn slab_case(o: &VortexPairOptions, air: Air) -> Result<SlabCase, LighthillError> {
+    // checked before the mesh is built
+    check_range("source_region.taper", o.taper, 0.0, 0.5)?;
     check_range("r0", o.r0, 1e-4, 10.0)?;
     check_range("grid_cells_per_r0", o.grid_cells_per_r0, 2.0, 32.0)?;
     check_range("source_half_width", o.source_half_width, 2.0, 100.0)?;

@@ -13,6 +13,7 @@ mod track;
 mod verify;
 mod verify_acoustic;
 mod verify_flow;
+mod verify_lighthill;
 mod verify_structure;
 
 use clap::{Parser, Subcommand};

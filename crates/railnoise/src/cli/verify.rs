@@ -29,6 +29,13 @@ pub enum VerifyCmd {
     /// Cylinder wake through the immersed boundary: Strouhal number and drag coefficient.
     #[command(name = "cylinder-wake")]
     CylinderWake(super::verify_flow::CylinderArgs),
+    /// Gaussian quadrupole through the Lighthill source mapping and FE + infinite elements
+    /// against its closed-form far field: amplitude and directivity.
+    Quadrupole(super::verify_lighthill::QuadrupoleArgs),
+    /// Co-rotating Lamb–Oseen vortex pair through the Lighthill chain (accumulator, Welch DFT,
+    /// taper, mapping, 2-D FE) against Müller & Obermeier's rotating quadrupole.
+    #[command(name = "vortex-pair")]
+    VortexPair(super::verify_lighthill::VortexPairArgs),
 }
 
 pub fn run(cmd: VerifyCmd) -> CliResult {
@@ -59,6 +66,8 @@ pub fn run(cmd: VerifyCmd) -> CliResult {
         VerifyCmd::Tgv(a) => super::verify_flow::tgv(a),
         VerifyCmd::Cavity(a) => super::verify_flow::cavity(a),
         VerifyCmd::CylinderWake(a) => super::verify_flow::cylinder(a),
+        VerifyCmd::Quadrupole(a) => super::verify_lighthill::quadrupole(a),
+        VerifyCmd::VortexPair(a) => super::verify_lighthill::vortex_pair(a),
     }
 }
 
