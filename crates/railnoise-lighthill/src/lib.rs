@@ -83,9 +83,9 @@
 //!
 //! | case | coarse (test) | CLI default |
 //! |---|---|---|
-//! | Gaussian quadrupole, kσ = 1, FE octant ball + IE order 4: far field (50σ) rel. error | 8.9e-3 (3 604 DOFs) | 4.1e-3 (13 044 DOFs) |
-//! | directivity max error | 0.18 dB | 0.065 dB |
-//! | co-rotating Lamb–Oseen pair, kr₀ = 0.1, complex p̂ at 40 and 100 r₀ | 0.076 (18 363 DOFs) | 0.075 |
+//! | Gaussian quadrupole, kσ = 1, FE octant ball + IE order 4: far field (50σ) rel. error | 8.9e-3 (3 604 DOFs) | 4.06e-3 (13 044 DOFs; 1.6e-2 with 4 source cells per σ instead of 6) |
+//! | directivity max error | 0.18 dB | 0.064 dB |
+//! | co-rotating Lamb–Oseen pair, kr₀ = 0.1, complex p̂ at 40 and 100 r₀ | 0.076 (18 363 DOFs) | 0.070 (26 403 DOFs; level 0.42 dB) |
 //! | U⁸: fitted exponent over 10, 20, 40 m/s (closed form 7.880, roll-off of the Gaussian) | 7.879 | |
 //! | taper: convected vortex cut by the box, re the pair's level | −24.9 dB (untapered +9.8 dB) | |
 //!
