@@ -17,6 +17,7 @@ mod verify_coupling;
 mod verify_flow;
 mod verify_periodic;
 mod verify_radiation;
+mod verify_lighthill;
 mod verify_structure;
 mod wheel_modes;
 

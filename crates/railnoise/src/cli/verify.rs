@@ -44,6 +44,13 @@ pub enum VerifyCmd {
     /// Fluid-loaded elastic spherical shell (air or water): strong u–p coupling against the
     /// exact solution.
     Shell(super::verify_coupling::ShellArgs),
+    /// Gaussian quadrupole through the Lighthill source mapping and FE + infinite elements
+    /// against its closed-form far field: amplitude and directivity.
+    Quadrupole(super::verify_lighthill::QuadrupoleArgs),
+    /// Co-rotating Lamb–Oseen vortex pair through the Lighthill chain (accumulator, Welch DFT,
+    /// taper, mapping, 2-D FE) against Müller & Obermeier's rotating quadrupole.
+    #[command(name = "vortex-pair")]
+    VortexPair(super::verify_lighthill::VortexPairArgs),
 }
 
 pub fn run(cmd: VerifyCmd) -> CliResult {
@@ -79,6 +86,8 @@ pub fn run(cmd: VerifyCmd) -> CliResult {
         VerifyCmd::CylinderWake(a) => super::verify_flow::cylinder(a),
         VerifyCmd::Piston(a) => super::verify_coupling::piston(a),
         VerifyCmd::Shell(a) => super::verify_coupling::shell(a),
+        VerifyCmd::Quadrupole(a) => super::verify_lighthill::quadrupole(a),
+        VerifyCmd::VortexPair(a) => super::verify_lighthill::vortex_pair(a),
     }
 }
 
