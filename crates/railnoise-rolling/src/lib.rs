@@ -140,7 +140,11 @@
 //!   wheel material's) for every mode; mode families and nodal diameters are identified
 //!   automatically (dominant surface motion, dominant rim harmonic), nodal circles not at all.
 //!   With it the rail carries 48 % of the A-weighted rolling sound power at 350 km/h against the
-//!   seed's 73–74 % (the illustrative set: 37 %). No rotating-wheel (split mode) or axle
+//!   seed's 73–74 % (the illustrative set: 37 %). The set ends at 6 kHz and has no residual
+//!   term: against the FE point receptance (`railnoise receptance wheel`) it misses an almost
+//!   frequency-independent compliance of 2.65e-10 m/N (100 Hz–5 kHz), the modes above 6 kHz
+//!   and the local compliance of the FE's nodal point load, so between modes its |a_w| is
+//!   lower than the FE's. No rotating-wheel (split mode) or axle
 //!   coupling; the rigid-body wheel motion does not radiate.
 //! * The track irregularity spectra are literature classes (German low/high disturbance), not
 //!   measurements of a Chinese slab line; their one-sided reading is an assumption (±3 dB).

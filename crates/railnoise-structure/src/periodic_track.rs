@@ -108,12 +108,14 @@ impl PeriodicTrack {
                         right.push(b);
                     }
                     (None, None) => {}
-                    _ => return Err(mismatch(
-                        r,
-                        format!(
+                    _ => {
+                        return Err(mismatch(
+                            r,
+                            format!(
                             "component {c} is constrained on one end face only (partner node {l})"
                         ),
-                    )),
+                        ))
+                    }
                 }
             }
         }

@@ -2,7 +2,8 @@
 //!
 //! * Axle box (`railnoise::axle_box`, `railnoise axle-box`): the P2 resonance against its
 //!   closed-form estimate, linearity in the roughness, the energy sum, errors, and the CLI.
-//!   RAILNOISE_SLOW_TESTS=1 adds the FE wheel + FE slab track run.
+//!   RAILNOISE_SLOW_TESTS=1 adds the FE wheel + FE slab track run and the regeneration of the
+//!   committed FE wheel mode table (`railnoise::wheel_modes`).
 //! * Surface velocity (`railnoise::surface_velocity`, `railnoise surface-velocity`): the rigid
 //!   wheel limit, linearity, resume from the per-band table, VTU output, errors.
 
@@ -358,4 +359,37 @@ fn wheel_surface_velocity_rigid_limit_linearity_resume_and_errors() {
     );
     let e = wheel.face_normal_velocities("wheel_surface", f, &full[..10]);
     assert!(matches!(e, Err(StructureError::BadIndex { .. })));
+}
+
+#[test]
+fn fe_wheel_modes_reproduce_the_committed_table() {
+    if !slow() {
+        return;
+    }
+    use railnoise_rolling::WheelModalSet;
+    let fe = railnoise::wheel_modes::fe_wheel_modes(&Scenario::seed(), None, 6000.0)
+        .expect("FE wheel modes");
+    let committed = WheelModalSet::FeSeed.modes().expect("committed table");
+    assert_eq!(fe.modes.len(), committed.len());
+    for (a, b) in fe.modes.iter().zip(&committed) {
+        assert_eq!((a.family, a.nodal_diameters), (b.family, b.nodal_diameters));
+        assert_relative_eq!(a.frequency_hz, b.frequency_hz, epsilon = 2e-3);
+        assert_relative_eq!(a.modal_mass, b.modal_mass, max_relative = 1e-4);
+        assert_relative_eq!(
+            a.radiating_modal_mass,
+            b.radiating_modal_mass,
+            max_relative = 1e-4
+        );
+    }
+}
+
+#[test]
+fn fe_wheel_modes_bad_limit_is_an_out_of_range_error() {
+    for max_hz in [10.0, f64::NAN, 1e6] {
+        let e = railnoise::wheel_modes::fe_wheel_modes(&Scenario::seed(), None, max_hz);
+        assert!(
+            matches!(e, Err(PipelineError::Core(CoreError::OutOfRange { ref field, .. })) if field == "max_hz"),
+            "{max_hz}: {e:?}"
+        );
+    }
 }
