@@ -130,14 +130,14 @@ pub fn sections() -> Result<Vec<Section>, String> {
             "analytic (rigid axle)".into(),
         ],
         vec![
-            "near-field SPL 200–4000 Hz (1 m, 0.502 m)".into(),
+            "near-field SPL 200–4000 Hz (y 1 m; z 0.502 m)".into(),
             f1(NEAR_FIELD_MEASURED_DB),
             f1(NEAR_FIELD_SIMULATED_DB),
             f1(total.overall_db),
             f1(total.overall_db),
             f1(total.overall_db),
             "dB re 20 µPa".into(),
-            "ANALYTIC, rolling only (FE chain not on main)".into(),
+            "ANALYTIC; rolling only (FE chain not on main)".into(),
         ],
         vec![
             "near-field spectrum peaks".into(),
@@ -147,7 +147,7 @@ pub fn sections() -> Result<Vec<Section>, String> {
             peak_text.join("; "),
             peak_text.join("; "),
             "Hz".into(),
-            "ANALYTIC, rolling only (FE chain not on main)".into(),
+            "ANALYTIC; rolling only (FE chain not on main)".into(),
         ],
     ];
 
