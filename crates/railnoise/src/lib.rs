@@ -15,13 +15,25 @@
 //!
 //! ## The main job
 //!
-//! `railnoise run` ([`pipeline::run_rolling`]) runs, for now, the analytic rolling-noise path
-//! of `railnoise-rolling` on the scenario (its `[rolling]` section holds what the other
-//! sections do not): roughness → contact filter → frequency bands → receptances → force →
-//! vibration → sound power → SPL at the receivers → ISO 3095 pass-by, with the CNOSSOS-EU
-//! emission mode beside it. Each stage's CSV is written when the stage finishes; then
-//! `results.json`, `summary.json`, SVG plots ([`plots`], plotters) and `report.md`.
+//! `railnoise run` runs, for now, the analytic rolling-noise path of `railnoise-rolling` on
+//! the scenario (its `[rolling]` section holds what the other sections do not): roughness →
+//! contact filter → frequency bands → receptances → force → vibration → sound power → SPL at
+//! the receivers → ISO 3095 pass-by, with the CNOSSOS-EU emission mode beside it.
 //! A-weighting is `railnoise-post`'s.
+//!
+//! The path is cut into typed stages ([`stages`]): each has an input (the scenario fields it
+//! reads), a key ([`store::StageKey`]: SHA-256 of those inputs, the stage's version and the
+//! upstream keys) and a serialisable output kept in the content-addressed [`store`]
+//! (`OUT/store`: atomic writes, checksummed files, a lock on the folder). A rerun reads what
+//! is up to date and recomputes what a changed field invalidates; `run --dry-run` lists
+//! which. Formatting is separate: [`pipeline::write_tables`] and [`pipeline::write_reports`]
+//! turn [`pipeline::RollingResults`] into the CSV tables, `results.json`, `summary.json`, SVG
+//! plots ([`plots`], plotters: spectra with octave ticks, component split, polar
+//! directivity) and `report.md`.
+//!
+//! The scenario's choices are types ([`scenario::TrackModelChoice`],
+//! [`scenario::ContactFilterChoice`], ...): an unknown value is a parse error naming the key
+//! and the allowed set.
 //!
 //! ## Validation: the axle box
 //!
@@ -48,8 +60,15 @@
 //!   the CNOSSOS roughness for longer wavelengths (bands below 31.5 Hz at 225 km/h).
 //! * The surface-velocity bands are solved at the band centre only (no in-band average), and
 //!   the force spectrum comes from the analytic receptances, not the FE ones.
-//! * A rerun of `railnoise run` recomputes everything: the analytic path takes well under a second, so no
-//!   resume from written stages is implemented.
+//! * `railnoise run` keeps its stages in the artifact store; `railnoise surface-velocity`
+//!   (its `surface_velocity.jsonl`), helmholtz's `ResultsFile` and `receptance --store` still
+//!   have their own resume formats, not yet moved into the store.
+//! * The analytic `transfers` stage computes receptances, force, vibration and radiation per
+//!   unit roughness in one call of `railnoise-rolling`; the `receptances` stage reports a_w,
+//!   a_r at the band centres only (the transfers average them over each band).
+//! * `ArtifactStore::contains` (and so `--dry-run`) does not verify a file: a corrupted
+//!   artifact shows as cached until a run reads it, finds it out and recomputes it.
+//! * The store keeps every artifact it was given; nothing removes old ones yet.
 
 pub mod axle_box;
 pub mod band_solver;

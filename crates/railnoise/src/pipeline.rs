@@ -842,11 +842,12 @@ pub fn write_reports(
         for (i, d) in r.directivity.iter().enumerate() {
             let name = directivity_file(i);
             let p = dir.join(&name);
+            // The order of the spectra plots, so each component keeps its colour.
             let curves = [
-                ("total", &d.total_dba),
                 ("rail", &d.rail_dba),
                 ("wheel", &d.wheel_dba),
                 ("slab", &d.slab_dba),
+                ("total", &d.total_dba),
             ];
             let curves: Vec<crate::plots::PolarCurve<'_>> = curves
                 .iter()

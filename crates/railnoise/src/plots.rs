@@ -43,10 +43,11 @@ pub fn octave_ticks(f0: f64, f1: f64) -> Vec<f64> {
     }
 }
 
-/// "125", "1k", "31.5", "2.5k".
+/// "125", "1k", "31.5", "1.25k" (nominal values to two decimals, trailing zeros dropped).
 pub fn hz_label(f: f64) -> String {
     if f >= 1000.0 {
-        format!("{}k", (f / 100.0).round() / 10.0)
+        let k = format!("{:.2}", f / 1000.0);
+        format!("{}k", k.trim_end_matches('0').trim_end_matches('.'))
     } else if (f - f.round()).abs() < 1e-9 {
         format!("{f:.0}")
     } else {
@@ -140,7 +141,8 @@ pub fn shares_svg(
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
-        .build_cartesian_2d(-0.5f64..n as f64 - 0.5, 0f64..100f64)
+        // Headroom above 100 % holds the legend clear of the bars.
+        .build_cartesian_2d(-0.5f64..n as f64 - 0.5, 0f64..130f64)
         .map_err(|e| plot_err(path, e))?;
     let labels_owned = labels.to_vec();
     chart
@@ -151,6 +153,13 @@ pub fn shares_svg(
             let i = x.round();
             if i >= 0.0 && (x - i).abs() < 1e-6 {
                 labels_owned.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .y_label_formatter(&|y| {
+            if *y <= 100.0 + 1e-9 {
+                format!("{y:.0}")
             } else {
                 String::new()
             }
@@ -183,6 +192,7 @@ pub fn shares_svg(
     }
     chart
         .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
@@ -270,8 +280,9 @@ pub fn polar_svg(path: &Path, title: &str, curves: &[PolarCurve<'_>]) -> Result<
             .angles_deg
             .iter()
             .zip(c.levels)
-            .filter(|(a, l)| a.is_finite() && l.is_finite())
-            .map(|(a, l)| to_xy(*a, ((l - lo) / span).clamp(0.0, 1.0)))
+            // Levels below the innermost ring are left out, not drawn at the centre.
+            .filter(|(a, l)| a.is_finite() && l.is_finite() && **l >= lo)
+            .map(|(a, l)| to_xy(*a, ((l - lo) / span).min(1.0)))
             .collect();
         chart
             .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
@@ -306,6 +317,9 @@ mod tests {
         assert_eq!(labels, ["125", "250", "500", "1k", "2k", "4k"]);
         assert_eq!(hz_label(31.5), "31.5");
         assert_eq!(hz_label(2500.0), "2.5k");
+        assert_eq!(hz_label(1250.0), "1.25k");
+        assert_eq!(hz_label(3150.0), "3.15k");
+        assert_eq!(hz_label(10000.0), "10k");
         // A range narrower than an octave still gets its two ends.
         assert_eq!(octave_ticks(300.0, 400.0), vec![300.0, 400.0]);
     }
