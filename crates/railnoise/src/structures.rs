@@ -91,3 +91,42 @@ pub fn seed_track(
     let layout = FastenerLayout::Springs(s.fastener.springs as usize);
     SeedStructure::track_with_layout(&p, layout)
 }
+
+/// The key of an FE structure built by [`seed_wheel`] or [`seed_track`]: every scenario field
+/// they read, the element size and the foundation, so a stored sweep of one structure never
+/// answers for another (a 100× stiffer fastener gives another key).
+pub fn structure_key(
+    s: &Scenario,
+    which: StructureKind,
+    h: Option<f64>,
+) -> Result<crate::store::StageKey, crate::store::StoreError> {
+    match which {
+        StructureKind::Wheel => crate::store::StageKey::new(
+            "fe-wheel",
+            1,
+            &(&s.wheel, h.unwrap_or(WHEEL_ELEMENT_SIZE)),
+            &[],
+        ),
+        StructureKind::Track(foundation) => crate::store::StageKey::new(
+            "fe-track",
+            1,
+            &(
+                &s.rail,
+                &s.fastener,
+                &s.slab_track,
+                matches!(foundation, TrackFoundation::Slab),
+                h.unwrap_or(RAIL_ELEMENT_SIZE),
+            ),
+            &[],
+        ),
+    }
+}
+
+/// Which FE structure of the seed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StructureKind {
+    /// The wheel with its unsprung mass.
+    Wheel,
+    /// The track on the given foundation.
+    Track(TrackFoundation),
+}

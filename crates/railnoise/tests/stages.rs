@@ -256,3 +256,31 @@ fn a_second_writer_gets_a_clear_error() {
     drop(held);
     ok(&run(&file, &out, &[], None));
 }
+
+#[test]
+fn the_fe_receptance_store_key_covers_the_structure_inputs() {
+    use railnoise::structures::{structure_key, StructureKind, TrackFoundation};
+    let seed = railnoise::Scenario::seed();
+    let track = StructureKind::Track(TrackFoundation::Slab);
+    let key = |s: &railnoise::Scenario, k, h| structure_key(s, k, h).unwrap();
+    let base = key(&seed, track, None);
+    assert_eq!(base, key(&seed.clone(), track, None));
+    let mut stiff = seed.clone();
+    stiff.fastener.stiffness *= 100.0;
+    let mut slab = seed.clone();
+    slab.slab_track.mortar.material.youngs_modulus *= 2.0;
+    for other in [
+        key(&stiff, track, None),
+        key(&slab, track, None),
+        key(&seed, StructureKind::Track(TrackFoundation::Rigid), None),
+        key(&seed, track, Some(0.05)),
+    ] {
+        assert_ne!(other, base);
+    }
+    // The wheel does not stand on the fasteners: its key ignores them.
+    let wheel = key(&seed, StructureKind::Wheel, None);
+    assert_eq!(wheel, key(&stiff, StructureKind::Wheel, None));
+    let mut heavy = seed.clone();
+    heavy.wheel.unsprung_mass *= 1.5;
+    assert_ne!(wheel, key(&heavy, StructureKind::Wheel, None));
+}

@@ -1,7 +1,9 @@
 //! `railnoise receptance` and `railnoise modes`: the FE wheel and track of the seed.
 
 use clap::{Args, ValueEnum};
-use railnoise::structures::{seed_track, seed_wheel, TrackFoundation};
+use railnoise::structures::{
+    seed_track, seed_wheel, structure_key, StructureKind, TrackFoundation,
+};
 use railnoise::Scenario;
 use railnoise_structure::{log_frequencies, SeedStructure, SweepStore};
 
@@ -100,14 +102,22 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
         freqs.len()
     );
     export(&s, &a.export_matrix)?;
+    // The store answers only for the structure that made it: its key covers every scenario
+    // field the structure reads (issue #17, item 1).
+    let kind = match a.which {
+        Which::Wheel => StructureKind::Wheel,
+        Which::RigidRail => StructureKind::Track(TrackFoundation::Rigid),
+        Which::Rail | Which::Track => StructureKind::Track(TrackFoundation::Slab),
+    };
+    let key = structure_key(&scenario, kind, a.h)?;
     let store = match &a.store {
         Some(p) => Some(SweepStore::open(
             p,
             &format!(
-                "{} receptance, {} dofs, h {:?}",
+                "{} receptance, {} dofs, inputs {}",
                 name(a.which),
                 s.n_dofs(),
-                a.h
+                key.hash()
             ),
         )?),
         None => None,
