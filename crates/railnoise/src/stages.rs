@@ -122,7 +122,12 @@ pub fn keys(s: &Scenario, base_dir: &Path) -> Result<Keys, PipelineError> {
             &s.slab_track,
             (s.wheel.unsprung_mass, s.wheel.diameter),
             (r.track_model, r.discrete_supports),
-            (r.wheel_tread_width, r.wheel_hub_radius, r.wheel_modal_set, &r.wheel_modes),
+            (
+                r.wheel_tread_width,
+                r.wheel_hub_radius,
+                r.wheel_modal_set,
+                &r.wheel_modes,
+            ),
         ),
         &[&geometry],
     )?;
