@@ -388,6 +388,13 @@ impl ReducedModel {
     /// The field of the solution `u` (at wavenumber `k`) at plane point `x`:
     /// FE interpolation inside the mesh, the radial expansion beyond it.
     pub fn evaluate(&self, u: &[c64], k: c64, x: [f64; 2]) -> Result<c64, HelmholtzError> {
+        if u.len() != self.n_dofs() {
+            return Err(HelmholtzError::Fem(FemError::SizeMismatch {
+                what: "reduced-model solution vector".into(),
+                expected: self.n_dofs(),
+                got: u.len(),
+            }));
+        }
         if let Some(loc) = self.locator.locate([x[0], x[1], 0.0]) {
             let mut s = c64::new(0.0, 0.0);
             for (n, w) in self.locator.weights(&loc) {

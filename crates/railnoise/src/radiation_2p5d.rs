@@ -348,17 +348,21 @@ pub fn track_pressure(
     let n_prop = ((o.kappa_per_radian * k * (track.length() / 2.0 + s_max)).ceil() as usize)
         .max(o.min_kappa);
     // the faces sample v_n along x at their centroids: above the Nyquist wavenumber π/Δx of
-    // that sampling the transform aliases, so the evanescent tail stops there
-    let mut xs: Vec<f64> = loads
+    // a component's sampling its transform aliases, so that component's load stops there
+    // and the evanescent tail ends at the finest component's
+    let nyquist: Vec<f64> = loads
         .iter()
-        .flat_map(|(_, l)| l.x.iter().copied())
+        .map(|(_, l)| {
+            let mut xs = l.x.clone();
+            xs.sort_by(f64::total_cmp);
+            xs.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+            let mut gaps: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+            gaps.sort_by(f64::total_cmp);
+            std::f64::consts::PI / gaps.get(gaps.len() / 2).copied().unwrap_or(track.length())
+        })
         .collect();
-    xs.sort_by(f64::total_cmp);
-    xs.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
-    let mut gaps: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
-    gaps.sort_by(f64::total_cmp);
-    let dx = gaps.get(gaps.len() / 2).copied().unwrap_or(track.length());
-    let kappa_max = WavenumberRule::evanescent_cut(k, s_min)?.min(std::f64::consts::PI / dx);
+    let kappa_max =
+        WavenumberRule::evanescent_cut(k, s_min)?.min(nyquist.iter().copied().fold(0.0, f64::max));
     let rule = WavenumberRule::new(k, n_prop, n_prop.div_ceil(3), kappa_max)?;
     let n = model.n_dofs();
     let nc = loads.len();
@@ -373,6 +377,9 @@ pub fn track_pressure(
                 let ke = cross_wavenumber(c64::new(k, 0.0), kappa);
                 let mut rhs = vec![c64::new(0.0, 0.0); n * 2 * nc];
                 for (c, (_, l)) in loads.iter().enumerate() {
+                    if kappa > nyquist[c] {
+                        continue;
+                    }
                     for sgn in 0..2 {
                         let s = if sgn == 0 { kappa } else { -kappa };
                         let col = &mut rhs[(2 * c + sgn) * n..(2 * c + sgn + 1) * n];
