@@ -37,6 +37,11 @@
 //! 18 bands. A stationary-phase far-field evaluation (one κ per receiver
 //! direction) or a smaller envelope would be the next step.
 //!
+//! Convergence in κ (seed track, 315 Hz, 1 N, V1–V9 at 1 m, `RAILNOISE_SLOW_TESTS=1 cargo
+//! test -p railnoise --test radiation_2p5d`): the rail's levels with 31 and 60 κ agree to
+//! 0.16 dB; the slab's do not (0.6 dB at V1: its 0.3 m faces along x and the finite slab's
+//! ends), but it lies ≥ 34 dB below the rail there.
+//!
 //! Not done here: the wheel (the axisymmetric model of
 //! [`railnoise_helmholtz::axisymmetric`] exists and is verified, but the FE
 //! wheel's surface velocity is not yet decomposed into circumferential
