@@ -262,3 +262,53 @@ fn end_faces_that_do_not_match_are_an_error() {
     let e = PeriodicTrack::from_model("bar", model, 1.0, 0.05, vec![]);
     assert!(matches!(e, Err(StructureError::PeriodicFaces { .. })));
 }
+
+/// The finite model with symmetric ends converging to the infinite track as
+/// its spans grow: the mid-span point receptance of 2…16 spans against the
+/// periodic (exact) answer, per frequency. Slow (several Krylov models).
+#[test]
+fn finite_spans_converge_to_the_periodic_track() {
+    if !slow() {
+        return;
+    }
+    use railnoise_structure::SeedStructure;
+    let freqs = [200.0, 400.0, 630.0, 800.0, 1000.0, 1250.0, 1600.0];
+    let p = rigid_rail(0.03);
+    let t = PeriodicTrack::seed(&p, FastenerLayout::Springs(4)).unwrap();
+    let tm = std::time::Instant::now();
+    let per = t
+        .point_receptance(&freqs, -0.5 * t.length(), FloquetMethod::Exact)
+        .unwrap();
+    eprintln!(
+        "periodic: {} DOFs ({} per face), {} frequencies in {:?}",
+        t.cell.n_dofs(),
+        t.cell.n_face(),
+        freqs.len(),
+        tm.elapsed()
+    );
+    let mut worst = Vec::new();
+    for spans in [2, 4, 8, 16] {
+        let tm = std::time::Instant::now();
+        let s = SeedStructure::track_with_layout(
+            &TrackParameters { spans, ..p.clone() },
+            FastenerLayout::Springs(4),
+        )
+        .unwrap();
+        let fin = s.point_receptance(&freqs, None, || {}).unwrap();
+        let db: Vec<f64> = fin
+            .points
+            .iter()
+            .zip(&per.points)
+            .map(|(a, b)| 20.0 * (a.magnitude / b.magnitude).log10())
+            .collect();
+        eprintln!(
+            "{spans} spans: {} DOFs, {:?}; dB vs periodic per frequency {freqs:?}: {:?}",
+            s.n_dofs(),
+            tm.elapsed(),
+            db.iter().map(|d| format!("{d:+.2}")).collect::<Vec<_>>()
+        );
+        worst.push(db.iter().fold(0.0f64, |m, d| m.max(d.abs())));
+    }
+    // more spans, closer to the infinite track
+    assert!(worst[3] < worst[0], "{worst:?}");
+}

@@ -174,3 +174,50 @@ fn export_matrix_writes_symmetric_matrices_and_a_manifest() {
     assert_eq!(vals.iter().filter(|&&x| x != 0.0).count(), 1);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn verify_periodic_beam_is_within_1e_6() {
+    let v = json(&["verify", "periodic-beam", "--json"]);
+    assert!(v["max_rel_error"].as_f64().unwrap() < 1e-6, "{v}");
+    assert_eq!(v["elements"].as_u64(), Some(64));
+}
+
+#[test]
+fn receptance_periodic_json_has_the_schema_plus_decay_rate() {
+    let v = json(&[
+        "receptance",
+        "rigid-rail",
+        "--model",
+        "periodic",
+        "--from",
+        "700",
+        "--to",
+        "710",
+        "--per-band",
+        "1",
+        "--h",
+        "0.2",
+        "--json",
+    ]);
+    let pts = v["receptance"].as_array().unwrap();
+    assert!(!pts.is_empty() && pts.len() <= 2, "{v}");
+    for key in ["frequency_hz", "re", "im", "magnitude", "phase_rad"] {
+        assert!(pts[0][key].is_f64(), "{key}: {v}");
+    }
+    // the rail on pads above the pad resonance: ~1 dB/m (discrete Timoshenko: 0.99)
+    let dr = pts[0]["decay_rate_db_per_m"].as_f64().unwrap();
+    assert!((0.5..2.0).contains(&dr), "{dr}");
+    // a passive point receptance: Im a ≤ 0 under e^{+iωt}
+    assert!(pts[0]["im"].as_f64().unwrap() < 0.0);
+    assert_eq!(v["model"], "periodic");
+}
+
+#[test]
+fn receptance_wheel_has_no_periodic_model() {
+    let out = railnoise()
+        .args(["receptance", "wheel", "--model", "periodic", "--json"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--model periodic"));
+}
