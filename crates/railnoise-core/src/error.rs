@@ -49,23 +49,14 @@ pub enum CoreError {
         /// Second quantity.
         right: crate::Quantity,
     },
-    /// A request that needs more memory than the limit allows.
+    /// A request that needs more memory than the limit allows (boxed: keeps every
+    /// crate's error small).
     #[error(
-        "{what} needs about {needed} but {available} are available ({limit_from}); use {change}, \
-         or raise the limit with --max-memory / RAILNOISE_MAX_MEMORY"
+        "{} needs about {} but {} are available ({}); use {}, or raise the limit with \
+         --max-memory / RAILNOISE_MAX_MEMORY",
+        .0.what, .0.needed, .0.available, .0.limit_from, .0.change
     )]
-    InsufficientMemory {
-        /// What would be allocated.
-        what: String,
-        /// Estimated bytes, printed short.
-        needed: String,
-        /// The limit, printed short.
-        available: String,
-        /// Where the limit comes from.
-        limit_from: String,
-        /// The option that makes the request smaller.
-        change: String,
-    },
+    InsufficientMemory(Box<MemoryShortfall>),
     /// A memory size that cannot be read.
     #[error(
         "memory size {text} is not a size; give bytes or a number with k, M, G or T (e.g. 8G)"
@@ -74,4 +65,19 @@ pub enum CoreError {
         /// The text given (quoted).
         text: String,
     },
+}
+
+/// What [`CoreError::InsufficientMemory`] reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MemoryShortfall {
+    /// What would be allocated.
+    pub what: String,
+    /// Estimated bytes, printed short.
+    pub needed: String,
+    /// The limit, printed short.
+    pub available: String,
+    /// Where the limit comes from.
+    pub limit_from: String,
+    /// The option that makes the request smaller.
+    pub change: String,
 }

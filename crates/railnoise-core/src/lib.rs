@@ -56,7 +56,7 @@ mod traits;
 
 pub use air::Air;
 pub use bands::{Band, BandFraction, BandSet, NOMINAL_THIRD_OCTAVE_MANTISSAS};
-pub use error::CoreError;
+pub use error::{CoreError, MemoryShortfall};
 pub use fmt::Short;
 pub use levels::Quantity;
 pub use memory::check_memory;
@@ -77,6 +77,30 @@ pub fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<f64, Cor
             field: field.to_string(),
             value,
             allowed: format!("[{}, {}]", Short(lo), Short(hi)),
+        });
+    }
+    Ok(value)
+}
+
+/// Check that `value` is finite and not negative; the error names the field.
+pub fn check_non_negative(field: &str, value: f64) -> Result<f64, CoreError> {
+    if !value.is_finite() || value < 0.0 {
+        return Err(CoreError::OutOfRange {
+            field: field.to_string(),
+            value,
+            allowed: "[0, inf)".to_string(),
+        });
+    }
+    Ok(value)
+}
+
+/// Check that `value` is finite, positive and at most `hi`; the error names the field.
+pub fn check_positive_max(field: &str, value: f64, hi: f64) -> Result<f64, CoreError> {
+    if !value.is_finite() || value <= 0.0 || value > hi {
+        return Err(CoreError::OutOfRange {
+            field: field.to_string(),
+            value,
+            allowed: format!("(0, {}]", Short(hi)),
         });
     }
     Ok(value)

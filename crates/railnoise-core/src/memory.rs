@@ -69,13 +69,15 @@ pub fn check_memory(what: &str, bytes: f64, change: &str) -> Result<(), CoreErro
     };
     // NaN counts as too much.
     if bytes.is_nan() || bytes > limit as f64 {
-        return Err(CoreError::InsufficientMemory {
-            what: what.to_string(),
-            needed: Short(bytes).bytes(),
-            available: Short(limit as f64).bytes(),
-            limit_from: from.to_string(),
-            change: change.to_string(),
-        });
+        return Err(CoreError::InsufficientMemory(Box::new(
+            crate::error::MemoryShortfall {
+                what: what.to_string(),
+                needed: Short(bytes).bytes(),
+                available: Short(limit as f64).bytes(),
+                limit_from: from.to_string(),
+                change: change.to_string(),
+            },
+        )));
     }
     Ok(())
 }
@@ -103,15 +105,10 @@ mod tests {
         set_memory_limit(1 << 30);
         assert!(check_memory("x", 1e8, "y").is_ok());
         match check_memory("the LES grid", 9.1e9, "a coarser les.grid.spacing") {
-            Err(CoreError::InsufficientMemory {
-                needed,
-                available,
-                limit_from,
-                ..
-            }) => {
-                assert_eq!(needed, "9.1 GB");
-                assert_eq!(available, "1.07 GB");
-                assert_eq!(limit_from, "--max-memory");
+            Err(CoreError::InsufficientMemory(m)) => {
+                assert_eq!(m.needed, "9.1 GB");
+                assert_eq!(m.available, "1.07 GB");
+                assert_eq!(m.limit_from, "--max-memory");
             }
             other => panic!("{other:?}"),
         }

@@ -5,7 +5,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum FemError {
     /// A number lies outside its allowed range (or is NaN/infinite).
-    #[error("{field} = {value} is out of range; allowed {allowed}")]
+    #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]
     OutOfRange {
         /// The field or argument name.
         field: String,
@@ -128,4 +128,7 @@ pub enum FemError {
         /// The system's message.
         message: String,
     },
+    /// A memory estimate above the limit (or another core-vocabulary error).
+    #[error(transparent)]
+    Core(#[from] railnoise_core::CoreError),
 }

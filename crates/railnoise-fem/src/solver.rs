@@ -442,6 +442,7 @@ impl<T: Scalar> LinearSolver<T> for SparseLu<T> {
                 fill
             }
         };
+        check_factor_memory("sparse LU", pattern.n(), fill, std::mem::size_of::<T>())?;
         self.pattern = Some(Arc::new(pattern.clone()));
         self.stats = SolverStats {
             n: pattern.n(),
@@ -538,6 +539,24 @@ impl<T: Scalar> LinearSolver<T> for SparseLu<T> {
             FillOrdering::Metis => "faer sparse LU (METIS)",
         }
     }
+}
+
+/// Refuse a factorisation whose factor (the fill from the symbolic step: values, row
+/// indices, and the numeric workspace, taken as one more copy of the values) would not fit
+/// the memory limit. Called after the symbolic step, before the numeric one allocates.
+fn check_factor_memory(
+    what: &str,
+    n: usize,
+    fill: usize,
+    value_bytes: usize,
+) -> Result<(), FemError> {
+    let bytes = fill as f64 * (2 * value_bytes + std::mem::size_of::<usize>()) as f64;
+    railnoise_core::check_memory(
+        &format!("the {what} factor of {n} unknowns ({fill} non-zeros)"),
+        bytes,
+        "a coarser mesh (fewer DOFs) or another solver",
+    )?;
+    Ok(())
 }
 
 /// faer's symbolic Cholesky with AMD (`perm == None`) or our permutation.
@@ -641,6 +660,12 @@ impl<T: Scalar> LinearSolver<T> for SparseCholesky<T> {
         let perm = ordering::compute(self.ordering, pattern, false)?;
         let symbolic = symbolic_cholesky(pattern.symbolic(), perm)?;
         let len = symbolic.len_val();
+        check_factor_memory(
+            "sparse Cholesky",
+            pattern.n(),
+            len,
+            std::mem::size_of::<T>(),
+        )?;
         self.values = vec![T::zero(); len];
         self.symbolic = Some(Arc::new(symbolic));
         self.pattern = Some(Arc::new(pattern.clone()));
@@ -885,6 +910,7 @@ impl<T: Scalar> LinearSolver<T> for SparseLblt<T> {
         });
         let symbolic = symbolic_cholesky(sym, perm)?;
         let len = symbolic.len_val();
+        check_factor_memory("sparse LBLT", ns, len, std::mem::size_of::<f64>())?;
         self.values = vec![0.0; len];
         self.subdiag = vec![0.0; ns];
         self.perm_fwd = vec![0; ns];

@@ -4,7 +4,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum FlowError {
     /// A parameter outside its allowed range (or NaN).
-    #[error("{field} = {value} is out of range; allowed {allowed}")]
+    #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]
     OutOfRange {
         /// The parameter's name.
         field: String,
@@ -70,26 +70,36 @@ pub enum FlowError {
         /// What does not match.
         message: String,
     },
+    /// An error of the core vocabulary (a memory estimate above the limit).
+    #[error(transparent)]
+    Core(railnoise_core::CoreError),
 }
 
-pub(crate) fn check_positive(field: &str, value: f64) -> Result<(), FlowError> {
-    if !(value.is_finite() && value > 0.0) {
-        return Err(FlowError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: "(0, ∞)".into(),
-        });
+impl From<railnoise_core::CoreError> for FlowError {
+    fn from(e: railnoise_core::CoreError) -> Self {
+        match e {
+            railnoise_core::CoreError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => FlowError::OutOfRange {
+                field,
+                value,
+                allowed,
+            },
+            other => FlowError::Core(other),
+        }
     }
+}
+
+/// [`railnoise_core::check_positive`], as this crate's error.
+pub(crate) fn check_positive(field: &str, value: f64) -> Result<(), FlowError> {
+    railnoise_core::check_positive(field, value)?;
     Ok(())
 }
 
+/// [`railnoise_core::check_range`], as this crate's error.
 pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), FlowError> {
-    if !(value.is_finite() && value >= lo && value <= hi) {
-        return Err(FlowError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: format!("[{lo}, {hi}]"),
-        });
-    }
+    railnoise_core::check_range(field, value, lo, hi)?;
     Ok(())
 }

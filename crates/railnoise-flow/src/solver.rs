@@ -153,6 +153,15 @@ impl FlowSolver {
                 });
             }
         }
+        // Velocity, two RK3 right-hand sides and the saved state (3 components each), pressure
+        // and its saved copy, eddy viscosity, wall distance, and the Poisson solver's
+        // transform buffers (about three per cell): 18 f64 per padded cell.
+        let bytes = 18.0 * 8.0 * g.padded_len() as f64;
+        railnoise_core::check_memory(
+            &format!("the flow grid ({} × {} × {} cells)", g.nx, g.ny, g.nz),
+            bytes,
+            "a coarser grid (les.grid.spacing, or a smaller box)",
+        )?;
         let poisson = PoissonSolver::new(g, cfg.boundaries.pressure_bcs())?;
         let len = g.padded_len();
         let ranges = std::array::from_fn(|c| {

@@ -7,7 +7,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum HelmholtzError {
     /// A parameter lies outside its allowed range (or is NaN/infinite).
-    #[error("{field} = {value} is out of range; allowed {allowed}")]
+    #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]
     OutOfRange {
         /// The parameter name.
         field: String,
@@ -104,24 +104,29 @@ pub(crate) fn check_range(
     lo: f64,
     hi: f64,
 ) -> Result<f64, HelmholtzError> {
-    if !value.is_finite() || value < lo || value > hi {
-        return Err(HelmholtzError::OutOfRange {
-            field: field.to_string(),
-            value,
-            allowed: format!("[{lo}, {hi}]"),
-        });
-    }
-    Ok(value)
+    railnoise_core::check_range(field, value, lo, hi).map_err(HelmholtzError::from_core)
 }
 
 /// Check that `value` is finite and strictly positive.
 pub(crate) fn check_positive(field: &str, value: f64) -> Result<f64, HelmholtzError> {
-    if !value.is_finite() || value <= 0.0 {
-        return Err(HelmholtzError::OutOfRange {
-            field: field.to_string(),
-            value,
-            allowed: "(0, inf)".to_string(),
-        });
+    railnoise_core::check_positive(field, value).map_err(HelmholtzError::from_core)
+}
+
+impl HelmholtzError {
+    /// A core range check's error as this crate's `OutOfRange` (one definition of the
+    /// checks, in `railnoise-core`; the variant callers match stays).
+    pub(crate) fn from_core(e: railnoise_core::CoreError) -> Self {
+        match e {
+            railnoise_core::CoreError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => HelmholtzError::OutOfRange {
+                field,
+                value,
+                allowed,
+            },
+            other => HelmholtzError::Core(other),
+        }
     }
-    Ok(value)
 }

@@ -6,7 +6,7 @@ use crate::cell::CellType;
 #[derive(Debug, Error)]
 pub enum MeshError {
     /// An argument lies outside its allowed range (or is NaN/infinite).
-    #[error("{field} = {value} is out of range; allowed {allowed}")]
+    #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]
     OutOfRange {
         /// The argument's name.
         field: String,
@@ -149,26 +149,12 @@ impl MeshError {
 
 /// Check that `value` is finite and strictly positive.
 pub(crate) fn positive(field: &str, value: f64) -> Result<f64, MeshError> {
-    if !(value.is_finite() && value > 0.0) {
-        return Err(MeshError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: "(0, ∞)".into(),
-        });
-    }
-    Ok(value)
+    railnoise_core::check_positive(field, value).map_err(MeshError::from_core)
 }
 
 /// Check that `value` is finite and in `[lo, hi]`.
 pub(crate) fn in_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<f64, MeshError> {
-    if !(value.is_finite() && value >= lo && value <= hi) {
-        return Err(MeshError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: format!("[{lo}, {hi}]"),
-        });
-    }
-    Ok(value)
+    railnoise_core::check_range(field, value, lo, hi).map_err(MeshError::from_core)
 }
 
 /// Check a count is in `[lo, hi]`.
@@ -181,4 +167,27 @@ pub(crate) fn count(field: &str, value: usize, lo: usize, hi: usize) -> Result<u
         });
     }
     Ok(value)
+}
+
+impl MeshError {
+    /// A core range check's error as this crate's `OutOfRange` (one definition of the
+    /// checks, in `railnoise-core`; the variant callers match stays).
+    pub(crate) fn from_core(e: railnoise_core::CoreError) -> Self {
+        match e {
+            railnoise_core::CoreError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => MeshError::OutOfRange {
+                field,
+                value,
+                allowed,
+            },
+            other => MeshError::OutOfRange {
+                field: String::new(),
+                value: f64::NAN,
+                allowed: other.to_string(),
+            },
+        }
+    }
 }

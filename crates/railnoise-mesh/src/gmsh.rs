@@ -49,8 +49,8 @@ pub fn parse_msh(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
                 let t: Vec<&str> = l.split_whitespace().collect();
                 if t.len() < 3 || t[0] != "4.1" {
                     return Err(r.err_line(format!(
-                        "unsupported MSH format `{}`; only version 4.1 is read",
-                        l.trim()
+                        "unsupported MSH format {}; only version 4.1 is read",
+                        railnoise_core::fmt::quote_input(l.trim())
                     )));
                 }
                 r.binary = t[1] == "1";
@@ -216,7 +216,10 @@ pub fn parse_msh(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
                 }
             }
             other => {
-                return Err(r.err_line(format!("unexpected line `{other}`")));
+                return Err(r.err_line(format!(
+                    "unexpected line {}",
+                    railnoise_core::fmt::quote_input(other)
+                )));
             }
         }
     }
@@ -345,8 +348,12 @@ fn build(
 }
 
 fn parse_i32(t: Option<&str>, r: &Reader<'_>) -> Result<i32, MeshError> {
-    t.and_then(|s| s.trim().parse().ok())
-        .ok_or_else(|| r.err_line(format!("expected an integer, got `{}`", t.unwrap_or(""))))
+    t.and_then(|s| s.trim().parse().ok()).ok_or_else(|| {
+        r.err_line(format!(
+            "expected an integer, got {}",
+            railnoise_core::fmt::quote_input(t.unwrap_or(""))
+        ))
+    })
 }
 
 struct Reader<'a> {
@@ -407,8 +414,12 @@ impl<'a> Reader<'a> {
         let l = self.line()?;
         l.split_whitespace()
             .map(|t| {
-                t.parse::<u64>()
-                    .map_err(|_| self.err_line(format!("expected a count, got `{t}`")))
+                t.parse::<u64>().map_err(|_| {
+                    self.err_line(format!(
+                        "expected a count, got {}",
+                        railnoise_core::fmt::quote_input(t)
+                    ))
+                })
             })
             .collect()
     }
@@ -436,7 +447,10 @@ impl<'a> Reader<'a> {
             if t == end {
                 return Ok(());
             }
-            return Err(self.err_line(format!("expected {end}, found `{t}`")));
+            return Err(self.err_line(format!(
+                "expected {end}, found {}",
+                railnoise_core::fmt::quote_input(t)
+            )));
         }
     }
 
@@ -519,7 +533,10 @@ impl<'r, 'a> Tokens<'r, 'a> {
             .map_err(|_| self.r.err_line("non-UTF-8 text in an ASCII section".into()))?;
         if t.starts_with('$') {
             self.r.pos = start;
-            return Err(self.r.err_line(format!("section ended early at `{t}`")));
+            return Err(self.r.err_line(format!(
+                "section ended early at {}",
+                railnoise_core::fmt::quote_input(t)
+            )));
         }
         Ok(t)
     }
@@ -530,8 +547,10 @@ impl<'r, 'a> Tokens<'r, 'a> {
         }
         let t = self.token()?;
         t.parse::<u64>().map_err(|_| {
-            self.r
-                .err_line(format!("expected a non-negative integer, got `{t}`"))
+            self.r.err_line(format!(
+                "expected a non-negative integer, got {}",
+                railnoise_core::fmt::quote_input(t)
+            ))
         })
     }
 
@@ -540,8 +559,12 @@ impl<'r, 'a> Tokens<'r, 'a> {
             return self.r.int();
         }
         let t = self.token()?;
-        t.parse::<i32>()
-            .map_err(|_| self.r.err_line(format!("expected an integer, got `{t}`")))
+        t.parse::<i32>().map_err(|_| {
+            self.r.err_line(format!(
+                "expected an integer, got {}",
+                railnoise_core::fmt::quote_input(t)
+            ))
+        })
     }
 
     fn double(&mut self) -> Result<f64, MeshError> {
@@ -549,8 +572,12 @@ impl<'r, 'a> Tokens<'r, 'a> {
             return self.r.double();
         }
         let t = self.token()?;
-        t.parse::<f64>()
-            .map_err(|_| self.r.err_line(format!("expected a number, got `{t}`")))
+        t.parse::<f64>().map_err(|_| {
+            self.r.err_line(format!(
+                "expected a number, got {}",
+                railnoise_core::fmt::quote_input(t)
+            ))
+        })
     }
 
     /// End of the section's data: move to the start of the next line.

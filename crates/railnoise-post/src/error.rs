@@ -104,6 +104,14 @@ pub enum PostError {
         /// The name given.
         value: String,
     },
+    /// A time-series CSV that cannot be read strictly (the message names the line).
+    #[error("{file}: {message}")]
+    Csv {
+        /// File name.
+        file: String,
+        /// What is wrong, with the line number where there is one.
+        message: String,
+    },
     /// An error from the core vocabulary (band sets, spectra).
     #[error(transparent)]
     Core(#[from] railnoise_core::CoreError),

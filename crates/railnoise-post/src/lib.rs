@@ -119,6 +119,7 @@ mod directivity;
 mod error;
 pub mod levels;
 mod narrowband;
+mod samples_csv;
 mod timeseries;
 mod weighting;
 mod welch;
@@ -130,6 +131,7 @@ pub use levels::{
     Contributions,
 };
 pub use narrowband::{band_edges, Narrowband};
+pub use samples_csv::read_samples_csv;
 pub use timeseries::{band_spl, BandSpl};
 pub use weighting::{a1000_db, c1000_db, pole_frequencies_hz, Weighting, IEC_61672_TABLE_3};
 pub use welch::{welch, WelchConfig, WelchPsd, Window};

@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum RollingError {
     /// A parameter lies outside its allowed range (or is NaN/infinite).
-    #[error("{field} = {value} is out of range; allowed {allowed}")]
+    #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]
     OutOfRange {
         /// The parameter name.
         field: String,
@@ -48,7 +48,7 @@ pub enum RollingError {
         allowed: String,
     },
     /// A frequency the model cannot evaluate.
-    #[error("frequency {frequency_hz} Hz is not allowed for {model}; allowed {allowed}")]
+    #[error("frequency {} Hz is out of range for {model}; allowed {allowed}", railnoise_core::Short(*frequency_hz))]
     BadFrequency {
         /// The model.
         model: String,
@@ -83,26 +83,12 @@ pub type Result<T> = std::result::Result<T, RollingError>;
 
 /// Check that `value` is finite and > 0.
 pub(crate) fn positive(field: &str, value: f64) -> Result<f64> {
-    if !value.is_finite() || value <= 0.0 {
-        return Err(RollingError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: "(0, inf)".into(),
-        });
-    }
-    Ok(value)
+    railnoise_core::check_positive(field, value).map_err(RollingError::from_core)
 }
 
 /// Check that `value` is finite and >= 0.
 pub(crate) fn non_negative(field: &str, value: f64) -> Result<f64> {
-    if !value.is_finite() || value < 0.0 {
-        return Err(RollingError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: "[0, inf)".into(),
-        });
-    }
-    Ok(value)
+    railnoise_core::check_non_negative(field, value).map_err(RollingError::from_core)
 }
 
 /// Check that the speed is finite and > 0.
@@ -111,4 +97,23 @@ pub(crate) fn speed(v: f64) -> Result<f64> {
         return Err(RollingError::NonPositiveSpeed { value: v });
     }
     Ok(v)
+}
+
+impl RollingError {
+    /// A core range check's error as this crate's `OutOfRange` (one definition of the
+    /// checks, in `railnoise-core`; the variant callers match stays).
+    pub(crate) fn from_core(e: railnoise_core::CoreError) -> Self {
+        match e {
+            railnoise_core::CoreError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => RollingError::OutOfRange {
+                field,
+                value,
+                allowed,
+            },
+            other => RollingError::Core(other),
+        }
+    }
 }

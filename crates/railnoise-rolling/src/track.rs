@@ -237,6 +237,24 @@ pub fn beam_waves(rail: &RailBeam, theory: BeamTheory, omega: f64, s: c64) -> Wa
     }
 }
 
+/// A model's error as the [`Receptance`] trait's: a bad frequency keeps its own range (not
+/// the whole message pasted into another one).
+fn receptance_error(e: RollingError, f: f64) -> CoreError {
+    match e {
+        RollingError::BadFrequency { model, allowed, .. } => CoreError::OutOfRange {
+            field: format!("frequency for {model}"),
+            value: f,
+            allowed,
+        },
+        RollingError::Core(c) => c,
+        other => CoreError::OutOfRange {
+            field: "frequency".into(),
+            value: f,
+            allowed: format!("a frequency the model can evaluate ({other})"),
+        },
+    }
+}
+
 fn check_frequency(model: &str, f: f64) -> std::result::Result<f64, RollingError> {
     if !(f.is_finite() && f > 0.0 && f <= 1e5) {
         return Err(RollingError::BadFrequency {
@@ -291,11 +309,7 @@ impl Receptance for ContinuousTrack {
     fn receptance(&self, f: f64) -> std::result::Result<c64, CoreError> {
         self.waves(f)
             .map(|w| w.at(0.0))
-            .map_err(|e| CoreError::OutOfRange {
-                field: "frequency_hz".into(),
-                value: f,
-                allowed: e.to_string(),
-            })
+            .map_err(|e| receptance_error(e, f))
     }
     fn name(&self) -> String {
         match self.theory {
@@ -453,11 +467,7 @@ impl Receptance for DiscreteTrack {
     fn receptance(&self, f: f64) -> std::result::Result<c64, CoreError> {
         self.solve(f)
             .map(|s| s.at(0.0))
-            .map_err(|e| CoreError::OutOfRange {
-                field: "frequency_hz".into(),
-                value: f,
-                allowed: e.to_string(),
-            })
+            .map_err(|e| receptance_error(e, f))
     }
     fn name(&self) -> String {
         "timoshenko-discrete".into()

@@ -5,7 +5,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum StructureError {
     /// A number lies outside its allowed range (or is NaN/infinite).
-    #[error("{field} = {value} is out of range; allowed {allowed}")]
+    #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]
     OutOfRange {
         /// The field or argument name.
         field: String,
@@ -109,38 +109,17 @@ pub(crate) fn check_range(
     lo: f64,
     hi: f64,
 ) -> Result<f64, StructureError> {
-    if !value.is_finite() || value < lo || value > hi {
-        return Err(StructureError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: format!("[{lo}, {hi}]"),
-        });
-    }
-    Ok(value)
+    railnoise_core::check_range(field, value, lo, hi).map_err(StructureError::from_core)
 }
 
 /// Check that `value` is finite and strictly positive.
 pub(crate) fn check_positive(field: &str, value: f64) -> Result<f64, StructureError> {
-    if !value.is_finite() || value <= 0.0 {
-        return Err(StructureError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: "(0, inf)".into(),
-        });
-    }
-    Ok(value)
+    railnoise_core::check_positive(field, value).map_err(StructureError::from_core)
 }
 
 /// Check that `value` is finite and non-negative.
 pub(crate) fn check_non_negative(field: &str, value: f64) -> Result<f64, StructureError> {
-    if !value.is_finite() || value < 0.0 {
-        return Err(StructureError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: "[0, inf)".into(),
-        });
-    }
-    Ok(value)
+    railnoise_core::check_non_negative(field, value).map_err(StructureError::from_core)
 }
 
 pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<(), StructureError> {
@@ -152,4 +131,23 @@ pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<(), S
         });
     }
     Ok(())
+}
+
+impl StructureError {
+    /// A core range check's error as this crate's `OutOfRange` (one definition of the
+    /// checks, in `railnoise-core`; the variant callers match stays).
+    pub(crate) fn from_core(e: railnoise_core::CoreError) -> Self {
+        match e {
+            railnoise_core::CoreError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => StructureError::OutOfRange {
+                field,
+                value,
+                allowed,
+            },
+            other => StructureError::Core(other),
+        }
+    }
 }

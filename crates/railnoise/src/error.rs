@@ -20,7 +20,7 @@ pub enum ScenarioError {
         message: String,
     },
     /// A number outside its allowed range.
-    #[error("{key} = {value} is out of range; allowed {allowed}")]
+    #[error("{key} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]
     OutOfRange {
         /// Dotted TOML key, e.g. `wheel.diameter`.
         key: String,
@@ -39,7 +39,56 @@ pub enum ScenarioError {
         /// The allowed values.
         allowed: String,
     },
+    /// A value of the wrong kind where a table belongs (serde alone would accept an array
+    /// for a table).
+    #[error("{file}: {key} must be {expected}, not {found}")]
+    WrongKind {
+        /// File path.
+        file: String,
+        /// Dotted TOML key.
+        key: String,
+        /// "a table", "an array of tables".
+        expected: String,
+        /// The kind given.
+        found: String,
+    },
+    /// Two entries with the same name where names identify them.
+    #[error("{key}: the name {name} is used twice; names must be unique")]
+    DuplicateName {
+        /// Dotted TOML key of the second entry.
+        key: String,
+        /// The name (quoted).
+        name: String,
+    },
+    /// A text field that cannot be used as a name.
+    #[error("{key} = {value} is not allowed: {reason}")]
+    BadText {
+        /// Dotted TOML key.
+        key: String,
+        /// The value (quoted, escaped).
+        value: String,
+        /// Why.
+        reason: String,
+    },
     /// An error from the core vocabulary.
     #[error(transparent)]
     Core(#[from] railnoise_core::CoreError),
+}
+
+impl ScenarioError {
+    /// A core range check's error with the TOML key.
+    pub(crate) fn from_core(e: railnoise_core::CoreError) -> Self {
+        match e {
+            railnoise_core::CoreError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => ScenarioError::OutOfRange {
+                key: field,
+                value,
+                allowed,
+            },
+            other => ScenarioError::Core(other),
+        }
+    }
 }

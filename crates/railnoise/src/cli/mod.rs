@@ -34,9 +34,14 @@ pub type CliResult = Result<(), CliError>;
                   Start with `railnoise scenario show > my.toml`, edit, then run the commands below."
 )]
 struct Cli {
-    /// Log verbosity (error, warn, info, debug, trace); RUST_LOG overrides it.
-    #[arg(long, global = true, default_value = "warn")]
+    /// Log verbosity; RUST_LOG overrides it.
+    #[arg(long, global = true, default_value = "warn",
+          value_parser = ["off", "error", "warn", "info", "debug", "trace"])]
     log: String,
+    /// Memory a solver may allocate (bytes, or with k/M/G/T, e.g. 8G); a larger estimate is
+    /// refused before allocating [default: RAILNOISE_MAX_MEMORY, else MemAvailable].
+    #[arg(long, global = true, value_parser = parse_max_memory)]
+    max_memory: Option<u64>,
     #[command(subcommand)]
     command: Command,
 }
@@ -76,6 +81,9 @@ enum Command {
 pub fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     init_tracing(&cli.log);
+    if let Some(bytes) = cli.max_memory {
+        railnoise_core::memory::set_memory_limit(bytes);
+    }
     let result = match cli.command {
         Command::Scenario(cmd) => scenario::run(cmd),
         Command::Bands(args) => bands::run(args),
@@ -97,6 +105,10 @@ pub fn main() -> std::process::ExitCode {
             std::process::ExitCode::FAILURE
         }
     }
+}
+
+fn parse_max_memory(text: &str) -> Result<u64, String> {
+    railnoise_core::memory::parse_size(text).map_err(|e| e.to_string())
 }
 
 fn init_tracing(level: &str) {

@@ -23,7 +23,19 @@ pub fn run(cmd: ScenarioCmd) -> CliResult {
     match cmd {
         ScenarioCmd::Show => super::print_text(&Scenario::seed().to_toml_string()),
         ScenarioCmd::Check { file, json } => {
-            let s = Scenario::from_file(&file)?;
+            let s = match Scenario::from_file(&file) {
+                Ok(s) => s,
+                Err(e) if json => {
+                    // The answer is the JSON; the exit code still says "invalid".
+                    super::print_json(&serde_json::json!({
+                        "valid": false,
+                        "file": file.display().to_string(),
+                        "errors": [e.to_string()],
+                    }))?;
+                    return Err(e.into());
+                }
+                Err(e) => return Err(e.into()),
+            };
             if json {
                 super::print_json(&serde_json::json!({
                     "valid": true,

@@ -236,103 +236,12 @@ fn choose_bands(
     )?)
 }
 
-/// Read one numeric column. Returns the samples and a description of the column.
+/// Read one numeric column (strictly: `railnoise_post::read_samples_csv`).
 fn read_column(path: &Path, column: Option<&str>) -> Result<(Vec<f64>, String), super::CliError> {
-    let file = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_path(path)
-        .map_err(|e| format!("{file}: {}", csv_message(&e)))?;
-    let mut records = reader.records();
-    let first = match records.next() {
-        None => return Err(format!("{file}: no data rows").into()),
-        Some(r) => r.map_err(|e| format!("{file}: {}", csv_message(&e)))?,
-    };
-    let is_header = first.iter().any(|c| c.parse::<f64>().is_err());
-    let names: Vec<String> = if is_header {
-        first.iter().map(str::to_string).collect()
-    } else {
-        (1..=first.len()).map(|i| i.to_string()).collect()
-    };
-    let index = match column {
-        Some(name) => match names.iter().position(|n| n == name) {
-            Some(i) => i,
-            None => match name.parse::<usize>() {
-                Ok(i) if (1..=first.len()).contains(&i) => i - 1,
-                _ if is_header => {
-                    return Err(format!(
-                        "{file}: no column named \"{name}\"; the header has: {}",
-                        names.join(", ")
-                    )
-                    .into())
-                }
-                _ => {
-                    return Err(format!(
-                        "{file}: the file has no header row and {} column(s); give --column as a number 1–{}",
-                        first.len(),
-                        first.len()
-                    )
-                    .into())
-                }
-            },
-        },
-        None if first.len() == 1 => 0,
-        None => {
-            return Err(format!(
-                "{file}: {} columns ({}); choose one with --column",
-                first.len(),
-                names.join(", ")
-            )
-            .into())
-        }
-    };
-    let label = if is_header {
-        format!("\"{}\"", names[index])
-    } else {
-        format!("{}", index + 1)
-    };
-    let mut samples = Vec::new();
-    let parse = |record: &csv::StringRecord, samples: &mut Vec<f64>| -> Result<(), String> {
-        let line = record.position().map(|p| p.line()).unwrap_or(0);
-        let cell = record.get(index).ok_or_else(|| {
-            format!(
-                "{file}: line {line} has {} field(s), no column {label} (column {})",
-                record.len(),
-                index + 1
-            )
-        })?;
-        match cell.parse::<f64>() {
-            Ok(v) if v.is_finite() => {
-                samples.push(v);
-                Ok(())
-            }
-            Ok(_) => Err(format!(
-                "{file}: line {line}, column {} ({label}): \"{cell}\" is not a finite number",
-                index + 1
-            )),
-            Err(_) => Err(format!(
-                "{file}: line {line}, column {} ({label}): \"{cell}\" is not a number",
-                index + 1
-            )),
-        }
-    };
-    if !is_header {
-        parse(&first, &mut samples)?;
-    }
-    for record in records {
-        let record = record.map_err(|e| format!("{file}: {}", csv_message(&e)))?;
-        parse(&record, &mut samples)?;
-    }
-    if samples.is_empty() {
-        return Err(format!("{file}: no data rows after the header").into());
-    }
-    Ok((samples, label))
-}
-
-/// The csv crate's message on one line.
-fn csv_message(e: &csv::Error) -> String {
-    e.to_string().replace('\n', " ")
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(railnoise_post::read_samples_csv(
+        &bytes,
+        &path.display().to_string(),
+        column,
+    )?)
 }

@@ -5,6 +5,8 @@ use railnoise::structures::{seed_track, seed_wheel, TrackFoundation};
 use railnoise::Scenario;
 use railnoise_structure::{log_frequencies, SeedStructure, SweepStore};
 
+use railnoise_core::Short;
+
 use super::CliResult;
 
 /// Which structure.
@@ -91,6 +93,20 @@ pub fn build(
 
 pub fn receptance(a: ReceptanceArgs) -> CliResult {
     let (scenario, _) = super::load_scenario(a.scenario.as_deref())?;
+    // Checked here so the messages name the options typed. Above 20 kHz (the top of the
+    // audio range, and of every band set railnoise uses) an FE model of this size resolves
+    // nothing: such a request is refused, not capped.
+    railnoise_core::check_range("--from", a.from, 1e-3, 20_000.0)?;
+    railnoise_core::check_range("--to", a.to, a.from, 20_000.0)?;
+    if a.to <= a.from {
+        return Err(format!(
+            "--to = {} must be above --from = {}",
+            Short(a.to),
+            Short(a.from)
+        )
+        .into());
+    }
+    railnoise_core::check_count("--per-band", a.per_band as f64, 1, 100)?;
     let freqs = log_frequencies(a.from, a.to, a.per_band)?;
     eprintln!("railnoise: building the {} model …", name(a.which));
     let s = build(a.which, &scenario, a.h)?;
@@ -101,13 +117,17 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
     );
     export(&s, &a.export_matrix)?;
     let store = match &a.store {
+        // Keyed by everything that changes a row: the structure, its mesh, the whole
+        // scenario (fasteners, slab, wheel, materials …) and the program version.
         Some(p) => Some(SweepStore::open(
             p,
             &format!(
-                "{} receptance, {} dofs, h {:?}",
+                "{} receptance, {} dofs, h {:?}, railnoise {}, scenario {}",
                 name(a.which),
                 s.n_dofs(),
-                a.h
+                a.h,
+                env!("CARGO_PKG_VERSION"),
+                serde_json::to_string(&scenario)?
             ),
         )?),
         None => None,
@@ -138,6 +158,19 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
 
 fn export(s: &SeedStructure, dir: &Option<std::path::PathBuf>) -> CliResult {
     if let Some(d) = dir {
+        // The folder itself is created, not a tree of missing parents (a typo in a path
+        // would otherwise silently create it).
+        if let Some(parent) = d.parent().filter(|p| !p.as_os_str().is_empty()) {
+            if !parent.is_dir() {
+                return Err(format!(
+                    "--export-matrix {}: the parent folder {} does not exist (create it first)",
+                    d.display(),
+                    parent.display()
+                )
+                .into());
+            }
+        }
+        railnoise::output::prepare_dir(d)?;
         s.export_matrix_market(d)?;
         eprintln!(
             "railnoise: wrote K, K_eta, C, M, f ({} DOFs) and manifest.json to {}",

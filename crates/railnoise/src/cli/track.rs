@@ -202,6 +202,16 @@ pub fn run(a: TrackArgs) -> CliResult {
     let t: TrackFile = toml::from_str(&text)
         .map_err(|e| format!("{file}: {}", e.message().trim().replace('\n', "; ")))?;
     let model = build(&file, &t)?;
+    for &f in &a.freq {
+        if !(f.is_finite() && f > 0.0 && f <= 1e5) {
+            return Err(railnoise_core::CoreError::OutOfRange {
+                field: "--freq".into(),
+                value: f,
+                allowed: "(0, 100000] Hz".into(),
+            }
+            .into());
+        }
+    }
     let mut rows = Vec::with_capacity(a.freq.len());
     for &f in &a.freq {
         let (alpha, dr) = match &model {

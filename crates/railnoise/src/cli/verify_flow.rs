@@ -4,6 +4,8 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use railnoise_flow::cases::{self, reference};
 
+use railnoise_core::{check_count, check_positive, check_range};
+
 use super::CliResult;
 
 fn bar(len: u64) -> ProgressBar {
@@ -36,6 +38,11 @@ pub struct TgvArgs {
 }
 
 pub fn tgv(a: TgvArgs) -> CliResult {
+    check_count("--n", a.n as f64, 4, 1024)?;
+    check_positive("--re", a.re)?;
+    check_positive("--t-end", a.t_end)?;
+    check_range("--dt", a.dt, f64::MIN_POSITIVE, a.t_end)?;
+    check_range("--t-end / --dt (steps)", (a.t_end / a.dt).round(), 1.0, 1e6)?;
     let steps = (a.t_end / a.dt).round().max(1.0) as u64;
     let b = bar(steps);
     let r = cases::run_taylor_green_3d(a.n, a.re, a.t_end, a.dt, |s, _| b.set_position(s))?;
@@ -78,6 +85,10 @@ pub struct CavityArgs {
 }
 
 pub fn cavity(a: CavityArgs) -> CliResult {
+    check_positive("--re", a.re)?;
+    check_count("--n", a.n as f64, 4, 2048)?;
+    check_positive("--tol", a.tol)?;
+    check_positive("--t-max", a.t_max)?;
     let b = bar(1000);
     let r = cases::run_cavity(a.re, a.n, a.tol, a.t_max, |t, res| {
         b.set_position((t / a.t_max * 1000.0) as u64);
@@ -92,18 +103,35 @@ pub fn cavity(a: CavityArgs) -> CliResult {
             cases::rms_against(&r.v_centreline, &gv),
         )
     });
+    let converged = r.residual <= a.tol;
+    if !converged {
+        tracing::warn!(
+            "the cavity did not reach a steady state: residual {:.1e} > --tol {:.1e} at --t-max {}",
+            r.residual,
+            a.tol,
+            a.t_max
+        );
+    }
     if a.json {
         let mut v = serde_json::to_value(&r)?;
+        v["converged"] = converged.into();
         if let Some((eu, ev)) = errors {
             v["ghia_rms_u"] = eu.into();
             v["ghia_rms_v"] = ev.into();
         }
         return super::print_json(&v);
     }
-    print!(
-        "cavity Re {} on {}²: steady at t = {:.1} (residual {:.1e})",
-        a.re, a.n, r.time, r.residual
-    );
+    if converged {
+        print!(
+            "cavity Re {} on {}²: steady at t = {:.1} (residual {:.1e})",
+            a.re, a.n, r.time, r.residual
+        );
+    } else {
+        print!(
+            "cavity Re {} on {}²: NOT converged at t = {:.1} (residual {:.1e} > --tol {:.1e}; raise --t-max)",
+            a.re, a.n, r.time, r.residual, a.tol
+        );
+    }
     match errors {
         Some((eu, ev)) => println!(
             "; RMS difference from Ghia et al. (1982): u {eu:.4}, v {ev:.4} (lid velocity 1)"
@@ -130,6 +158,10 @@ pub struct CylinderArgs {
 }
 
 pub fn cylinder(a: CylinderArgs) -> CliResult {
+    check_positive("--re", a.re)?;
+    // Fewer than 4 cells across the cylinder resolve no wake (and 1 is a single cell).
+    check_count("--cells-per-diameter", a.cells_per_diameter as f64, 4, 256)?;
+    check_positive("--t-end", a.t_end)?;
     let b = bar(1000);
     let r = cases::run_cylinder(a.re, a.cells_per_diameter, a.t_end, |t, te| {
         b.set_position((t / te * 1000.0) as u64)

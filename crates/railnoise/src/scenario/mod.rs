@@ -57,6 +57,10 @@ pub struct Scenario {
 impl Scenario {
     /// Parse a scenario from TOML text; `origin` (a file name) appears in errors.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        // Kinds first (a table must be a table), in one place for every section.
+        if let Ok(doc) = text.parse::<toml::Table>() {
+            validate::check_kinds(origin, &doc)?;
+        }
         let scenario: Scenario = toml::from_str(text).map_err(|e| {
             // One line: "line L, column C: message" (toml's own text spans several lines).
             let at = e

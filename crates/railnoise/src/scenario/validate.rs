@@ -4,23 +4,94 @@ use super::{Layer, Material};
 use crate::{Scenario, ScenarioError};
 
 pub(super) fn range(key: &str, value: f64, lo: f64, hi: f64) -> Result<(), ScenarioError> {
-    if !value.is_finite() || value < lo || value > hi {
-        return Err(ScenarioError::OutOfRange {
-            key: key.to_string(),
-            value,
-            allowed: format!("[{lo}, {hi}]"),
-        });
-    }
+    railnoise_core::check_range(key, value, lo, hi).map_err(ScenarioError::from_core)?;
     Ok(())
 }
 
 pub(super) fn positive(key: &str, value: f64, hi: f64) -> Result<(), ScenarioError> {
-    if !value.is_finite() || value <= 0.0 || value > hi {
-        return Err(ScenarioError::OutOfRange {
-            key: key.to_string(),
-            value,
-            allowed: format!("(0, {hi}]"),
-        });
+    railnoise_core::check_positive_max(key, value, hi).map_err(ScenarioError::from_core)?;
+    Ok(())
+}
+
+/// A name used in tables, file names and reports: 1–64 characters, no control characters.
+pub(super) fn name(key: &str, value: &str) -> Result<(), ScenarioError> {
+    let reason = if value.trim().is_empty() {
+        Some("a name must not be empty")
+    } else if value.chars().count() > 64 {
+        Some("at most 64 characters")
+    } else if value.chars().any(char::is_control) {
+        Some("control characters are not allowed")
+    } else {
+        None
+    };
+    match reason {
+        Some(r) => Err(ScenarioError::BadText {
+            key: key.into(),
+            value: railnoise_core::fmt::quote_input(value),
+            reason: r.into(),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Check the kinds of the parsed TOML tree against the seed scenario's before
+/// deserialising: where the seed has a table, the file must have a table (serde's derived
+/// structs would also take an array there), and where it has an array of tables, an array
+/// of tables. Keys the seed does not have are left to serde (`deny_unknown_fields`).
+pub(crate) fn check_kinds(file: &str, doc: &toml::Table) -> Result<(), ScenarioError> {
+    let seed = toml::Table::try_from(Scenario::seed()).map_err(|e| ScenarioError::Parse {
+        file: file.into(),
+        message: e.to_string(),
+    })?;
+    kinds(file, "", doc, &seed)
+}
+
+fn kind(v: &toml::Value) -> &'static str {
+    match v {
+        toml::Value::String(_) => "a string",
+        toml::Value::Integer(_) => "an integer",
+        toml::Value::Float(_) => "a number",
+        toml::Value::Boolean(_) => "a boolean",
+        toml::Value::Datetime(_) => "a date",
+        toml::Value::Array(_) => "an array",
+        toml::Value::Table(_) => "a table",
+    }
+}
+
+fn kinds(file: &str, at: &str, doc: &toml::Table, seed: &toml::Table) -> Result<(), ScenarioError> {
+    for (k, v) in doc {
+        let key = if at.is_empty() {
+            k.clone()
+        } else {
+            format!("{at}.{k}")
+        };
+        let Some(template) = seed.get(k) else {
+            continue;
+        };
+        let wrong = |expected: &str| ScenarioError::WrongKind {
+            file: file.into(),
+            key: key.clone(),
+            expected: expected.into(),
+            found: kind(v).into(),
+        };
+        match (template, v) {
+            (toml::Value::Table(t), toml::Value::Table(d)) => kinds(file, &key, d, t)?,
+            (toml::Value::Table(_), _) => return Err(wrong("a table")),
+            (toml::Value::Array(t), toml::Value::Array(d)) => {
+                if let Some(toml::Value::Table(t0)) = t.first() {
+                    for (i, e) in d.iter().enumerate() {
+                        match e {
+                            toml::Value::Table(e) => kinds(file, &format!("{key}[{i}]"), e, t0)?,
+                            _ => return Err(wrong("an array of tables")),
+                        }
+                    }
+                }
+            }
+            (toml::Value::Array(t), _) if matches!(t.first(), Some(toml::Value::Table(_))) => {
+                return Err(wrong("an array of tables"))
+            }
+            _ => {}
+        }
     }
     Ok(())
 }
@@ -129,7 +200,21 @@ impl Scenario {
                     allowed: "at least one receiver".into(),
                 });
             }
+            name(&format!("receivers[{i}].name"), &set.name)?;
+            if self.receivers[..i].iter().any(|o| o.name == set.name) {
+                return Err(ScenarioError::DuplicateName {
+                    key: format!("receivers[{i}].name"),
+                    name: railnoise_core::fmt::quote_input(&set.name),
+                });
+            }
             for (j, r) in set.receivers.iter().enumerate() {
+                name(&format!("receivers[{i}].receivers[{j}].name"), &r.name)?;
+                if set.receivers[..j].iter().any(|o| o.name == r.name) {
+                    return Err(ScenarioError::DuplicateName {
+                        key: format!("receivers[{i}].receivers[{j}].name"),
+                        name: railnoise_core::fmt::quote_input(&r.name),
+                    });
+                }
                 for (c, v) in [("x", r.x), ("y", r.y), ("z", r.z)] {
                     range(&format!("receivers[{i}].receivers[{j}].{c}"), v, -1e4, 1e4)?;
                 }
