@@ -127,6 +127,17 @@
 //! EN 15461 decay rate within 12 % at 200 and 700 Hz (up to 2.8 dB near
 //! the pinned–pinned peak, where the solid section differs from a beam).
 //!
+//! Finite model against the infinite track (rail on rigid ground, mid-span
+//! point receptance, worst |ΔdB| over 200–1600 Hz at 7 frequencies; slow
+//! test `finite_spans_converge_to_the_periodic_track`, dev profile, loaded):
+//! 2 spans 19.3 dB (10.9 k DOFs, 49 s), 4 spans 13.5 dB (20.2 k, 100 s),
+//! 8 spans 11.8 dB (39.0 k, 197 s), 16 spans 6.6 dB (76.4 k, 279 s), the
+//! periodic cell 5.9 k DOFs, 7 frequencies in 159 s. Above ~400 Hz the
+//! symmetric-end models keep standing waves: the decay over 16 spans
+//! (10 m at ~1 dB/m) is not enough, so no span count of this family is
+//! "converged" band by band; at 200 Hz (decay ~4 dB/m) 4 spans are within
+//! 1 dB.
+//!
 //! ## Cost
 //!
 //! Assembly is O(cells) and parallel. A direct sparse complex LU of a slender
