@@ -53,6 +53,7 @@
 
 pub mod axle_box;
 pub mod band_solver;
+pub mod fe_chain;
 pub mod pipeline;
 pub mod plots;
 pub mod scenario;

@@ -40,6 +40,9 @@ pub enum PipelineError {
     /// The core vocabulary rejected a value.
     #[error(transparent)]
     Core(#[from] CoreError),
+    /// The FE chain (acoustic domain, transfer, per-band solve) failed.
+    #[error(transparent)]
+    FeChain(Box<crate::fe_chain::FeChainError>),
     /// Writing a result failed.
     #[error("{file}: {message}")]
     Io {

@@ -72,7 +72,7 @@ pub fn analytic_force_spectrum(
         .collect())
 }
 
-fn cell_type(e: railnoise_fem::ElementType) -> Option<CellType> {
+pub(crate) fn cell_type(e: railnoise_fem::ElementType) -> Option<CellType> {
     use railnoise_fem::ElementType as E;
     Some(match e {
         E::Tri3 => CellType::Tri3,

@@ -5,6 +5,7 @@ mod bands;
 mod flow;
 mod mesh;
 mod run;
+mod run_fe;
 mod scenario;
 mod spectrum;
 mod structure;

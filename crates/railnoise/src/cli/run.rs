@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 use railnoise::pipeline::{run_rolling, write_reports, Writer};
+use railnoise::scenario::ModelChoice;
 
 use super::CliResult;
 
@@ -25,11 +26,20 @@ pub struct RunArgs {
     /// Print summary.json to stdout as well.
     #[arg(long)]
     json: bool,
+    /// Rolling-noise chain: analytic (screening, milliseconds) or fe (the seed's FE chain,
+    /// minutes); default: the scenario's `model` (analytic when absent).
+    #[arg(long, value_enum)]
+    model: Option<ModelChoice>,
+    #[command(flatten)]
+    fe: super::run_fe::FeArgs,
 }
 
 pub fn run(a: RunArgs) -> CliResult {
     let start = Instant::now();
     let (scenario, base) = super::load_scenario(a.scenario.as_deref())?;
+    if a.model.unwrap_or(scenario.model) == ModelChoice::Fe {
+        return super::run_fe::run(&scenario, &base, &a.out, a.json, &a.fe, start);
+    }
     let mut writer = Writer::new(Some(&a.out))?;
     let results = run_rolling(&scenario, &base, &mut writer)?;
     write_reports(&results, &mut writer, start.elapsed().as_secs_f64())?;

@@ -52,6 +52,21 @@ pub struct Scenario {
     pub receivers: Vec<railnoise_core::ReceiverSet>,
     /// The analytic rolling-noise path.
     pub rolling: Rolling,
+    /// Which rolling-noise chain `railnoise run` runs (`--model` overrides it).
+    #[serde(default)]
+    pub model: ModelChoice,
+}
+
+/// The rolling-noise chain of `railnoise run`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelChoice {
+    /// The analytic (TWINS-style) screening path: milliseconds.
+    #[default]
+    Analytic,
+    /// The seed's FE chain: FE receptances, surface vibration, per-band acoustic FE with
+    /// infinite elements (minutes).
+    Fe,
 }
 
 impl Scenario {

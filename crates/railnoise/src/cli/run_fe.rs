@@ -1,0 +1,122 @@
+//! `railnoise run --model fe`: the FE rolling-noise chain (`railnoise::fe_chain`), with a
+//! progress bar, resume from the per-band files, and the analytic path beside it in the report.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+use railnoise::fe_chain::{report, run_fe, AirSource, FeOptions, FeProgress};
+use railnoise::pipeline::{run_rolling, Writer};
+use railnoise::Scenario;
+
+use super::CliResult;
+
+/// Options of the FE chain (used with `--model fe`).
+#[derive(Args, Debug, Clone)]
+pub struct FeArgs {
+    /// FE chain: largest acoustic system per band (P2 nodes + infinite-element DOFs); bands
+    /// that would need more are solved on the finest affordable mesh and flagged.
+    #[arg(long, default_value_t = 120_000)]
+    max_dofs: usize,
+    /// FE chain: force this refinement level of the built-in air mesh for every band
+    /// (0 = the coarse fixture, each level halves the elements); bands the level cannot
+    /// resolve are an error.
+    #[arg(long)]
+    level: Option<usize>,
+    /// FE chain: your own air mesh (Gmsh MSH 4.1: region `air` of linear tets; face sets
+    /// `rail_surface_air`, `wheel_surface_air`, `track_surface_air`, `arc`, in the seed's
+    /// coordinates), used as it is for every band.
+    #[arg(long, conflicts_with_all = ["level", "air_geo"])]
+    air_mesh: Option<PathBuf>,
+    /// FE chain: your own air geometry (.geo), meshed by the `gmsh` program (RAILNOISE_GMSH
+    /// overrides its path); the same names as --air-mesh.
+    #[arg(long, conflicts_with = "level")]
+    air_geo: Option<PathBuf>,
+    /// FE chain: do not write p_<band>.vtu.
+    #[arg(long)]
+    no_vtu: bool,
+    /// FE chain: element size of the FE wheel's profile, m (default 0.04).
+    #[arg(long)]
+    wheel_h: Option<f64>,
+    /// FE chain: element size of the FE rail along the track, m (default 0.1).
+    #[arg(long)]
+    rail_h: Option<f64>,
+}
+
+impl FeArgs {
+    fn options(&self) -> FeOptions {
+        let air = match (&self.air_mesh, &self.air_geo) {
+            (Some(m), _) => AirSource::Msh(m.clone()),
+            (None, Some(g)) => AirSource::Geo(g.clone()),
+            (None, None) => AirSource::Fixture { level: self.level },
+        };
+        FeOptions {
+            max_dofs: self.max_dofs,
+            air,
+            vtu: !self.no_vtu,
+            structure_h: (self.wheel_h, self.rail_h),
+        }
+    }
+}
+
+pub fn run(
+    scenario: &Scenario,
+    base: &Path,
+    out: &Path,
+    json: bool,
+    a: &FeArgs,
+    start: Instant,
+) -> CliResult {
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} bands to compute  {elapsed} (time left {eta})  {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let progress = |p: FeProgress<'_>| {
+        let todo_total = bar.length().unwrap_or(0).max(p.to_compute as u64);
+        if bar.length() != Some(todo_total) {
+            bar.set_length(todo_total);
+        }
+        bar.set_position(todo_total - p.to_compute as u64);
+        bar.set_message(format!("band {}/{}: {}", p.done, p.total, p.message));
+    };
+    let r = run_fe(scenario, base, Some(out), &a.options(), &progress)?;
+    bar.finish_and_clear();
+    // the analytic path on the same scenario, for the side-by-side report
+    let analytic = run_rolling(scenario, base, &mut Writer::new(None)?)?;
+    let files = report::write_all(out, &r, Some(&analytic), &scenario.title)?;
+    if json {
+        let text = std::fs::read_to_string(out.join("summary.json"))?;
+        println!("{text}");
+    } else {
+        let v5 = r
+            .receivers
+            .iter()
+            .filter(|x| x.set == "vertical-1m")
+            .filter_map(|x| x.total.overall_dba.map(|l| (x.z, l)))
+            .fold(
+                (f64::NAN, f64::NEG_INFINITY),
+                |m, x| if x.1 > m.1 { x } else { m },
+            );
+        let unresolved = r.bands.iter().filter(|b| !b.resolved).count();
+        println!(
+            "{}: FE chain, {} bands ({} computed, {} not resolved); shares rail {:.1} %, wheel {:.1} %, \
+             slab {:.2} %; vertical-line maximum {:.1} dB(A) at {} m; wrote {} files and bands/ to {} in {:.1} s",
+            scenario.title,
+            r.bands.len(),
+            r.computed_bands,
+            unresolved,
+            100.0 * r.shares.rail,
+            100.0 * r.shares.wheel,
+            100.0 * r.shares.slab,
+            v5.1,
+            v5.0,
+            files.len(),
+            out.display(),
+            start.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}

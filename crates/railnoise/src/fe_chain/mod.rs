@@ -1,0 +1,945 @@
+//! The FE rolling-noise chain of `railnoise run --model fe` (seed §3.1, eq. 2–4 and 7):
+//!
+//! roughness → FE receptances a_w, a_r → contact force p = R/(a_w + a_r + a_c) → wheel, rail
+//! and slab surface vibration → one-way transfer to the air → per-band acoustic FE with
+//! infinite elements, one factorisation and three right-hand sides (rail, wheel, slab) →
+//! complex pressures at every receiver per component, their complex sum, SPL.
+//!
+//! Per band, at the band's exact centre frequency f (the band level is the level of the
+//! centre frequency, not a band average):
+//! - R² is the band's mean-square effective roughness (combined rail + wheel roughness with
+//!   the contact filter, [`crate::pipeline::effective_roughness_bands`]);
+//! - a_w, a_r are the FE point receptances of the wheel (with its unsprung mass) and of the
+//!   track (CHN60 on fasteners on the CRTS II slab) at the contact, from
+//!   [`railnoise_structure::SeedStructure::point_receptance`] (Krylov);
+//! - the rms contact force is F = R/|a_w + a_r + a_c|; the wheel is loaded by +F (up), the
+//!   rail by −F (down), and their full nodal displacements u give v = iωu on the surfaces;
+//! - [`transfer`] maps the wheel's and the track's surface velocity vectors onto the air's
+//!   `wheel_surface_air`, `rail_surface_air` and `track_surface_air` (slab) face sets;
+//! - [`domain::AirDomain`] (a [`crate::band_solver::BandSolver`]) factorises
+//!   A = K + ikC − k²M (+ infinite elements) once and solves the three right-hand sides;
+//! - p_c at each receiver (rms phasors, Pa) gives L_c = 10 lg(|p_c|²/p_ref²) per component
+//!   and L_total from |p_rail + p_wheel + p_slab|² (coherent: one force drives all three).
+//!
+//! The air is a half model (symmetry plane y = 0: both rails and both wheels of the axle
+//! radiate in phase) of length two fastener spans with rigid ends (images of the source
+//! every 1.3 m along the track), a quarter cylinder of radius 2.0 m about the centre line at
+//! ground level closed by infinite elements on the arc (the seed: 4.25 m). Receivers beyond
+//! the arc are evaluated in the infinite-element region; receivers at y < 0 (the arc beyond
+//! 90°) are mirrored.
+//!
+//! Each band is meshed at the refinement level of the fixture that reaches the scenario's
+//! elements per wavelength at the band's upper edge within the DOF budget
+//! ([`FeOptions::max_dofs`]); the achieved elements per wavelength, the expected error from
+//! the sphere convergence table ([`accuracy`]) and whether the band is resolved go into the
+//! results. Every finished band is written at once (atomically) to `bands/<band>.json`, keyed
+//! by a hash of everything that made it; a rerun loads it instead of recomputing.
+
+pub mod accuracy;
+pub mod domain;
+pub mod report;
+pub mod transfer;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use railnoise_core::{c64, BandSet, Quantity, Receiver, Spectrum};
+use railnoise_post::Weighting;
+use railnoise_structure::SeedStructure;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::band_solver::BandRhs;
+use crate::pipeline::{effective_roughness_bands, LabelledSpectrum, PipelineError};
+use crate::structures::{seed_track, seed_wheel, TrackFoundation};
+use crate::Scenario;
+use domain::{AirDomain, AirGeometry, RAIL_SET, SLAB_SET, WHEEL_SET};
+use transfer::{structure_normal_velocity_energy, SurfaceMap};
+
+/// Errors of the FE chain.
+#[derive(Debug, Error)]
+pub enum FeChainError {
+    /// A stage of the pipeline (scenario, roughness, structure, post-processing) failed.
+    #[error(transparent)]
+    Pipeline(#[from] PipelineError),
+    /// The structure failed.
+    #[error(transparent)]
+    Structure(#[from] railnoise_structure::StructureError),
+    /// The mesh failed.
+    #[error(transparent)]
+    Mesh(#[from] railnoise_mesh::MeshError),
+    /// The FE space or a solver failed.
+    #[error(transparent)]
+    Fem(#[from] railnoise_fem::FemError),
+    /// The acoustic model failed.
+    #[error(transparent)]
+    Helmholtz(#[from] railnoise_helmholtz::HelmholtzError),
+    /// A band's factorisation or solve failed.
+    #[error("acoustic solve of the {band_hz} Hz band")]
+    Solve {
+        /// Band centre, Hz.
+        band_hz: f64,
+        /// The solver's error.
+        #[source]
+        source: railnoise_fem::FemError,
+    },
+    /// The air mesh is not what the chain needs.
+    #[error("air mesh: {message}")]
+    AirMesh {
+        /// What is wrong.
+        message: String,
+    },
+    /// The Gmsh program is not installed (a user's own geometry needs it).
+    #[error(
+        "--air-geo needs the Gmsh program `{program}` (pip install gmsh, or apt install gmsh; \
+         or set RAILNOISE_GMSH to its path)"
+    )]
+    GmshMissing {
+        /// The program looked for.
+        program: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Gmsh ran but failed.
+    #[error("gmsh failed on {file} ({status}): {stderr}")]
+    GmshFailed {
+        /// The geometry file.
+        file: String,
+        /// Exit status.
+        status: String,
+        /// The end of its error output.
+        stderr: String,
+    },
+    /// A forced mesh cannot resolve a band.
+    #[error(
+        "band {band_hz} Hz is above the resolution of the forced mesh (--air-mesh/--air-geo/--level): \
+         {elements_per_wavelength:.2} elements per wavelength at the band's upper edge, at least \
+         {minimum} needed; lower bands.to_hz or give a finer mesh"
+    )]
+    BandAboveResolution {
+        /// Band nominal centre, Hz.
+        band_hz: f64,
+        /// Elements per wavelength the mesh has there.
+        elements_per_wavelength: f64,
+        /// The minimum.
+        minimum: f64,
+    },
+    /// An option is out of range.
+    #[error("{option} = {value} is out of range: allowed {allowed}")]
+    Option {
+        /// The option.
+        option: String,
+        /// The value given.
+        value: String,
+        /// The allowed range.
+        allowed: String,
+    },
+    /// Reading or writing a file failed.
+    #[error("{file}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A run stopped on purpose after some bands (`RAILNOISE_FE_STOP_AFTER`, for tests of
+    /// the resume).
+    #[error("stopped after {bands} bands (RAILNOISE_FE_STOP_AFTER)")]
+    Stopped {
+        /// Bands finished.
+        bands: usize,
+    },
+}
+
+impl From<Box<FeChainError>> for PipelineError {
+    fn from(e: Box<FeChainError>) -> Self {
+        PipelineError::FeChain(e)
+    }
+}
+
+fn io(file: &Path) -> impl FnOnce(std::io::Error) -> FeChainError + '_ {
+    move |source| FeChainError::Io {
+        file: file.display().to_string(),
+        source,
+    }
+}
+
+/// Where the air mesh comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AirSource {
+    /// The committed fixture, refined per band (the default; needs nothing installed).
+    Fixture {
+        /// Force this refinement level for every band (`None`: chosen per band).
+        level: Option<usize>,
+    },
+    /// A user's own Gmsh mesh (MSH 4.1, linear tets, region `air`, the chain's face sets).
+    Msh(PathBuf),
+    /// A user's own Gmsh geometry (.geo), meshed by the `gmsh` program.
+    Geo(PathBuf),
+}
+
+/// Options of the FE chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeOptions {
+    /// Largest acoustic system per band (P2 nodes plus infinite-element DOFs).
+    pub max_dofs: usize,
+    /// The air mesh.
+    pub air: AirSource,
+    /// Write `p_<band>.vtu`.
+    pub vtu: bool,
+    /// FE element size of the wheel (profile) and of the rail (along x), m; `None`: the
+    /// defaults of [`crate::structures`].
+    pub structure_h: (Option<f64>, Option<f64>),
+}
+
+impl Default for FeOptions {
+    fn default() -> Self {
+        FeOptions {
+            max_dofs: 120_000,
+            air: AirSource::Fixture { level: None },
+            vtu: true,
+            structure_h: (None, None),
+        }
+    }
+}
+
+/// Complex pressure, for JSON.
+pub type Phasor = [f64; 2];
+
+fn phasor(p: c64) -> Phasor {
+    [p.re, p.im]
+}
+
+fn complex(p: Phasor) -> c64 {
+    c64::new(p[0], p[1])
+}
+
+/// Everything one band produced (the resume artifact).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BandResult {
+    /// The key of everything that made it.
+    pub key: String,
+    /// Nominal centre, Hz.
+    pub band_hz: f64,
+    /// Frequency solved (the exact band centre), Hz.
+    pub frequency_hz: f64,
+    /// Refinement level of the air mesh.
+    pub level: usize,
+    /// Acoustic unknowns (P2 nodes and infinite-element DOFs).
+    pub dofs: usize,
+    /// Elements per wavelength at the band's upper edge, largest element of the mesh.
+    pub elements_per_wavelength: f64,
+    /// The same within 0.5 m of the contact.
+    pub elements_per_wavelength_near: f64,
+    /// Expected relative pressure error (sphere table at `elements_per_wavelength`).
+    pub expected_rel_error: f64,
+    /// Expected error at most [`accuracy::RESOLVED_ERROR`].
+    pub resolved: bool,
+    /// Wheel point receptance at the contact, m/N (re, im).
+    pub wheel_receptance: Phasor,
+    /// Track point receptance at the contact, m/N.
+    pub rail_receptance: Phasor,
+    /// rms contact force, N.
+    pub force_rms: f64,
+    /// Surface mean-square normal velocity on the structure: wheel, rail, slab, (m/s)².
+    pub mean_square_velocity: [f64; 3],
+    /// ∮|v_n|² dS on the air's surface over the structure's own on the same stretch of
+    /// track: rail, wheel, slab (1 for a faithful transfer).
+    pub transfer_ratio: [f64; 3],
+    /// Receiver pressures, rms phasors (Pa): per receiver [rail, wheel, slab].
+    pub pressures: Vec<[Phasor; 3]>,
+    /// Seconds: building the level (refinement, assembly, symbolic analysis), when this band
+    /// built it.
+    pub build_s: f64,
+    /// Seconds: system fill and numeric factorisation.
+    pub factorise_s: f64,
+    /// Seconds: three right-hand sides, solves and receiver evaluation.
+    pub solve_s: f64,
+    /// Seconds: the structural response of the band.
+    pub structure_s: f64,
+    /// Peak resident memory of the process so far, MB (Linux VmHWM; 0 where unknown).
+    pub peak_memory_mb: f64,
+}
+
+/// The acoustic summary of one band, as `--json` gives it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AcousticBand {
+    /// Nominal centre, Hz.
+    pub band_hz: f64,
+    /// Unknowns.
+    pub dofs: usize,
+    /// Elements per wavelength at the upper edge (largest element).
+    pub elements_per_wavelength: f64,
+    /// Expected relative error.
+    pub expected_rel_error: f64,
+    /// Resolved (expected error ≤ 0.12, about 1 dB).
+    pub resolved: bool,
+}
+
+/// Fractions of the rolling sound energy (A-weighted, summed over bands and receivers).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Shares {
+    /// Rail.
+    pub rail: f64,
+    /// Wheel.
+    pub wheel: f64,
+    /// Slab.
+    pub slab: f64,
+}
+
+/// The FE chain's results at one receiver.
+#[derive(Debug, Clone, Serialize)]
+pub struct FeReceiver {
+    /// Receiver set.
+    pub set: String,
+    /// Receiver name.
+    pub name: String,
+    /// Distance from the centre line, m.
+    pub y: f64,
+    /// Height above the rail top, m.
+    pub z: f64,
+    /// Rail.
+    pub rail: LabelledSpectrum,
+    /// Wheel.
+    pub wheel: LabelledSpectrum,
+    /// Slab.
+    pub slab: LabelledSpectrum,
+    /// Total (complex sum of the three).
+    pub total: LabelledSpectrum,
+}
+
+/// Everything the FE chain produced.
+#[derive(Debug, Clone, Serialize)]
+pub struct FeResults {
+    /// Bands, nominal Hz.
+    pub bands_hz: Vec<f64>,
+    /// Per band.
+    pub bands: Vec<BandResult>,
+    /// Per receiver.
+    pub receivers: Vec<FeReceiver>,
+    /// Shares of the rolling energy.
+    pub shares: Shares,
+    /// Radius of the air's arc, m.
+    pub radius_m: f64,
+    /// Infinite-element radial order.
+    pub ie_order: usize,
+    /// Bands computed in this run (the rest came from disk).
+    pub computed_bands: usize,
+    /// Seconds of this run.
+    pub elapsed_s: f64,
+}
+
+impl FeResults {
+    /// The per-band acoustic summary.
+    pub fn acoustic_bands(&self) -> Vec<AcousticBand> {
+        self.bands
+            .iter()
+            .map(|b| AcousticBand {
+                band_hz: b.band_hz,
+                dofs: b.dofs,
+                elements_per_wavelength: b.elements_per_wavelength,
+                expected_rel_error: b.expected_rel_error,
+                resolved: b.resolved,
+            })
+            .collect()
+    }
+}
+
+/// Progress of a run: bands done, bands in all, the band just finished.
+pub struct FeProgress<'a> {
+    /// Bands finished (loaded or computed).
+    pub done: usize,
+    /// Bands in all.
+    pub total: usize,
+    /// Bands still to compute.
+    pub to_compute: usize,
+    /// What is happening.
+    pub message: &'a str,
+}
+
+/// FNV-1a, 64 bit: a stable content hash for the artifact keys (no crate for ten lines).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// Bump when the chain's numbers change for the same inputs.
+const CHAIN_VERSION: u32 = 1;
+
+fn peak_memory_mb() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<f64>().ok())
+        })
+        .map_or(0.0, |kb| kb / 1024.0)
+}
+
+/// The air mesh of level 0 and its geometry.
+fn level0(
+    o: &FeOptions,
+    work: Option<&Path>,
+) -> Result<(railnoise_mesh::Mesh, AirGeometry, bool), FeChainError> {
+    let g = AirGeometry::fixture();
+    match &o.air {
+        AirSource::Fixture { level } => Ok((domain::coarse_air()?, g, level.is_some())),
+        AirSource::Msh(p) => {
+            let mut m = railnoise_mesh::read_msh(p)?;
+            domain::orient_faces(&mut m)?;
+            let g = AirGeometry {
+                radius: arc_radius(&m, &g)?,
+                ..g
+            };
+            Ok((m, g, true))
+        }
+        AirSource::Geo(p) => {
+            let dir = work.map_or_else(std::env::temp_dir, Path::to_path_buf);
+            std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+            let out = dir.join("air_from_geo.msh");
+            run_gmsh(p, &out)?;
+            let mut m = railnoise_mesh::read_msh(&out)?;
+            domain::orient_faces(&mut m)?;
+            let g = AirGeometry {
+                radius: arc_radius(&m, &g)?,
+                ..g
+            };
+            Ok((m, g, true))
+        }
+    }
+}
+
+/// The arc's radius about the axis y = 0, z = ground (mean over its nodes).
+fn arc_radius(m: &railnoise_mesh::Mesh, g: &AirGeometry) -> Result<f64, FeChainError> {
+    let fs = m.face_set(domain::ARC_SET)?;
+    let (mut s, mut n) = (0.0, 0usize);
+    for b in &fs.blocks {
+        for &k in &b.connectivity {
+            if let Some(p) = m.nodes.get(k) {
+                s += p[1].hypot(p[2] - g.ground_z);
+                n += 1;
+            }
+        }
+    }
+    if n == 0 {
+        return Err(FeChainError::AirMesh {
+            message: "face set \"arc\" is empty".into(),
+        });
+    }
+    Ok(s / n as f64)
+}
+
+/// The Gmsh program: `RAILNOISE_GMSH`, else `gmsh` on the PATH.
+pub fn gmsh_program() -> String {
+    std::env::var("RAILNOISE_GMSH").unwrap_or_else(|_| "gmsh".into())
+}
+
+/// Mesh the geometry `geo` with the Gmsh program ([`gmsh_program`]) into `out` (MSH 4.1,
+/// 3-D, linear).
+pub fn run_gmsh(geo: &Path, out: &Path) -> Result<(), FeChainError> {
+    run_gmsh_with(&gmsh_program(), geo, out)
+}
+
+/// [`run_gmsh`] with the program `program`.
+pub fn run_gmsh_with(program: &str, geo: &Path, out: &Path) -> Result<(), FeChainError> {
+    let program = program.to_string();
+    let r = std::process::Command::new(&program)
+        .arg(geo)
+        .args(["-3", "-format", "msh41", "-o"])
+        .arg(out)
+        .output()
+        .map_err(|source| FeChainError::GmshMissing {
+            program: program.clone(),
+            source,
+        })?;
+    if !r.status.success() {
+        let e = String::from_utf8_lossy(&r.stderr);
+        let tail: String = e
+            .chars()
+            .rev()
+            .take(400)
+            .collect::<Vec<_>>()
+            .into_iter()
+            .rev()
+            .collect();
+        return Err(FeChainError::GmshFailed {
+            file: geo.display().to_string(),
+            status: r.status.to_string(),
+            stderr: tail,
+        });
+    }
+    Ok(())
+}
+
+/// The P2 DOF count of a linear tet mesh (nodes + edges) and its arc nodes, for the plan.
+fn p2_size(m: &railnoise_mesh::Mesh) -> Result<(usize, usize), FeChainError> {
+    let space = domain::p2_space(m, &AirGeometry::fixture())?;
+    let mut arc = std::collections::HashSet::new();
+    for fb in space.face_set(domain::ARC_SET)? {
+        for f in 0..fb.len() {
+            arc.extend(fb.nodes(f).iter().copied());
+        }
+    }
+    Ok((space.n_nodes(), arc.len()))
+}
+
+/// The refinement level of each band: the coarsest that reaches `target_epw` at the band's
+/// upper edge, but no finer than the DOF budget allows. Returns (levels, estimated DOFs per
+/// level).
+pub fn plan_levels(
+    bands: &BandSet,
+    c: f64,
+    h0: f64,
+    dofs0: (usize, usize),
+    ie_order: usize,
+    target_epw: f64,
+    max_dofs: usize,
+) -> (Vec<usize>, Vec<usize>) {
+    // each split: 8× cells, ≈8× P2 nodes, 4× arc nodes
+    let est = |l: u32| dofs0.0 * 8usize.pow(l) + dofs0.1 * 4usize.pow(l) * (ie_order - 1);
+    let mut affordable = 0u32;
+    while affordable < 4 && est(affordable + 1) <= max_dofs {
+        affordable += 1;
+    }
+    let levels = bands
+        .iter()
+        .map(|b| {
+            let mut l = 0u32;
+            while l < affordable && c / (b.upper_hz * h0 / 2f64.powi(l as i32)) < target_epw {
+                l += 1;
+            }
+            l as usize
+        })
+        .collect();
+    (levels, (0..=affordable).map(est).collect())
+}
+
+struct Structures {
+    wheel: SeedStructure,
+    track: SeedStructure,
+}
+
+/// The per-level state: the domain and the structure → air maps.
+struct Level {
+    domain: AirDomain,
+    maps: [SurfaceMap; 3],
+}
+
+fn build_level(
+    level: usize,
+    mesh0: &railnoise_mesh::Mesh,
+    g: &AirGeometry,
+    s: &Scenario,
+    st: &Structures,
+    receivers: Vec<Receiver>,
+) -> Result<Level, FeChainError> {
+    let mut mesh = mesh0.clone();
+    for _ in 0..level {
+        mesh = domain::refine(&mesh, g)?.0;
+    }
+    let domain = AirDomain::new(
+        level,
+        mesh,
+        g,
+        s.air,
+        s.acoustic_domain.infinite_element_order as usize,
+        receivers,
+    )?;
+    let space = domain.model.space();
+    let maps = [
+        SurfaceMap::new(&st.track, &["rail_surface"], space, RAIL_SET)?,
+        SurfaceMap::new(&st.wheel, &["wheel_surface"], space, WHEEL_SET)?,
+        SurfaceMap::new(&st.track, &["track_surface"], space, SLAB_SET)?,
+    ];
+    Ok(Level { domain, maps })
+}
+
+/// The key of one band's artifact.
+fn band_key(s: &Scenario, o: &FeOptions, mesh_bytes: u64, band_hz: f64, level: usize) -> String {
+    let text = format!(
+        "v{CHAIN_VERSION}|{}|{:?}|{:?}|{mesh_bytes}|{band_hz}|{level}",
+        serde_json::to_string(s).unwrap_or_default(),
+        o.air,
+        o.structure_h
+    );
+    format!("{:016x}", fnv1a(text.as_bytes()))
+}
+
+/// Write `text` to `path` atomically (a temporary file, then rename).
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), FeChainError> {
+    let tmp = path.with_extension("json.tmp");
+    std::fs::write(&tmp, text).map_err(io(&tmp))?;
+    std::fs::rename(&tmp, path).map_err(io(path))
+}
+
+fn load_band(path: &Path, key: &str) -> Option<BandResult> {
+    let text = std::fs::read_to_string(path).ok()?;
+    match serde_json::from_str::<BandResult>(&text) {
+        Ok(b) if b.key == key => Some(b),
+        Ok(_) => None,
+        Err(e) => {
+            tracing::warn!("{}: unreadable ({e}); recomputing the band", path.display());
+            None
+        }
+    }
+}
+
+fn labelled(name: &str, s: &Spectrum) -> Result<LabelledSpectrum, FeChainError> {
+    Ok(LabelledSpectrum {
+        name: name.into(),
+        levels_db: s.levels_db.clone(),
+        overall_db: s.overall_db(),
+        overall_dba: Some(
+            railnoise_post::overall_db(s, Weighting::A).map_err(PipelineError::from)?,
+        ),
+    })
+}
+
+/// Run the FE chain on scenario `s` (`base_dir` resolves relative roughness files); with
+/// `out`, every band's artifact (and VTU) goes there as it finishes, and a rerun resumes.
+pub fn run_fe(
+    s: &Scenario,
+    base_dir: &Path,
+    out: Option<&Path>,
+    o: &FeOptions,
+    progress: &dyn Fn(FeProgress<'_>),
+) -> Result<FeResults, FeChainError> {
+    let start = Instant::now();
+    s.validate().map_err(PipelineError::from)?;
+    if !(1_000..=50_000_000).contains(&o.max_dofs) {
+        return Err(FeChainError::Option {
+            option: "--max-dofs".into(),
+            value: o.max_dofs.to_string(),
+            allowed: "1000 to 50000000".into(),
+        });
+    }
+    let bands = s.bands.band_set().map_err(PipelineError::from)?;
+    let c = s.air.speed_of_sound;
+    let ie_order = s.acoustic_domain.infinite_element_order as usize;
+    let receivers: Vec<(String, Receiver)> = s
+        .receivers
+        .iter()
+        .flat_map(|set| {
+            set.receivers
+                .iter()
+                .map(move |r| (set.name.clone(), r.clone()))
+        })
+        .collect();
+    let plain: Vec<Receiver> = receivers.iter().map(|(_, r)| r.clone()).collect();
+    let band_dir = out.map(|d| d.join("bands"));
+    if let Some(d) = &band_dir {
+        std::fs::create_dir_all(d).map_err(io(d))?;
+    }
+    progress(FeProgress {
+        done: 0,
+        total: bands.len(),
+        to_compute: bands.len(),
+        message: "air mesh",
+    });
+    let (mesh0, g, forced) = level0(o, out)?;
+    let (h0, _) = domain::edge_sizes(&mesh0, 0.5)?;
+    let size0 = p2_size(&mesh0)?;
+    let (mut levels, est) = plan_levels(
+        &bands,
+        c,
+        h0,
+        size0,
+        ie_order,
+        s.acoustic_domain.elements_per_wavelength,
+        o.max_dofs,
+    );
+    match &o.air {
+        AirSource::Fixture { level: Some(l) } => {
+            if *l > 3 {
+                return Err(FeChainError::Option {
+                    option: "--level".into(),
+                    value: l.to_string(),
+                    allowed: "0 to 3".into(),
+                });
+            }
+            levels.iter_mut().for_each(|x| *x = *l);
+        }
+        AirSource::Fixture { level: None } => {}
+        _ => levels.iter_mut().for_each(|x| *x = 0),
+    }
+    if forced {
+        for (b, &l) in bands.iter().zip(&levels) {
+            let epw = c / (b.upper_hz * h0 / 2f64.powi(l as i32));
+            if epw < accuracy::MIN_ELEMENTS_PER_WAVELENGTH {
+                return Err(FeChainError::BandAboveResolution {
+                    band_hz: b.nominal_hz,
+                    elements_per_wavelength: epw,
+                    minimum: accuracy::MIN_ELEMENTS_PER_WAVELENGTH,
+                });
+            }
+        }
+    }
+    let mesh_hash = fnv1a(&serde_json::to_vec(&mesh0.nodes).unwrap_or_default());
+    let keys: Vec<String> = bands
+        .iter()
+        .zip(&levels)
+        .map(|(b, &l)| band_key(s, o, mesh_hash, b.nominal_hz, l))
+        .collect();
+    let mut results: Vec<Option<BandResult>> = bands
+        .iter()
+        .zip(&keys)
+        .map(|(b, k)| {
+            band_dir
+                .as_ref()
+                .and_then(|d| load_band(&d.join(format!("{}.json", b.label())), k))
+        })
+        .collect();
+    let to_compute = results.iter().filter(|r| r.is_none()).count();
+    let stop_after: Option<usize> = std::env::var("RAILNOISE_FE_STOP_AFTER")
+        .ok()
+        .and_then(|v| v.parse().ok());
+
+    let rf = effective_roughness_bands(s, base_dir, s.operation.speed_m_per_s(), &bands)?;
+    let r_ms = rf.spectrum.energies();
+    let mut structures: Option<Structures> = None;
+    let mut level: Option<Level> = None;
+    let mut computed = 0usize;
+    for (i, b) in bands.iter().enumerate() {
+        if results[i].is_some() {
+            progress(FeProgress {
+                done: i + 1,
+                total: bands.len(),
+                to_compute: to_compute - computed,
+                message: "loaded",
+            });
+            continue;
+        }
+        if stop_after.is_some_and(|n| computed >= n) {
+            return Err(FeChainError::Stopped { bands: computed });
+        }
+        let f = b.centre_hz;
+        let omega = 2.0 * std::f64::consts::PI * f;
+        if structures.is_none() {
+            progress(FeProgress {
+                done: i,
+                total: bands.len(),
+                to_compute: to_compute - computed,
+                message: "FE wheel and track",
+            });
+            structures = Some(Structures {
+                wheel: seed_wheel(s, o.structure_h.0)?,
+                track: seed_track(s, o.structure_h.1, TrackFoundation::Slab)?,
+            });
+        }
+        let st = structures.as_ref().ok_or(FeChainError::AirMesh {
+            message: "structures not built".into(),
+        })?;
+        let mut build_s = 0.0;
+        if level.as_ref().is_none_or(|l| l.domain.level != levels[i]) {
+            progress(FeProgress {
+                done: i,
+                total: bands.len(),
+                to_compute: to_compute - computed,
+                message: "air domain",
+            });
+            drop(level.take()); // free the previous level first
+            let l = build_level(levels[i], &mesh0, &g, s, st, plain.clone())?;
+            build_s = l.domain.build_s;
+            level = Some(l);
+        }
+        let lv = level.as_mut().ok_or(FeChainError::AirMesh {
+            message: "air domain not built".into(),
+        })?;
+        progress(FeProgress {
+            done: i,
+            total: bands.len(),
+            to_compute: to_compute - computed,
+            message: "solving",
+        });
+        // structure
+        let t0 = Instant::now();
+        let aw = st.wheel.point_receptance(&[f], None, || {})?.points[0];
+        let ar = st.track.point_receptance(&[f], None, || {})?.points[0];
+        let (aw, ar) = (c64::new(aw.re, aw.im), c64::new(ar.re, ar.im));
+        let sum = aw + ar + c64::new(s.contact.receptance, 0.0);
+        let force = r_ms[i].sqrt() / sum.norm();
+        let uw = st.wheel.harmonic_displacement(f, c64::new(force, 0.0))?;
+        let ut = st.track.harmonic_displacement(f, c64::new(-force, 0.0))?;
+        let ms = |st: &SeedStructure, set: &str, u: &[c64]| -> Result<f64, FeChainError> {
+            let faces = st.face_normal_velocities(set, f, u)?;
+            let a: f64 = faces.iter().map(|x| x.area).sum();
+            Ok(if a > 0.0 {
+                faces
+                    .iter()
+                    .map(|x| x.normal_velocity.norm_sqr() * x.area)
+                    .sum::<f64>()
+                    / a
+            } else {
+                0.0
+            })
+        };
+        let mean_square_velocity = [
+            ms(&st.wheel, "wheel_surface", &uw)?,
+            ms(&st.track, "rail_surface", &ut)?,
+            ms(&st.track, "track_surface", &ut)?,
+        ];
+        let structure_s = t0.elapsed().as_secs_f64();
+        // air
+        let space = lv.domain.model.space();
+        let n_air = space.n_nodes();
+        let rho = s.air.density;
+        let sources = [
+            lv.maps[0].source(&ut, omega, rho, n_air),
+            lv.maps[1].source(&uw, omega, rho, n_air),
+            lv.maps[2].source(&ut, omega, rho, n_air),
+        ];
+        let half = g.length / 2.0;
+        let e_struct = [
+            structure_normal_velocity_energy(&st.track, "rail_surface", f, &ut, half)?,
+            structure_normal_velocity_energy(&st.wheel, "wheel_surface", f, &uw, f64::INFINITY)?,
+            structure_normal_velocity_energy(&st.track, "track_surface", f, &ut, half)?,
+        ];
+        let mut transfer_ratio = [0.0; 3];
+        for k in 0..3 {
+            let ea = sources[k].normal_velocity_energy(space)?;
+            transfer_ratio[k] = if e_struct[k] > 0.0 {
+                ea / e_struct[k]
+            } else {
+                f64::NAN
+            };
+        }
+        let rhs: Vec<BandRhs<'_>> = sources
+            .iter()
+            .map(|src| BandRhs { omega, source: src })
+            .collect();
+        let sols = lv.domain.solve_full(f, &rhs)?;
+        let mut pressures = Vec::with_capacity(plain.len());
+        for r in &plain {
+            let mut p = [[0.0; 2]; 3];
+            for k in 0..3 {
+                p[k] = phasor(lv.domain.pressure_at(&sols[k], r)?);
+            }
+            pressures.push(p);
+        }
+        if let (true, Some(d)) = (o.vtu, out) {
+            report::write_band_vtu(d, &b.label(), &lv.domain, &sols)?;
+        }
+        let epw = c / (b.upper_hz * lv.domain.h_max);
+        let expected = accuracy::expected_rel_error(epw);
+        let row = BandResult {
+            key: keys[i].clone(),
+            band_hz: b.nominal_hz,
+            frequency_hz: f,
+            level: levels[i],
+            dofs: lv.domain.n_dofs(),
+            elements_per_wavelength: epw,
+            elements_per_wavelength_near: c / (b.upper_hz * lv.domain.h_near),
+            expected_rel_error: expected,
+            resolved: expected <= accuracy::RESOLVED_ERROR,
+            wheel_receptance: phasor(aw),
+            rail_receptance: phasor(ar),
+            force_rms: force,
+            mean_square_velocity,
+            transfer_ratio,
+            pressures,
+            build_s,
+            factorise_s: lv.domain.last.factorise_s,
+            solve_s: lv.domain.last.solve_s,
+            structure_s,
+            peak_memory_mb: peak_memory_mb(),
+        };
+        if let Some(d) = &band_dir {
+            let path = d.join(format!("{}.json", b.label()));
+            let text = serde_json::to_string_pretty(&row).map_err(|e| FeChainError::Io {
+                file: path.display().to_string(),
+                source: std::io::Error::other(e),
+            })?;
+            write_atomic(&path, &text)?;
+        }
+        results[i] = Some(row);
+        computed += 1;
+        progress(FeProgress {
+            done: i + 1,
+            total: bands.len(),
+            to_compute: to_compute - computed,
+            message: "solved",
+        });
+    }
+    let bands_out: Vec<BandResult> = results.into_iter().flatten().collect();
+    let _ = est;
+    assemble(
+        s, &bands, &receivers, bands_out, g.radius, ie_order, computed, start,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn assemble(
+    _s: &Scenario,
+    bands: &BandSet,
+    receivers: &[(String, Receiver)],
+    rows: Vec<BandResult>,
+    radius_m: f64,
+    ie_order: usize,
+    computed: usize,
+    start: Instant,
+) -> Result<FeResults, FeChainError> {
+    let spec = |e: Vec<f64>| -> Result<Spectrum, FeChainError> {
+        Ok(
+            Spectrum::from_energies(bands.clone(), Quantity::SoundPressure, &e)
+                .map_err(PipelineError::from)?,
+        )
+    };
+    let a_gain: Vec<f64> = bands
+        .iter()
+        .map(|b| Weighting::A.power_gain(b.nominal_hz))
+        .collect();
+    let mut energy = [0.0; 3];
+    let mut out = Vec::with_capacity(receivers.len());
+    for (j, (set, r)) in receivers.iter().enumerate() {
+        let comp = |k: usize| {
+            rows.iter()
+                .map(|b| complex(b.pressures[j][k]).norm_sqr())
+                .collect::<Vec<f64>>()
+        };
+        let (er, ew, es) = (comp(0), comp(1), comp(2));
+        let et: Vec<f64> = rows
+            .iter()
+            .map(|b| {
+                let p = b.pressures[j];
+                (complex(p[0]) + complex(p[1]) + complex(p[2])).norm_sqr()
+            })
+            .collect();
+        for (k, e) in [&er, &ew, &es].iter().enumerate() {
+            energy[k] += e.iter().zip(&a_gain).map(|(x, g)| x * g).sum::<f64>();
+        }
+        out.push(FeReceiver {
+            set: set.clone(),
+            name: r.name.clone(),
+            y: r.y,
+            z: r.z,
+            rail: labelled("rail", &spec(er)?)?,
+            wheel: labelled("wheel", &spec(ew)?)?,
+            slab: labelled("slab", &spec(es)?)?,
+            total: labelled("total", &spec(et)?)?,
+        });
+    }
+    let sum: f64 = energy.iter().sum();
+    let share = |k: usize| if sum > 0.0 { energy[k] / sum } else { 0.0 };
+    Ok(FeResults {
+        bands_hz: bands.iter().map(|b| b.nominal_hz).collect(),
+        bands: rows,
+        receivers: out,
+        shares: Shares {
+            rail: share(0),
+            wheel: share(1),
+            slab: share(2),
+        },
+        radius_m,
+        ie_order,
+        computed_bands: computed,
+        elapsed_s: start.elapsed().as_secs_f64(),
+    })
+}
