@@ -277,7 +277,7 @@ pub fn refine(m: &Mesh, g: &AirGeometry) -> Result<(Mesh, usize), FeChainError> 
         vol0.push(tet_volume(&nodes, t));
     }
     let mut face_sets = Vec::new();
-    let mut moved: Vec<(usize, [f64; 3])> = Vec::new();
+    let mut moved: HashMap<usize, [f64; 3]> = HashMap::new();
     for fs in &m.face_sets {
         let t = tris(m, &fs.name)?;
         let mut split = Vec::with_capacity(t.len() * 4);
@@ -290,10 +290,13 @@ pub fn refine(m: &Mesh, g: &AirGeometry) -> Result<(Mesh, usize), FeChainError> 
             );
             split.extend_from_slice(&[a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca]);
             for k in [ab, bc, ca] {
+                if moved.contains_key(&k) {
+                    continue; // shared by two faces: projected once
+                }
                 let p = nodes[k];
                 let q = g.project(&fs.name, p);
                 if q != p {
-                    moved.push((k, p));
+                    moved.insert(k, p);
                     nodes[k] = q;
                 }
             }
@@ -302,15 +305,28 @@ pub fn refine(m: &Mesh, g: &AirGeometry) -> Result<(Mesh, usize), FeChainError> 
     }
     // undo projections that invert a cell
     let mut undone = 0;
-    let original: HashMap<usize, [f64; 3]> = moved.iter().copied().collect();
-    for (t, v0) in out.chunks_exact(4).zip(&vol0) {
-        if tet_volume(&nodes, t) <= 0.2 * v0 {
-            for &n in t {
-                if let Some(p) = original.get(&n) {
-                    if nodes[n] != *p {
-                        nodes[n] = *p;
-                        undone += 1;
-                    }
+    let original = moved;
+    // putting a node back can fold a neighbour: repeat until none folds (each pass puts at
+    // least one node back, so this ends)
+    for _ in 0..=original.len() {
+        let mut undo = Vec::new();
+        for (t, v0) in out.chunks_exact(4).zip(&vol0) {
+            if tet_volume(&nodes, t) <= 0.2 * v0 {
+                undo.extend(
+                    t.iter()
+                        .copied()
+                        .filter(|n| original.get(n).is_some_and(|p| nodes[*n] != *p)),
+                );
+            }
+        }
+        if undo.is_empty() {
+            break;
+        }
+        for n in undo {
+            if let Some(p) = original.get(&n) {
+                if nodes[n] != *p {
+                    nodes[n] = *p;
+                    undone += 1;
                 }
             }
         }
@@ -637,10 +653,18 @@ mod tests {
                 .sum()
         };
         assert_eq!(tets(&m1).unwrap().len(), 8 * tets(&m0).unwrap().len());
-        assert!(tets(&m1)
+        let bad: Vec<f64> = tets(&m1)
             .unwrap()
             .chunks_exact(4)
-            .all(|c| tet_volume(&m1.nodes, c) > 0.0));
+            .map(|c| tet_volume(&m1.nodes, c))
+            .filter(|v| *v <= 0.0)
+            .collect();
+        assert!(
+            bad.is_empty(),
+            "{} cells, {:?}, undone {_undone}",
+            bad.len(),
+            &bad[..bad.len().min(5)]
+        );
         assert!(
             (vol(&m1) / vol(&m0) - 1.0).abs() < 5e-3,
             "{} {}",
