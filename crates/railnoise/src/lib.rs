@@ -29,7 +29,15 @@
 //! 152.7 dB measured, 149.8 dB simulated, 40 Hz peak): roughness → force → axle acceleration
 //! `A = −ω² H_axle p`, with the analytic receptances or with the FE wheel and FE slab track
 //! built by [`structures`] (the one scenario → `SeedStructure` mapping). `railnoise axle-box`
-//! runs it; `cargo xtask validate --only structure` reports it beside the seed's figures.
+//! runs it; `cargo xtask validate --only structure` reports it beside the seed's figures, and
+//! `cargo xtask validate --only seed` writes the field-validation table (axle box, near field,
+//! component shares).
+//!
+//! ## The analytic wheel from the FE wheel
+//!
+//! [`wheel_modes`] turns the FE wheel's modes into the analytic path's modal wheel (modal
+//! masses at the contact, radiating modal masses from the surface); `railnoise wheel-modes`
+//! writes the table that `railnoise_rolling::WheelModalSet::FeSeed` reads.
 //!
 //! ## Surface vibration
 //!
@@ -38,14 +46,46 @@
 //! contact-force spectrum of the scenario or any other (`railnoise surface-velocity`); each
 //! band is kept on disk as it finishes and a rerun resumes.
 //!
+//! ## The FE rolling-noise chain
+//!
+//! `railnoise run --model fe` (or `model = "fe"` in the scenario) runs [`fe_chain`]: the
+//! scenario's roughness → FE receptances a_w, a_r (Krylov) → rms contact force
+//! F = R/|a_w + a_r + a_c| at each band's centre frequency → wheel (+F) and track (−F) nodal
+//! displacement → closest-point transfer of the surface velocity vector onto the air's
+//! `rail_surface_air`, `wheel_surface_air`, `track_surface_air` → per band one factorisation
+//! of the P2 + infinite-element system and three right-hand sides (rail, wheel, slab;
+//! [`fe_chain::domain::AirDomain`] implements [`band_solver::BandSolver`]) → complex receiver
+//! pressures per component and their complex sum. The air is body-fitted to wheel, rail and
+//! slab: the committed Gmsh fixture `fixtures/mesh/fe_chain_air.msh` (script beside it; Gmsh
+//! is not needed to run), refined in Rust per band (tets split in eight, wheel and arc
+//! midpoints projected onto the true surfaces, curved P2 with a fold check). Per band the
+//! level reaching the scenario's elements per wavelength within `--max-dofs` is used; the
+//! achieved elements per wavelength, the expected error from the measured sphere table
+//! ([`fe_chain::accuracy`]) and a resolved flag are written per band; unresolved bands are
+//! flagged in `report.md` and `--json`. Each finished band is written atomically to
+//! `bands/<band>.json` (key: FNV-1a of the scenario, options and mesh) and a rerun resumes.
+//!
 //! ## Current limitations
 //!
+//! * FE chain: the built-in air is a quarter cylinder of radius 2.0 m (the seed: 4.25 m) and
+//!   two fastener spans long with rigid ends (the source is imaged every 1.3 m along the
+//!   track; the 8-span rail's vibration beyond ±0.65 m does not radiate). On this machine's
+//!   budget only the bands up to about 250 Hz (level 0) and 500 Hz (level 1, ~80 k DOFs) reach
+//!   3 P2 elements per wavelength; the bands above are computed on the finest affordable
+//!   mesh and flagged unresolved, so the 5 kHz accuracy of the seed's 5-million-element mesh is
+//!   out of reach. The band level is the centre frequency's. The transfer is closest-point
+//!   (not volume-velocity conservative; `railnoise-coupling`'s transfer should replace
+//!   [`fe_chain::transfer::SurfaceMap`]); `contact.model = "hertz"` is not used by the FE
+//!   chain (it takes `contact.receptance`). Kirchhoff–Helmholtz (eq. 7) is not yet compared
+//!   with the IE field. The end-to-end resume test is gated by `RAILNOISE_SLOW_TESTS` (about
+//!   110 s of CPU in the dev profile).
 //! * The pipeline runs only the stages whose crates have landed; see
 //!   `docs/architecture.md` for the stage list. `railnoise run` runs the analytic rolling
 //!   path only (no FE, no aerodynamic noise yet).
 //! * The axle-box FE path interprets the seed's "unsprung mass 2000 kg" as a point mass on
-//!   the wheel's axle node, on top of the FE wheel's own mass, and holds the 2 m end level of
-//!   the CNOSSOS roughness for longer wavelengths (bands below 31.5 Hz at 225 km/h).
+//!   the wheel's axle node, on top of the FE wheel's own mass. The axle-box roughness adds the
+//!   German low-disturbance track irregularity by default (5 m … 0.316 m); `railnoise run`
+//!   does not add it yet (at 350 km/h it would raise the 100–250 Hz bands).
 //! * The surface-velocity bands are solved at the band centre only (no in-band average), and
 //!   the force spectrum comes from the analytic receptances, not the FE ones.
 //! * A rerun of `railnoise run` recomputes everything: the analytic path takes well under a second, so no
@@ -54,11 +94,16 @@
 pub mod axle_box;
 pub mod band_solver;
 pub mod fe_chain;
+pub mod output;
 pub mod pipeline;
 pub mod plots;
+pub mod radiation_2p5d;
 pub mod scenario;
+pub mod stages;
+pub mod store;
 pub mod structures;
 pub mod surface_velocity;
+pub mod wheel_modes;
 
 mod error;
 

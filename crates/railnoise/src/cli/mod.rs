@@ -4,6 +4,7 @@ mod axle_box;
 mod bands;
 mod flow;
 mod mesh;
+mod receptance_periodic;
 mod run;
 mod run_fe;
 mod scenario;
@@ -14,7 +15,10 @@ mod track;
 mod verify;
 mod verify_acoustic;
 mod verify_flow;
+mod verify_periodic;
+mod verify_radiation;
 mod verify_structure;
+mod wheel_modes;
 
 use clap::{Parser, Subcommand};
 
@@ -71,6 +75,8 @@ enum Command {
     AxleBox(axle_box::AxleBoxArgs),
     /// Surface vibration of the FE wheel or track for a contact-force spectrum (tables, VTU).
     SurfaceVelocity(surface::SurfaceArgs),
+    /// The analytic path's modal wheel from the FE wheel's modes (a mode table CSV).
+    WheelModes(wheel_modes::WheelModesArgs),
 }
 
 /// Parse the command line, run the command, map errors to exit codes.
@@ -90,14 +96,31 @@ pub fn main() -> std::process::ExitCode {
         Command::Mesh(cmd) => mesh::run(cmd),
         Command::AxleBox(args) => axle_box::run(args),
         Command::SurfaceVelocity(args) => surface::run(args),
+        Command::WheelModes(args) => wheel_modes::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("railnoise: error: {e}");
+            eprintln!("railnoise: error: {}", error_chain(e.as_ref()));
             std::process::ExitCode::FAILURE
         }
     }
+}
+
+/// The error and its sources on one line, `outer: cause: root cause`; a source whose text
+/// the message already contains is not repeated.
+pub fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        let part = s.to_string();
+        if !part.is_empty() && !text.contains(&part) {
+            text.push_str(": ");
+            text.push_str(&part);
+        }
+        source = s.source();
+    }
+    text.replace('\n', "; ")
 }
 
 fn init_tracing(level: &str) {

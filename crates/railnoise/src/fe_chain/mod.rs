@@ -61,7 +61,7 @@ use transfer::{structure_normal_velocity_energy, SurfaceMap};
 pub enum FeChainError {
     /// A stage of the pipeline (scenario, roughness, structure, post-processing) failed.
     #[error(transparent)]
-    Pipeline(#[from] PipelineError),
+    Pipeline(Box<PipelineError>),
     /// The structure failed.
     #[error(transparent)]
     Structure(#[from] railnoise_structure::StructureError),
@@ -151,6 +151,12 @@ pub enum FeChainError {
         /// Bands finished.
         bands: usize,
     },
+}
+
+impl From<PipelineError> for FeChainError {
+    fn from(e: PipelineError) -> Self {
+        FeChainError::Pipeline(Box::new(e))
+    }
 }
 
 impl From<Box<FeChainError>> for PipelineError {
