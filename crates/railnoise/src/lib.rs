@@ -58,8 +58,39 @@
 //! contact-force spectrum of the scenario or any other (`railnoise surface-velocity`); each
 //! band is kept on disk as it finishes and a rerun resumes.
 //!
+//! ## The FE rolling-noise chain
+//!
+//! `railnoise run --model fe` (or `model = "fe"` in the scenario) runs [`fe_chain`]: the
+//! scenario's roughness → FE receptances a_w, a_r (Krylov) → rms contact force
+//! F = R/|a_w + a_r + a_c| at each band's centre frequency → wheel (+F) and track (−F) nodal
+//! displacement → closest-point transfer of the surface velocity vector onto the air's
+//! `rail_surface_air`, `wheel_surface_air`, `track_surface_air` → per band one factorisation
+//! of the P2 + infinite-element system and three right-hand sides (rail, wheel, slab;
+//! [`fe_chain::domain::AirDomain`] implements [`band_solver::BandSolver`]) → complex receiver
+//! pressures per component and their complex sum. The air is body-fitted to wheel, rail and
+//! slab: the committed Gmsh fixture `fixtures/mesh/fe_chain_air.msh` (script beside it; Gmsh
+//! is not needed to run), refined in Rust per band (tets split in eight, wheel and arc
+//! midpoints projected onto the true surfaces, curved P2 with a fold check). Per band the
+//! level reaching the scenario's elements per wavelength within `--max-dofs` is used; the
+//! achieved elements per wavelength, the expected error from the measured sphere table
+//! ([`fe_chain::accuracy`]) and a resolved flag are written per band; unresolved bands are
+//! flagged in `report.md` and `--json`. Each finished band is written atomically to
+//! `bands/<band>.json` (key: FNV-1a of the scenario, options and mesh) and a rerun resumes.
+//!
 //! ## Current limitations
 //!
+//! * FE chain: the built-in air is a quarter cylinder of radius 2.0 m (the seed: 4.25 m) and
+//!   two fastener spans long with rigid ends (the source is imaged every 1.3 m along the
+//!   track; the 8-span rail's vibration beyond ±0.65 m does not radiate). On this machine's
+//!   budget only the bands up to about 250 Hz (level 0) and 500 Hz (level 1, ~80 k DOFs) reach
+//!   3 P2 elements per wavelength; the bands above are computed on the finest affordable
+//!   mesh and flagged unresolved, so the 5 kHz accuracy of the seed's 5-million-element mesh is
+//!   out of reach. The band level is the centre frequency's. The transfer is closest-point
+//!   (not volume-velocity conservative; `railnoise-coupling`'s transfer should replace
+//!   [`fe_chain::transfer::SurfaceMap`]); `contact.model = "hertz"` is not used by the FE
+//!   chain (it takes `contact.receptance`). Kirchhoff–Helmholtz (eq. 7) is not yet compared
+//!   with the IE field. The end-to-end resume test is gated by `RAILNOISE_SLOW_TESTS` (about
+//!   110 s of CPU in the dev profile).
 //! * The pipeline runs only the stages whose crates have landed; see
 //!   `docs/architecture.md` for the stage list. `railnoise run` runs the analytic rolling
 //!   path only (no FE, no aerodynamic noise yet).
@@ -83,6 +114,7 @@
 
 pub mod axle_box;
 pub mod band_solver;
+pub mod fe_chain;
 pub mod output;
 pub mod pipeline;
 pub mod plots;

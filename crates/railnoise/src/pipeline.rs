@@ -41,6 +41,9 @@ pub enum PipelineError {
     /// The core vocabulary rejected a value.
     #[error(transparent)]
     Core(#[from] CoreError),
+    /// The FE chain (acoustic domain, transfer, per-band solve) failed.
+    #[error(transparent)]
+    FeChain(Box<crate::fe_chain::FeChainError>),
     /// The artifact store failed (I/O, lock held by another run).
     #[error(transparent)]
     Store(#[from] crate::store::StoreError),

@@ -34,9 +34,12 @@ pub struct RunArgs {
     /// List the stages, their keys and whether each is cached; compute nothing.
     #[arg(long)]
     dry_run: bool,
-    /// The rolling-noise chain (overrides the scenario's `model`).
+    /// The rolling-noise chain (overrides the scenario's `model`): analytic (screening,
+    /// milliseconds) or fe (the seed's FE chain, minutes; options below).
     #[arg(long, value_enum)]
     model: Option<ModelChoice>,
+    #[command(flatten)]
+    fe: super::run_fe::FeArgs,
 }
 
 #[derive(Serialize)]
@@ -50,12 +53,8 @@ pub fn run(a: RunArgs) -> CliResult {
     if let Some(m) = a.model {
         scenario.model = m;
     }
-    if scenario.model == ModelChoice::Fe {
-        return Err(
-            "model = \"fe\": the FE rolling chain is not part of `railnoise run` yet; \
-                    allowed today: analytic"
-                .into(),
-        );
+    if scenario.model == ModelChoice::Fe && !a.dry_run {
+        return super::run_fe::run(&scenario, &base, &a.out, a.json, &a.fe, start);
     }
     let store_dir = a.out.join("store");
     if a.dry_run {
