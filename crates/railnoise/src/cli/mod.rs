@@ -131,6 +131,9 @@ pub fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
         source = s.source();
     }
     text.replace('\n', "; ")
+}
+
+/// `--max-memory` as bytes (`8G`, `512M`, a plain byte count).
 fn parse_max_memory(text: &str) -> Result<u64, String> {
     railnoise_core::memory::parse_size(text).map_err(|e| e.to_string())
 }
