@@ -16,9 +16,9 @@ mod verify;
 mod verify_acoustic;
 mod verify_coupling;
 mod verify_flow;
+mod verify_lighthill;
 mod verify_periodic;
 mod verify_radiation;
-mod verify_lighthill;
 mod verify_structure;
 mod wheel_modes;
 
