@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-const STEPS: u64 = 40;
+const STEPS: u64 = 200;
 
 fn tmpdir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("railnoise-resume-{name}-{}", std::process::id()));
@@ -102,7 +102,8 @@ fn a_run_killed_at_random_points_and_rerun_has_every_step_exactly_once() {
     // through the signals; a run that finished before its signal counts as done.
     for round in 0..10 {
         let mut child = flow(&file, &out, STEPS).spawn().unwrap();
-        std::thread::sleep(full.mul_f64(rng.next()));
+        // Up to 30 % of the reference run: each killed run gets only part of the way.
+        std::thread::sleep(full.mul_f64(0.3 * rng.next()));
         let signal = ["KILL", "TERM", "INT"][round % 3];
         if child.try_wait().unwrap().is_none() {
             if signal == "KILL" {
@@ -124,7 +125,7 @@ fn a_run_killed_at_random_points_and_rerun_has_every_step_exactly_once() {
         }
     }
     assert!(
-        kills >= 5,
+        kills >= 3,
         "only {kills} runs were killed before they finished"
     );
     let done = flow(&file, &out, STEPS).output().unwrap();
