@@ -97,15 +97,15 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
     // audio range, and of every band set railnoise uses) an FE model of this size resolves
     // nothing: such a request is refused, not capped.
     railnoise_core::check_range("--from", a.from, 1e-3, 20_000.0)?;
-    railnoise_core::check_range("--to", a.to, a.from, 20_000.0)?;
     if a.to <= a.from {
         return Err(format!(
-            "--to = {} must be above --from = {}",
+            "--to = {} must be above --from = {} (to_hz > from_hz)",
             Short(a.to),
             Short(a.from)
         )
         .into());
     }
+    railnoise_core::check_range("--to", a.to, a.from, 20_000.0)?;
     railnoise_core::check_count("--per-band", a.per_band as f64, 1, 100)?;
     let freqs = log_frequencies(a.from, a.to, a.per_band)?;
     eprintln!("railnoise: building the {} model …", name(a.which));
