@@ -93,7 +93,8 @@
 //!   110 s of CPU in the dev profile).
 //! * The pipeline runs only the stages whose crates have landed; see
 //!   `docs/architecture.md` for the stage list. `railnoise run` runs the analytic rolling
-//!   path only (no FE, no aerodynamic noise yet).
+//!   path by default and the FE rolling chain with `--model fe`; no aerodynamic noise yet
+//!   (`railnoise-lighthill` and its verification exist, the aero stage in `run` does not).
 //! * The axle-box FE path interprets the seed's "unsprung mass 2000 kg" as a point mass on
 //!   the wheel's axle node, on top of the FE wheel's own mass. The axle-box roughness adds the
 //!   German low-disturbance track irregularity by default (5 m … 0.316 m); `railnoise run`
