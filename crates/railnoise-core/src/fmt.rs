@@ -98,6 +98,31 @@ pub fn escape_markdown(text: &str) -> String {
     out
 }
 
+/// A message with every long number in it (more than 16 characters, as serde prints `1e300`
+/// in full) rewritten in [`Short`] form, so an error never carries 301 digits.
+pub fn shorten_numbers(text: &str) -> String {
+    let is_num = |c: char| c.is_ascii_digit() || c == '.';
+    let mut out = String::with_capacity(text.len());
+    let mut run = String::new();
+    let flush = |run: &mut String, out: &mut String| {
+        match run.parse::<f64>() {
+            Ok(v) if run.len() > 16 => out.push_str(&Short(v).to_string()),
+            _ => out.push_str(run),
+        }
+        run.clear();
+    };
+    for c in text.chars() {
+        if is_num(c) {
+            run.push(c);
+        } else {
+            flush(&mut run, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut run, &mut out);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,6 +157,23 @@ mod tests {
         assert_eq!(
             escape_markdown("<script>[x](http://e) | *b*"),
             "&lt;script&gt;\\[x\\]\\(http://e\\) \\| \\*b\\*"
+        );
+    }
+
+    #[test]
+    fn long_numbers_in_messages_are_shortened() {
+        let m = format!(
+            "invalid type: floating point `{:.1}`, expected a string",
+            1e300
+        );
+        let short = super::shorten_numbers(&m);
+        assert_eq!(
+            short,
+            "invalid type: floating point `1e300`, expected a string"
+        );
+        assert_eq!(
+            super::shorten_numbers("line 191, column 8: 0.25"),
+            "line 191, column 8: 0.25"
         );
     }
 }

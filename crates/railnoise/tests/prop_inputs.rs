@@ -66,8 +66,13 @@ proptest! {
             Err(e) => {
                 let m = e.to_string();
                 prop_assert!(!m.is_empty() && m.lines().count() == 1, "{m}");
-                // Numbers in messages are short.
-                prop_assert!(m.len() < 400, "{m}");
+                // Numbers in messages are short (the list of allowed keys may be long).
+                let longest_number = m
+                    .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+                    .map(str::len)
+                    .max()
+                    .unwrap_or(0);
+                prop_assert!(longest_number <= 16, "{m}");
             }
         }
     }

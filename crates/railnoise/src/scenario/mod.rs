@@ -114,7 +114,10 @@ impl Scenario {
                 .unwrap_or_default();
             ScenarioError::Parse {
                 file: origin.to_string(),
-                message: format!("{at}{}", e.message().trim().replace('\n', "; ")),
+                message: railnoise_core::fmt::shorten_numbers(&format!(
+                    "{at}{}",
+                    e.message().trim().replace('\n', "; ")
+                )),
             }
         })?;
         scenario.validate()?;
