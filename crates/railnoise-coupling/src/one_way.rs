@@ -301,47 +301,35 @@ impl OneWayTransfer {
         // air → structure: closest points, weights and gaps
         let s_mesh = face_set_mesh(structure, structure_set)?;
         let to_structure = Transfer::to_points(&s_mesh, &[structure_set], &air_pts.points)?;
-        let mut max_gap: f64 = 0.0;
-        for (q, &g) in to_structure.gaps.iter().enumerate() {
-            let allowed = ratio * air_pts.sizes[q];
-            if g.is_nan() || g > allowed {
-                let p = air_pts.points[q];
-                return Err(CouplingError::InterfaceGap {
-                    structure_set: structure_set.into(),
-                    air_set: air_set.into(),
-                    side: "air",
-                    x: p[0],
-                    y: p[1],
-                    z: p[2],
-                    gap: g,
-                    allowed,
-                    ratio,
-                });
+        // the largest gap of `side`'s points, or the first beyond `ratio` × the local face size
+        let check_gaps = |gaps: &[f64], pts: &FacePoints, side: &'static str| {
+            let mut max_gap: f64 = 0.0;
+            for (q, &g) in gaps.iter().enumerate() {
+                let allowed = ratio * pts.sizes[q];
+                if g.is_nan() || g > allowed {
+                    let p = pts.points[q];
+                    return Err(CouplingError::InterfaceGap {
+                        structure_set: structure_set.into(),
+                        air_set: air_set.into(),
+                        side,
+                        x: p[0],
+                        y: p[1],
+                        z: p[2],
+                        gap: g,
+                        allowed,
+                        ratio,
+                    });
+                }
+                max_gap = max_gap.max(g);
             }
-            max_gap = max_gap.max(g);
-        }
+            Ok(max_gap)
+        };
+        let max_gap_air = check_gaps(&to_structure.gaps, &air_pts, "air")?;
         // structure → air: every structure point must see the air surface too
         // (else the structure's volume velocity is not the air's)
         let a_mesh = face_set_mesh(air, air_set)?;
         let to_air = Transfer::to_points(&a_mesh, &[air_set], &st_pts.points)?;
-        for (q, &g) in to_air.gaps.iter().enumerate() {
-            let allowed = ratio * st_pts.sizes[q];
-            if g.is_nan() || g > allowed {
-                let p = st_pts.points[q];
-                return Err(CouplingError::InterfaceGap {
-                    structure_set: structure_set.into(),
-                    air_set: air_set.into(),
-                    side: "structure",
-                    x: p[0],
-                    y: p[1],
-                    z: p[2],
-                    gap: g,
-                    allowed,
-                    ratio,
-                });
-            }
-            max_gap = max_gap.max(g);
-        }
+        let max_gap = max_gap_air.max(check_gaps(&to_air.gaps, &st_pts, "structure")?);
         // flat tables
         let mut row_ptr = Vec::with_capacity(n_q + 1);
         row_ptr.push(0);
