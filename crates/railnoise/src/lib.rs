@@ -74,8 +74,19 @@
 //! level reaching the scenario's elements per wavelength within `--max-dofs` is used; the
 //! achieved elements per wavelength, the expected error from the measured sphere table
 //! ([`fe_chain::accuracy`]) and a resolved flag are written per band; unresolved bands are
-//! flagged in `report.md` and `--json`. Each finished band is written atomically to
-//! `bands/<band>.json` (key: FNV-1a of the scenario, options and mesh) and a rerun resumes.
+//! flagged in `report.md` and `--json`. Each finished band is stored at once in the artifact
+//! store (`OUT/store`, stage `acoustic_band`, keyed by everything the band reads) and a rerun
+//! resumes; `run --model fe --dry-run` lists the bands and which are cached.
+//!
+//! ## Band shards and Slurm
+//!
+//! [`shard`]: `railnoise run --shard I/N` (0-based) computes only shard I's bands into the
+//! store and writes no tables; a later plain `run` on the same store assembles and computes
+//! what is missing. The FE bands are dealt out by expected cost (greedy longest-processing-time
+//! on `N_dofs²` of each band's level), the analytic stages all go to shard 0. The shards open
+//! the store with a shared lock ([`store::ArtifactStore::open_shared`]), the merge exclusively.
+//! `--shard auto` reads the Slurm array task; `railnoise slurm` writes the array job, the
+//! dependent merge job and a driver that submits both.
 //!
 //! ## Current limitations
 //!
@@ -112,6 +123,12 @@
 //! * `ArtifactStore::contains` (and so `--dry-run`) does not verify a file: a corrupted
 //!   artifact shows as cached until a run reads it, finds it out and recomputes it.
 //! * The store keeps every artifact it was given; nothing removes old ones yet.
+//! * Shards: each shard that computes an FE band builds the FE wheel and track itself (minutes;
+//!   they are not stored), and each level it needs; the cost model counts only the acoustic
+//!   factorisation. The store's lock is `flock`: on a cluster file system that does not
+//!   support it (Lustre mounted without `flock`) opening the store fails with
+//!   `StoreError::Locked`. Old `OUT/bands/<band>.json` files of earlier versions are not read.
+//!   No MPI ranks yet (issue #15 part 2).
 
 pub mod axle_box;
 pub mod band_solver;
@@ -121,6 +138,7 @@ pub mod pipeline;
 pub mod plots;
 pub mod radiation_2p5d;
 pub mod scenario;
+pub mod shard;
 pub mod stages;
 pub mod store;
 pub mod structures;

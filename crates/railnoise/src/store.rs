@@ -19,9 +19,15 @@
 //!   payload's length and the payload's SHA-256. A file that fails any check, or whose payload
 //!   does not parse as the requested type, is reported with `tracing::warn!`, moved aside
 //!   (`*.corrupt`) and treated as absent, so the caller recomputes it.
-//! * **One writer per folder**: [`ArtifactStore::open`] takes an exclusive advisory lock
-//!   (`flock`) on `<dir>/.lock`; a second process gets [`StoreError::Locked`]. Opening the same
-//!   folder twice within one process shares the lock.
+//! * **One writer per folder, or many shards**: [`ArtifactStore::open`] takes an exclusive
+//!   advisory lock (`flock`) on `<dir>/.lock`; a second process gets [`StoreError::Locked`].
+//!   Opening the same folder twice within one process shares the lock. The shards of one run
+//!   (`railnoise run --shard`, Slurm array tasks, MPI ranks) open it with
+//!   [`ArtifactStore::open_shared`] instead: a shared lock, so they write side by side (each
+//!   writes other keys, or the same bytes under the same key; every write is a rename of a
+//!   file named by its writer's pid and a counter) while an exclusive run (the merge) waits
+//!   for all of them to finish. A shared open leaves stray temporary files alone (another
+//!   shard may be writing them); the next exclusive open removes them.
 //!
 //! # File format
 //!
@@ -186,6 +192,17 @@ impl std::fmt::Display for StageKey {
     }
 }
 
+/// A stable hex SHA-256 of `value`'s MessagePack bytes: the content of a large input (a
+/// mesh) for a [`StageKey`], without its canonical JSON.
+pub fn content_hash(value: &impl Serialize) -> Result<String, StoreError> {
+    let bytes = rmp_serde::to_vec(value).map_err(|source| StoreError::Serialize {
+        stage: "content".into(),
+        what: "inputs",
+        source: source.into(),
+    })?;
+    Ok(sha256_hex(&bytes))
+}
+
 fn check_stage_name(stage: &str) -> Result<(), StoreError> {
     let ok = !stage.is_empty()
         && stage.len() <= 64
@@ -220,7 +237,7 @@ fn sha256_hex(bytes: &[u8]) -> String {
 #[derive(Debug)]
 struct DirLock {
     file: File,
-    key: PathBuf,
+    key: (PathBuf, bool),
 }
 
 impl Drop for DirLock {
@@ -236,8 +253,11 @@ impl Drop for DirLock {
     }
 }
 
-fn held_locks() -> &'static Mutex<HashMap<PathBuf, Weak<DirLock>>> {
-    static HELD: OnceLock<Mutex<HashMap<PathBuf, Weak<DirLock>>>> = OnceLock::new();
+/// The locks this process holds, by (canonical folder, shared).
+type HeldLocks = Mutex<HashMap<(PathBuf, bool), Weak<DirLock>>>;
+
+fn held_locks() -> &'static HeldLocks {
+    static HELD: OnceLock<HeldLocks> = OnceLock::new();
     HELD.get_or_init(|| Mutex::new(HashMap::new()))
 }
 
@@ -256,6 +276,19 @@ impl ArtifactStore {
     /// Fails with [`StoreError::Locked`] if another process holds it. Removes the temporary
     /// files a killed writer may have left.
     pub fn open(dir: &Path) -> Result<ArtifactStore, StoreError> {
+        let store = Self::open_with(dir, false)?;
+        store.remove_stray_tmp();
+        Ok(store)
+    }
+
+    /// Open (creating it if needed) the store in `dir` as one of several shards writing to it
+    /// at once: a shared lock (see the module documentation). Fails with
+    /// [`StoreError::Locked`] while an exclusive [`open`](Self::open) holds it.
+    pub fn open_shared(dir: &Path) -> Result<ArtifactStore, StoreError> {
+        Self::open_with(dir, true)
+    }
+
+    fn open_with(dir: &Path, shared: bool) -> Result<ArtifactStore, StoreError> {
         fs::create_dir_all(dir).map_err(|source| StoreError::Io {
             action: "create the folder",
             path: dir.to_path_buf(),
@@ -268,21 +301,20 @@ impl ArtifactStore {
         })?;
         let lock = {
             let mut held = held_locks().lock().unwrap_or_else(|p| p.into_inner());
-            match held.get(&canonical).and_then(Weak::upgrade) {
+            let key = (canonical, shared);
+            match held.get(&key).and_then(Weak::upgrade) {
                 Some(lock) => lock,
                 None => {
-                    let lock = Arc::new(take_lock(dir, &canonical)?);
-                    held.insert(canonical.clone(), Arc::downgrade(&lock));
+                    let lock = Arc::new(take_lock(dir, key.clone())?);
+                    held.insert(key, Arc::downgrade(&lock));
                     lock
                 }
             }
         };
-        let store = ArtifactStore {
+        Ok(ArtifactStore {
             dir: dir.to_path_buf(),
             _lock: lock,
-        };
-        store.remove_stray_tmp();
-        Ok(store)
+        })
     }
 
     /// The store's folder.
@@ -445,7 +477,7 @@ impl ArtifactStore {
     }
 }
 
-fn take_lock(dir: &Path, canonical: &Path) -> Result<DirLock, StoreError> {
+fn take_lock(dir: &Path, key: (PathBuf, bool)) -> Result<DirLock, StoreError> {
     let lock = dir.join(".lock");
     let file = OpenOptions::new()
         .create(true)
@@ -457,11 +489,13 @@ fn take_lock(dir: &Path, canonical: &Path) -> Result<DirLock, StoreError> {
             path: lock.clone(),
             source,
         })?;
-    match FileExt::try_lock(&file) {
-        Ok(()) => Ok(DirLock {
-            file,
-            key: canonical.to_path_buf(),
-        }),
+    let taken = if key.1 {
+        FileExt::try_lock_shared(&file)
+    } else {
+        FileExt::try_lock(&file)
+    };
+    match taken {
+        Ok(()) => Ok(DirLock { file, key }),
         Err(e) => Err(StoreError::Locked {
             dir: dir.to_path_buf(),
             lock,
@@ -762,5 +796,53 @@ mod tests {
         drop(f);
         assert!(ArtifactStore::open(&dir).is_ok());
         fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn shards_share_the_lock_and_an_exclusive_open_waits_for_them() {
+        let dir = tmpdir("shared");
+        let a = ArtifactStore::open_shared(&dir).unwrap();
+        // another process's shard (another open file description) takes a shared lock too
+        let f = File::open(dir.join(".lock")).unwrap();
+        FileExt::try_lock_shared(&f).unwrap();
+        // a shared open keeps another shard's temporary file
+        let key = StageKey::new("s", 1, &1, &[]).unwrap();
+        a.put(&key, &1).unwrap();
+        let busy = dir.join("s").join(".abc.1.2.tmp");
+        fs::write(&busy, b"half").unwrap();
+        let b = ArtifactStore::open_shared(&dir).unwrap();
+        assert!(busy.exists());
+        assert_eq!(b.get::<i32>(&key).unwrap(), Some(1));
+        // an exclusive open (the merge) is refused while any shard holds it
+        drop((a, b));
+        assert!(matches!(
+            ArtifactStore::open(&dir),
+            Err(StoreError::Locked { .. })
+        ));
+        FileExt::unlock(&f).unwrap();
+        // ... and a shard is refused while the merge holds it
+        let merge = ArtifactStore::open(&dir).unwrap();
+        assert!(
+            !busy.exists(),
+            "the exclusive open removes stray temporary files"
+        );
+        assert!(matches!(
+            FileExt::try_lock_shared(&f),
+            Err(fs4::TryLockError::WouldBlock)
+        ));
+        drop(merge);
+        drop(f);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn content_hash_is_stable_and_sensitive() {
+        let a = content_hash(&vec![1.0_f64, 2.0]).unwrap();
+        assert_eq!(a, content_hash(&vec![1.0_f64, 2.0]).unwrap());
+        assert_ne!(
+            a,
+            content_hash(&vec![1.0_f64, 2.000_000_000_000_001]).unwrap()
+        );
+        assert_eq!(a.len(), 64);
     }
 }

@@ -41,23 +41,45 @@ fn small_scenario(dir: &Path, to_hz: f64) -> std::path::PathBuf {
     p
 }
 
+const FE_ARGS: [&str; 9] = [
+    "run",
+    "--model",
+    "fe",
+    "--level",
+    "0",
+    "--wheel-h",
+    "0.08",
+    "--rail-h",
+    "0.2",
+];
+
+/// `run --dry-run --json`: the FE bands of the store, in band order.
+fn planned(scenario: &Path, out: &Path) -> Vec<serde_json::Value> {
+    let o = railnoise()
+        .args(FE_ARGS)
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .args(["--dry-run", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    j["stages"].as_array().unwrap().clone()
+}
+
+fn artifact(out: &Path, band: &serde_json::Value) -> std::path::PathBuf {
+    out.join("store/acoustic_band")
+        .join(format!("{}.art", band["key"].as_str().unwrap()))
+}
+
 fn run(scenario: &Path, out: &Path, stop_after: Option<usize>) -> std::process::Output {
     let mut c = railnoise();
-    c.args([
-        "run",
-        "--model",
-        "fe",
-        "--level",
-        "0",
-        "--wheel-h",
-        "0.08",
-        "--rail-h",
-        "0.2",
-    ])
-    .arg(scenario)
-    .arg("--out")
-    .arg(out)
-    .arg("--json");
+    c.args(FE_ARGS)
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .arg("--json");
     match stop_after {
         Some(n) => c.env("RAILNOISE_FE_STOP_AFTER", n.to_string()),
         None => c.env_remove("RAILNOISE_FE_STOP_AFTER"),
@@ -87,18 +109,22 @@ fn fe_chain_runs_end_to_end_and_an_interrupted_run_resumes_to_the_same_result() 
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("stopped after 1 bands"), "{e}");
-    assert!(out.join("bands/100.json").exists() && !out.join("bands/125.json").exists());
-    let first = std::fs::read_to_string(out.join("bands/100.json")).unwrap();
+    let plan = planned(&scenario, &out);
+    assert_eq!(plan.len(), 2);
+    assert_eq!(plan[0]["name"], "acoustic_band");
+    assert_eq!(plan[0]["band_hz"], 100.0);
+    assert_eq!(plan[0]["cached"], true);
+    assert_eq!(plan[1]["cached"], false);
+    assert!(artifact(&out, &plan[0]).exists() && !artifact(&out, &plan[1]).exists());
+    let first = std::fs::read(artifact(&out, &plan[0])).unwrap();
     // the rerun keeps band 100 and computes band 125
     let o = run(&scenario, &out, None);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(j["model"], "fe");
     assert_eq!(j["computed_bands"], 1);
-    assert_eq!(
-        std::fs::read_to_string(out.join("bands/100.json")).unwrap(),
-        first
-    );
+    assert_eq!(std::fs::read(artifact(&out, &plan[0])).unwrap(), first);
+    assert!(planned(&scenario, &out).iter().all(|b| b["cached"] == true));
     let bands = j["acoustic_bands"].as_array().unwrap();
     assert_eq!(bands.len(), 2);
     for b in bands {

@@ -8,6 +8,7 @@ mod receptance_periodic;
 mod run;
 mod run_fe;
 mod scenario;
+mod slurm;
 mod spectrum;
 mod structure;
 mod surface;
@@ -71,6 +72,8 @@ enum Command {
     Modes(structure::ModesArgs),
     /// The main job: run a scenario (the seed when omitted) and write tables, plots and a report.
     Run(run::RunArgs),
+    /// Write the sbatch scripts of a sharded run: an array job of band shards, then a merge.
+    Slurm(slurm::SlurmArgs),
     /// Evaluate one analytic track model: receptance, mobility and decay rate.
     Track(track::TrackArgs),
     /// Meshes: CHN60 section properties, the seed track and air, Gmsh file summaries.
@@ -102,6 +105,7 @@ pub fn main() -> std::process::ExitCode {
         Command::Receptance(args) => structure::receptance(args),
         Command::Modes(args) => structure::modes(args),
         Command::Run(args) => run::run(args),
+        Command::Slurm(args) => slurm::run(args),
         Command::Track(args) => track::run(args),
         Command::Mesh(cmd) => mesh::run(cmd),
         Command::AxleBox(args) => axle_box::run(args),

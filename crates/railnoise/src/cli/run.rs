@@ -1,13 +1,16 @@
-//! `railnoise run [SCENARIO.toml] [--out DIR] [--dry-run]`: the main job.
+//! `railnoise run [SCENARIO.toml] [--out DIR] [--dry-run] [--shard I/N|auto]`: the main job.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
+use railnoise::fe_chain::{plan_fe, FeBandStatus};
 use railnoise::pipeline::{write_reports, write_tables, Writer};
 use railnoise::scenario::ModelChoice;
+use railnoise::shard::{Shard, ShardSpec};
 use railnoise::stages::{plan, run_stages, StageStatus};
 use railnoise::store::ArtifactStore;
+use railnoise::Scenario;
 use serde::Serialize;
 
 use super::CliResult;
@@ -20,7 +23,17 @@ use super::CliResult;
                   it.\n\nEach stage's result is kept in OUT/store, keyed by every input it reads: a rerun \
                   reads what is up to date and recomputes what a changed scenario field invalidates \
                   (--dry-run lists which). Then the CSV tables, results.json, summary.json, the SVG \
-                  plots and report.md are written."
+                  plots and report.md are written.\n\n\
+                  On a cluster: --shard I/N (0-based, 0 ≤ I < N) computes only shard I's share of \
+                  the bands into OUT/store and writes no tables; the shards may run at the same time \
+                  on the same OUT (a shared lock). A later plain `railnoise run` on the same OUT \
+                  computes whatever is missing and writes the tables. The FE bands are dealt out by \
+                  their expected cost (N_dofs² of each band's mesh level, greedy longest-first), not \
+                  by count; the analytic stages take milliseconds and all go to shard 0. \
+                  --shard auto reads SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT (and \
+                  SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_STEP) inside a Slurm array job; without \
+                  --shard the Slurm variables are ignored. `railnoise slurm` writes the sbatch \
+                  scripts."
 )]
 pub struct RunArgs {
     /// Scenario file (TOML); the built-in seed scenario when omitted.
@@ -38,13 +51,36 @@ pub struct RunArgs {
     /// milliseconds) or fe (the seed's FE chain, minutes; options below).
     #[arg(long, value_enum)]
     model: Option<ModelChoice>,
+    /// Compute only shard I of N (0-based: 0/3, 1/3, 2/3) into OUT/store and write no tables,
+    /// or `auto`: the Slurm array task's shard (see below).
+    #[arg(long, value_name = "I/N|auto")]
+    shard: Option<String>,
     #[command(flatten)]
     fe: super::run_fe::FeArgs,
 }
 
 #[derive(Serialize)]
-struct DryRun {
+struct DryRun<T> {
+    stages: Vec<T>,
+}
+
+/// What an analytic shard did.
+#[derive(Serialize)]
+struct AnalyticShard {
+    shard: String,
     stages: Vec<StageStatus>,
+    elapsed_s: f64,
+}
+
+/// The shard `--shard` names (Slurm's for `auto`), or `None`.
+fn shard_of(a: &RunArgs) -> Result<Option<Shard>, railnoise::shard::ShardError> {
+    a.shard
+        .as_deref()
+        .map(|text| {
+            text.parse::<ShardSpec>()?
+                .resolve(|k| std::env::var(k).ok())
+        })
+        .transpose()
 }
 
 pub fn run(a: RunArgs) -> CliResult {
@@ -53,19 +89,30 @@ pub fn run(a: RunArgs) -> CliResult {
     if let Some(m) = a.model {
         scenario.model = m;
     }
-    if scenario.model == ModelChoice::Fe && !a.dry_run {
-        return super::run_fe::run(&scenario, &base, &a.out, a.json, &a.fe, start);
+    let shard = shard_of(&a)?;
+    let fe = scenario.model == ModelChoice::Fe;
+    if fe && a.dry_run {
+        return dry_run_fe(&scenario, &base, &a, shard);
+    }
+    if fe {
+        return match shard {
+            Some(sh) => super::run_fe::run_shard(&scenario, &base, &a.out, a.json, &a.fe, sh),
+            None => super::run_fe::run(&scenario, &base, &a.out, a.json, &a.fe, start),
+        };
     }
     let store_dir = a.out.join("store");
     if a.dry_run {
-        // Read-only: open the store only if it exists (and then take its lock, so the listing
-        // is not raced by a running writer).
+        // Read-only: open the store only if it exists, with a shared lock (so the listing is
+        // not raced by a merge, and shards may be writing beside it).
         let store = if store_dir.is_dir() {
-            Some(ArtifactStore::open(&store_dir)?)
+            Some(ArtifactStore::open_shared(&store_dir)?)
         } else {
             None
         };
-        let stages = plan(&scenario, &base, store.as_ref())?;
+        let mut stages = plan(&scenario, &base, store.as_ref())?;
+        if shard.is_some_and(|sh| sh.index() != 0) {
+            stages.clear(); // the analytic stages are shard 0's
+        }
         if a.json {
             return super::print_json(&DryRun { stages });
         }
@@ -79,6 +126,9 @@ pub fn run(a: RunArgs) -> CliResult {
             ));
         }
         return super::print_text(&text);
+    }
+    if let Some(sh) = shard {
+        return analytic_shard(&scenario, &base, &store_dir, a.json, sh, start);
     }
     let store = ArtifactStore::open(&store_dir)?;
     let (results, log) = run_stages(&scenario, &base, Some(&store))?;
@@ -104,4 +154,74 @@ pub fn run(a: RunArgs) -> CliResult {
         );
     }
     Ok(())
+}
+
+/// An analytic shard: shard 0 computes every stage into the store (milliseconds), the other
+/// shards have nothing to do; no tables either way.
+fn analytic_shard(
+    scenario: &Scenario,
+    base: &std::path::Path,
+    store_dir: &std::path::Path,
+    json: bool,
+    sh: Shard,
+    start: Instant,
+) -> CliResult {
+    let stages = if sh.index() == 0 {
+        let store = ArtifactStore::open_shared(store_dir)?;
+        run_stages(scenario, base, Some(&store))?.1
+    } else {
+        Vec::new()
+    };
+    if json {
+        return super::print_json(&AnalyticShard {
+            shard: sh.to_string(),
+            stages,
+            elapsed_s: start.elapsed().as_secs_f64(),
+        });
+    }
+    let cached = stages.iter().filter(|s| s.cached).count();
+    super::print_text(&format!(
+        "shard {sh}: {} analytic stages ({} computed, {} cached; the analytic stages are all shard \
+         0's); no tables written: run `railnoise run` without --shard on the same --out to \
+         assemble\n",
+        stages.len(),
+        stages.len() - cached,
+        cached
+    ))
+}
+
+/// `--dry-run` of the FE chain: one line per band (of the shard's, with `--shard`).
+fn dry_run_fe(
+    scenario: &Scenario,
+    base: &std::path::Path,
+    a: &RunArgs,
+    shard: Option<Shard>,
+) -> CliResult {
+    let mut bands = plan_fe(
+        scenario,
+        base,
+        Some(&a.out),
+        &a.fe.options(),
+        shard.map_or(1, Shard::count),
+    )?;
+    if let Some(sh) = shard {
+        bands.retain(|b| b.shard == sh.index());
+    }
+    if a.json {
+        return super::print_json(&DryRun::<FeBandStatus> { stages: bands });
+    }
+    let mut text = String::new();
+    for b in &bands {
+        text.push_str(&format!(
+            "{:<14} {:>7} Hz  level {}  ~{:>9} DOFs  cost {:>8.1}  {}  {}\n",
+            b.name,
+            b.band_hz,
+            b.level,
+            b.dofs,
+            b.relative_cost,
+            b.key.get(..12).unwrap_or(&b.key),
+            if b.cached { "cached" } else { "to compute" }
+        ));
+    }
+    super::print_text(&text)
 }

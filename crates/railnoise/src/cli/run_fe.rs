@@ -1,12 +1,14 @@
 //! `railnoise run --model fe`: the FE rolling-noise chain (`railnoise::fe_chain`), with a
-//! progress bar, resume from the per-band files, and the analytic path beside it in the report.
+//! progress bar, resume from the artifact store (`OUT/store`, stage `acoustic_band`), shards
+//! (`--shard`), and the analytic path beside it in the report.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
-use railnoise::fe_chain::{report, run_fe, AirSource, FeOptions, FeProgress};
+use railnoise::fe_chain::{report, run_fe, run_fe_shard, AirSource, FeOptions, FeProgress};
 use railnoise::pipeline::{run_rolling, Writer};
+use railnoise::shard::Shard;
 use railnoise::Scenario;
 
 use super::CliResult;
@@ -44,7 +46,7 @@ pub struct FeArgs {
 }
 
 impl FeArgs {
-    fn options(&self) -> FeOptions {
+    pub(super) fn options(&self) -> FeOptions {
         let air = match (&self.air_mesh, &self.air_geo) {
             (Some(m), _) => AirSource::Msh(m.clone()),
             (None, Some(g)) => AirSource::Geo(g.clone()),
@@ -59,6 +61,57 @@ impl FeArgs {
     }
 }
 
+/// The progress bar of a run and the callback that drives it.
+fn progress_bar() -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} bands to compute  {elapsed} (time left {eta})  {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+fn show(bar: &indicatif::ProgressBar, p: FeProgress<'_>) {
+    let todo_total = bar.length().unwrap_or(0).max(p.to_compute as u64);
+    if bar.length() != Some(todo_total) {
+        bar.set_length(todo_total);
+    }
+    bar.set_position(todo_total - p.to_compute as u64);
+    bar.set_message(format!("band {}/{}: {}", p.done, p.total, p.message));
+}
+
+/// `--shard`: this shard's bands into OUT/store, no tables.
+pub fn run_shard(
+    scenario: &Scenario,
+    base: &Path,
+    out: &Path,
+    json: bool,
+    a: &FeArgs,
+    shard: Shard,
+) -> CliResult {
+    let bar = progress_bar();
+    let r = run_fe_shard(scenario, base, out, &a.options(), shard, &|p| show(&bar, p))?;
+    bar.finish_and_clear();
+    if json {
+        return super::print_json(&r);
+    }
+    super::print_text(&format!(
+        "shard {}: computed {} bands {:?} Hz, {} were cached, {} belong to other shards; {:.0} % \
+         of the expected cost; no tables written: run `railnoise run` without --shard on {} to \
+         assemble ({:.1} s)\n",
+        r.shard,
+        r.computed_bands_hz.len(),
+        r.computed_bands_hz,
+        r.cached_bands_hz.len(),
+        r.other_bands,
+        100.0 * r.cost_share,
+        out.display(),
+        r.elapsed_s
+    ))
+}
+
 pub fn run(
     scenario: &Scenario,
     base: &Path,
@@ -67,21 +120,8 @@ pub fn run(
     a: &FeArgs,
     start: Instant,
 ) -> CliResult {
-    let bar = indicatif::ProgressBar::new(0);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:30} {pos}/{len} bands to compute  {elapsed} (time left {eta})  {msg}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let progress = |p: FeProgress<'_>| {
-        let todo_total = bar.length().unwrap_or(0).max(p.to_compute as u64);
-        if bar.length() != Some(todo_total) {
-            bar.set_length(todo_total);
-        }
-        bar.set_position(todo_total - p.to_compute as u64);
-        bar.set_message(format!("band {}/{}: {}", p.done, p.total, p.message));
-    };
+    let bar = progress_bar();
+    let progress = |p: FeProgress<'_>| show(&bar, p);
     let r = run_fe(scenario, base, Some(out), &a.options(), &progress)?;
     bar.finish_and_clear();
     // the analytic path on the same scenario, for the side-by-side report
@@ -103,7 +143,7 @@ pub fn run(
         let unresolved = r.bands.iter().filter(|b| !b.resolved).count();
         println!(
             "{}: FE chain, {} bands ({} computed, {} not resolved); shares rail {:.1} %, wheel {:.1} %, \
-             slab {:.2} %; vertical-line maximum {:.1} dB(A) at {} m; wrote {} files and bands/ to {} in {:.1} s",
+             slab {:.2} %; vertical-line maximum {:.1} dB(A) at {} m; wrote {} files (and the bands in store/) to {} in {:.1} s",
             scenario.title,
             r.bands.len(),
             r.computed_bands,

@@ -32,8 +32,21 @@
 //! elements per wavelength at the band's upper edge within the DOF budget
 //! ([`FeOptions::max_dofs`]); the achieved elements per wavelength, the expected error from
 //! the sphere convergence table ([`accuracy`]) and whether the band is resolved go into the
-//! results. Every finished band is written at once (atomically) to `bands/<band>.json`, keyed
-//! by a hash of everything that made it; a rerun loads it instead of recomputing.
+//! results.
+//!
+//! # Resume and shards
+//!
+//! Every finished band is stored at once in the run's artifact store (`OUT/store`, stage
+//! `acoustic_band`, [`crate::store`]) under a [`StageKey`] of everything the band reads: the
+//! scenario without its title and band range, the band's own centre and edges, its
+//! mean-square effective roughness, its mesh level, the content of the level-0 air mesh, the
+//! FE element sizes and [`CHAIN_VERSION`]. A rerun loads it instead of recomputing; adding a
+//! band to the range or renaming the run keeps the others. [`plan_fe`] lists the bands, their
+//! keys and whether each is cached without computing anything (`run --dry-run`).
+//! [`run_fe_shard`] computes only one shard's bands ([`crate::shard`]: greedy LPT on the
+//! expected cost `N_dofs²` of each band's level) and assembles nothing; a later [`run_fe`] on
+//! the same store computes what is missing and assembles the results. The VTU files are
+//! written beside the store as before, by whichever process computes the band.
 
 pub mod accuracy;
 pub mod domain;
@@ -51,6 +64,8 @@ use thiserror::Error;
 
 use crate::band_solver::BandRhs;
 use crate::pipeline::{effective_roughness_bands, LabelledSpectrum, PipelineError};
+use crate::shard::{self, Shard};
+use crate::store::{content_hash, ArtifactStore, StageKey, StoreError};
 use crate::structures::{seed_track, seed_wheel, TrackFoundation};
 use crate::Scenario;
 use domain::{AirDomain, AirGeometry, RAIL_SET, SLAB_SET, WHEEL_SET};
@@ -144,6 +159,9 @@ pub enum FeChainError {
         #[source]
         source: std::io::Error,
     },
+    /// The artifact store failed.
+    #[error(transparent)]
+    Store(#[from] StoreError),
     /// A run stopped on purpose after some bands (`RAILNOISE_FE_STOP_AFTER`, for tests of
     /// the resume).
     #[error("stopped after {bands} bands (RAILNOISE_FE_STOP_AFTER)")]
@@ -365,18 +383,12 @@ pub struct FeProgress<'a> {
     pub message: &'a str,
 }
 
-/// FNV-1a, 64 bit: a stable content hash for the artifact keys (no crate for ten lines).
-fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    h
-}
+/// The version of the `acoustic_band` artifacts: bump when the chain's numbers change for
+/// the same inputs (every stored band is then recomputed).
+pub const CHAIN_VERSION: u32 = 2;
 
-/// Bump when the chain's numbers change for the same inputs.
-const CHAIN_VERSION: u32 = 1;
+/// The store stage of one band.
+pub const BAND_STAGE: &str = "acoustic_band";
 
 fn peak_memory_mb() -> f64 {
     std::fs::read_to_string("/proc/self/status")
@@ -410,9 +422,14 @@ fn level0(
         AirSource::Geo(p) => {
             let dir = work.map_or_else(std::env::temp_dir, Path::to_path_buf);
             std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+            // meshed under this process's own name (shards may mesh at once into one OUT),
+            // then renamed to the name the user sees
+            let tmp = dir.join(format!(".air_from_geo.{}.msh", std::process::id()));
+            run_gmsh(p, &tmp)?;
+            let read = railnoise_mesh::read_msh(&tmp);
             let out = dir.join("air_from_geo.msh");
-            run_gmsh(p, &out)?;
-            let mut m = railnoise_mesh::read_msh(&out)?;
+            std::fs::rename(&tmp, &out).map_err(io(&out))?;
+            let mut m = read?;
             domain::orient_faces(&mut m)?;
             let g = AirGeometry {
                 radius: arc_radius(&m, &g)?,
@@ -568,15 +585,98 @@ fn build_level(
     Ok(Level { domain, maps })
 }
 
-/// The key of one band's artifact.
-fn band_key(s: &Scenario, o: &FeOptions, mesh_bytes: u64, band_hz: f64, level: usize) -> String {
-    let text = format!(
-        "v{CHAIN_VERSION}|{}|{:?}|{:?}|{mesh_bytes}|{band_hz}|{level}",
-        serde_json::to_string(s).unwrap_or_default(),
-        o.air,
-        o.structure_h
-    );
-    format!("{:016x}", fnv1a(text.as_bytes()))
+/// Everything one band's result depends on (its [`StageKey`]'s inputs).
+#[derive(Serialize)]
+struct BandInputs<'a> {
+    /// The scenario without `title` and `bands` (a band does not read the other bands).
+    scenario: &'a serde_json::Value,
+    /// Nominal, exact centre, lower and upper edge, Hz.
+    band_hz: [f64; 4],
+    /// Mean-square effective roughness of the band, m² (the roughness files' content).
+    mean_square_roughness: f64,
+    level: usize,
+    /// `fixture`, `msh` or `geo`, and the SHA-256 of the level-0 air mesh.
+    air: (&'static str, &'a str),
+    structure_h: (Option<f64>, Option<f64>),
+}
+
+/// The `acoustic_band` keys of every band.
+fn band_keys(
+    s: &Scenario,
+    o: &FeOptions,
+    mesh0: &railnoise_mesh::Mesh,
+    bands: &BandSet,
+    levels: &[usize],
+    r_ms: &[f64],
+) -> Result<Vec<StageKey>, FeChainError> {
+    let mut scenario = serde_json::to_value(s).map_err(|e| StoreError::Serialize {
+        stage: BAND_STAGE.into(),
+        what: "inputs",
+        source: e.into(),
+    })?;
+    if let Some(m) = scenario.as_object_mut() {
+        m.remove("title");
+        m.remove("bands");
+    }
+    let mesh = content_hash(mesh0)?;
+    let air = match o.air {
+        AirSource::Fixture { .. } => "fixture",
+        AirSource::Msh(_) => "msh",
+        AirSource::Geo(_) => "geo",
+    };
+    bands
+        .iter()
+        .zip(levels)
+        .zip(r_ms)
+        .map(|((b, &level), &ms)| {
+            let inputs = BandInputs {
+                scenario: &scenario,
+                band_hz: [b.nominal_hz, b.centre_hz, b.lower_hz, b.upper_hz],
+                mean_square_roughness: ms,
+                level,
+                air: (air, &mesh),
+                structure_h: o.structure_h,
+            };
+            Ok(StageKey::new(BAND_STAGE, CHAIN_VERSION, &inputs, &[])?)
+        })
+        .collect()
+}
+
+/// The store of a run in `out` (`out/store`): exclusive for a whole run, shared for a shard.
+fn band_store(
+    out: Option<&Path>,
+    shard: Option<Shard>,
+) -> Result<Option<ArtifactStore>, FeChainError> {
+    let Some(dir) = out.map(|d| d.join("store")) else {
+        return Ok(None);
+    };
+    Ok(Some(if shard.is_some() {
+        ArtifactStore::open_shared(&dir)?
+    } else {
+        ArtifactStore::open(&dir)?
+    }))
+}
+
+/// The stored bands (`None`: absent, or corrupted and moved aside with a warning).
+fn load_bands(
+    store: Option<&ArtifactStore>,
+    keys: &[StageKey],
+) -> Result<Vec<Option<BandResult>>, FeChainError> {
+    keys.iter()
+        .map(|k| match store {
+            Some(st) => Ok(st.get::<BandResult>(k)?),
+            None => Ok(None),
+        })
+        .collect()
+}
+
+/// The owner shard of each band: greedy LPT on the expected cost of its level's DOFs.
+fn band_owners(levels: &[usize], est: &[usize], shards: usize) -> Vec<usize> {
+    let costs: Vec<f64> = levels
+        .iter()
+        .map(|&l| shard::band_cost(est.get(l).copied().unwrap_or(0)))
+        .collect();
+    shard::assign(&costs, shards)
 }
 
 /// Write `text` to `path` atomically (a temporary file, then rename).
@@ -584,18 +684,6 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), FeChainError> {
     let tmp = path.with_extension("json.tmp");
     std::fs::write(&tmp, text).map_err(io(&tmp))?;
     std::fs::rename(&tmp, path).map_err(io(path))
-}
-
-fn load_band(path: &Path, key: &str) -> Option<BandResult> {
-    let text = std::fs::read_to_string(path).ok()?;
-    match serde_json::from_str::<BandResult>(&text) {
-        Ok(b) if b.key == key => Some(b),
-        Ok(_) => None,
-        Err(e) => {
-            tracing::warn!("{}: unreadable ({e}); recomputing the band", path.display());
-            None
-        }
-    }
 }
 
 fn labelled(name: &str, s: &Spectrum) -> Result<LabelledSpectrum, FeChainError> {
@@ -609,16 +697,26 @@ fn labelled(name: &str, s: &Spectrum) -> Result<LabelledSpectrum, FeChainError> 
     })
 }
 
-/// Run the FE chain on scenario `s` (`base_dir` resolves relative roughness files); with
-/// `out`, every band's artifact (and VTU) goes there as it finishes, and a rerun resumes.
-pub fn run_fe(
+/// The plan of a run: the bands, their levels, DOF estimates and artifact keys.
+struct BandPlan {
+    bands: BandSet,
+    levels: Vec<usize>,
+    /// Estimated DOFs per level.
+    est: Vec<usize>,
+    mesh0: railnoise_mesh::Mesh,
+    g: AirGeometry,
+    r_ms: Vec<f64>,
+    keys: Vec<StageKey>,
+}
+
+/// Validate the options, choose each band's level and key it; computes nothing heavy (the
+/// level-0 air mesh and its P2 size).
+fn plan_bands(
     s: &Scenario,
     base_dir: &Path,
     out: Option<&Path>,
     o: &FeOptions,
-    progress: &dyn Fn(FeProgress<'_>),
-) -> Result<FeResults, FeChainError> {
-    let start = Instant::now();
+) -> Result<BandPlan, FeChainError> {
     s.validate().map_err(PipelineError::from)?;
     if !(1_000..=50_000_000).contains(&o.max_dofs) {
         return Err(FeChainError::Option {
@@ -630,26 +728,6 @@ pub fn run_fe(
     let bands = s.bands.band_set().map_err(PipelineError::from)?;
     let c = s.air.speed_of_sound;
     let ie_order = s.acoustic_domain.infinite_element_order as usize;
-    let receivers: Vec<(String, Receiver)> = s
-        .receivers
-        .iter()
-        .flat_map(|set| {
-            set.receivers
-                .iter()
-                .map(move |r| (set.name.clone(), r.clone()))
-        })
-        .collect();
-    let plain: Vec<Receiver> = receivers.iter().map(|(_, r)| r.clone()).collect();
-    let band_dir = out.map(|d| d.join("bands"));
-    if let Some(d) = &band_dir {
-        std::fs::create_dir_all(d).map_err(io(d))?;
-    }
-    progress(FeProgress {
-        done: 0,
-        total: bands.len(),
-        to_compute: bands.len(),
-        message: "air mesh",
-    });
     let (mesh0, g, forced) = level0(o, out)?;
     let (h0, _) = domain::edge_sizes(&mesh0, 0.5)?;
     let size0 = p2_size(&mesh0)?;
@@ -688,38 +766,201 @@ pub fn run_fe(
             }
         }
     }
-    let mesh_hash = fnv1a(&serde_json::to_vec(&mesh0.nodes).unwrap_or_default());
-    let keys: Vec<String> = bands
+    let rf = effective_roughness_bands(s, base_dir, s.operation.speed_m_per_s(), &bands)?;
+    let r_ms = rf.spectrum.energies();
+    let keys = band_keys(s, o, &mesh0, &bands, &levels, &r_ms)?;
+    Ok(BandPlan {
+        bands,
+        levels,
+        est,
+        mesh0,
+        g,
+        r_ms,
+        keys,
+    })
+}
+
+/// One band of [`plan_fe`]: what a run would compute and what the store holds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FeBandStatus {
+    /// The stage, `acoustic_band`.
+    pub name: String,
+    /// The key's hash (64 hex digits).
+    pub key: String,
+    /// Whether the store holds it.
+    pub cached: bool,
+    /// Nominal centre, Hz.
+    pub band_hz: f64,
+    /// Refinement level of the air mesh.
+    pub level: usize,
+    /// Estimated acoustic DOFs of the level.
+    pub dofs: usize,
+    /// Expected cost relative to the cheapest band ([`shard::band_cost`]).
+    pub relative_cost: f64,
+    /// The shard that computes it, for the shard count asked (0 without shards).
+    pub shard: usize,
+}
+
+/// What a run of the FE chain on `s` into `out` would compute and what its store holds,
+/// and (for `shards` > 1) which shard computes each band. Opens the store only if it exists,
+/// with a shared lock (it reads).
+pub fn plan_fe(
+    s: &Scenario,
+    base_dir: &Path,
+    out: Option<&Path>,
+    o: &FeOptions,
+    shards: usize,
+) -> Result<Vec<FeBandStatus>, FeChainError> {
+    let p = plan_bands(s, base_dir, out, o)?;
+    let store = match out.map(|d| d.join("store")) {
+        Some(d) if d.is_dir() => Some(ArtifactStore::open_shared(&d)?),
+        _ => None,
+    };
+    let owners = band_owners(&p.levels, &p.est, shards);
+    let cost = |l: usize| shard::band_cost(p.est.get(l).copied().unwrap_or(0));
+    let cheapest = p
+        .levels
         .iter()
-        .zip(&levels)
-        .map(|(b, &l)| band_key(s, o, mesh_hash, b.nominal_hz, l))
-        .collect();
-    let mut results: Vec<Option<BandResult>> = bands
+        .map(|&l| cost(l))
+        .fold(f64::INFINITY, f64::min);
+    Ok(p.bands
         .iter()
-        .zip(&keys)
-        .map(|(b, k)| {
-            band_dir
-                .as_ref()
-                .and_then(|d| load_band(&d.join(format!("{}.json", b.label())), k))
+        .zip(&p.levels)
+        .zip(&p.keys)
+        .zip(&owners)
+        .map(|(((b, &level), k), &owner)| FeBandStatus {
+            name: BAND_STAGE.into(),
+            key: k.hash().to_string(),
+            cached: store.as_ref().is_some_and(|st| st.contains(k)),
+            band_hz: b.nominal_hz,
+            level,
+            dofs: p.est.get(level).copied().unwrap_or(0),
+            relative_cost: cost(level) / cheapest,
+            shard: owner,
+        })
+        .collect())
+}
+
+/// What one shard did ([`run_fe_shard`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ShardRun {
+    /// `I/N`.
+    pub shard: String,
+    /// Bands of this shard computed now, nominal Hz.
+    pub computed_bands_hz: Vec<f64>,
+    /// Bands of this shard already in the store.
+    pub cached_bands_hz: Vec<f64>,
+    /// Bands of the other shards.
+    pub other_bands: usize,
+    /// This shard's share of the expected cost of all bands.
+    pub cost_share: f64,
+    /// Seconds of this run.
+    pub elapsed_s: f64,
+}
+
+/// Run the FE chain on scenario `s` (`base_dir` resolves relative roughness files); with
+/// `out`, every band's artifact goes into `out/store` (and its VTU into `out`) as it
+/// finishes, and a rerun resumes.
+pub fn run_fe(
+    s: &Scenario,
+    base_dir: &Path,
+    out: Option<&Path>,
+    o: &FeOptions,
+    progress: &dyn Fn(FeProgress<'_>),
+) -> Result<FeResults, FeChainError> {
+    match run_bands(s, base_dir, out, o, None, progress)? {
+        Outcome::Complete(r) => Ok(*r),
+        Outcome::Shard(_) => Err(FeChainError::AirMesh {
+            message: "internal: a whole run returned a shard".into(),
+        }),
+    }
+}
+
+/// Compute only the bands of `shard` into `out/store` (a shared lock, so the other shards
+/// can run at the same time) and assemble nothing; see the module documentation.
+pub fn run_fe_shard(
+    s: &Scenario,
+    base_dir: &Path,
+    out: &Path,
+    o: &FeOptions,
+    shard: Shard,
+    progress: &dyn Fn(FeProgress<'_>),
+) -> Result<ShardRun, FeChainError> {
+    match run_bands(s, base_dir, Some(out), o, Some(shard), progress)? {
+        Outcome::Shard(r) => Ok(r),
+        Outcome::Complete(_) => Err(FeChainError::AirMesh {
+            message: "internal: a shard returned a whole run".into(),
+        }),
+    }
+}
+
+enum Outcome {
+    Complete(Box<FeResults>),
+    Shard(ShardRun),
+}
+
+fn run_bands(
+    s: &Scenario,
+    base_dir: &Path,
+    out: Option<&Path>,
+    o: &FeOptions,
+    shard: Option<Shard>,
+    progress: &dyn Fn(FeProgress<'_>),
+) -> Result<Outcome, FeChainError> {
+    let start = Instant::now();
+    let receivers: Vec<(String, Receiver)> = s
+        .receivers
+        .iter()
+        .flat_map(|set| {
+            set.receivers
+                .iter()
+                .map(move |r| (set.name.clone(), r.clone()))
         })
         .collect();
-    let to_compute = results.iter().filter(|r| r.is_none()).count();
+    let plain: Vec<Receiver> = receivers.iter().map(|(_, r)| r.clone()).collect();
+    if let Some(d) = out {
+        std::fs::create_dir_all(d).map_err(io(d))?;
+    }
+    let n_bands = s.bands.band_set().map_or(0, |b| b.len());
+    progress(FeProgress {
+        done: 0,
+        total: n_bands,
+        to_compute: n_bands,
+        message: "air mesh",
+    });
+    let BandPlan {
+        bands,
+        levels,
+        est,
+        mesh0,
+        g,
+        r_ms,
+        keys,
+    } = plan_bands(s, base_dir, out, o)?;
+    let c = s.air.speed_of_sound;
+    let ie_order = s.acoustic_domain.infinite_element_order as usize;
+    let store = band_store(out, shard)?;
+    let mut results = load_bands(store.as_ref(), &keys)?;
+    let owners = band_owners(&levels, &est, shard.map_or(1, Shard::count));
+    let mine = |i: usize| shard.is_none_or(|sh| sh.owns(&owners, i));
+    let cached_before: Vec<bool> = results.iter().map(Option::is_some).collect();
+    let to_compute = (0..bands.len())
+        .filter(|&i| results[i].is_none() && mine(i))
+        .count();
     let stop_after: Option<usize> = std::env::var("RAILNOISE_FE_STOP_AFTER")
         .ok()
         .and_then(|v| v.parse().ok());
 
-    let rf = effective_roughness_bands(s, base_dir, s.operation.speed_m_per_s(), &bands)?;
-    let r_ms = rf.spectrum.energies();
     let mut structures: Option<Structures> = None;
     let mut level: Option<Level> = None;
     let mut computed = 0usize;
     for (i, b) in bands.iter().enumerate() {
-        if results[i].is_some() {
+        if results[i].is_some() || !mine(i) {
             progress(FeProgress {
                 done: i + 1,
                 total: bands.len(),
                 to_compute: to_compute - computed,
-                message: "loaded",
+                message: if mine(i) { "loaded" } else { "another shard's" },
             });
             continue;
         }
@@ -836,7 +1077,7 @@ pub fn run_fe(
         let epw = c / (b.upper_hz * lv.domain.h_max);
         let expected = accuracy::expected_rel_error(epw);
         let row = BandResult {
-            key: keys[i].clone(),
+            key: keys[i].hash().to_string(),
             band_hz: b.nominal_hz,
             frequency_hz: f,
             level: levels[i],
@@ -857,13 +1098,8 @@ pub fn run_fe(
             structure_s,
             peak_memory_mb: peak_memory_mb(),
         };
-        if let Some(d) = &band_dir {
-            let path = d.join(format!("{}.json", b.label()));
-            let text = serde_json::to_string_pretty(&row).map_err(|e| FeChainError::Io {
-                file: path.display().to_string(),
-                source: std::io::Error::other(e),
-            })?;
-            write_atomic(&path, &text)?;
+        if let Some(st) = &store {
+            st.put(&keys[i], &row)?;
         }
         results[i] = Some(row);
         computed += 1;
@@ -874,11 +1110,62 @@ pub fn run_fe(
             message: "solved",
         });
     }
+    if let Some(sh) = shard {
+        return Ok(Outcome::Shard(shard_run(
+            sh,
+            &bands,
+            &levels,
+            &est,
+            &owners,
+            &cached_before,
+            start,
+        )));
+    }
     let bands_out: Vec<BandResult> = results.into_iter().flatten().collect();
-    let _ = est;
     assemble(
         s, &bands, &receivers, bands_out, g.radius, ie_order, computed, start,
     )
+    .map(|r| Outcome::Complete(Box::new(r)))
+}
+
+/// The report of shard `sh` after its band loop.
+fn shard_run(
+    sh: Shard,
+    bands: &BandSet,
+    levels: &[usize],
+    est: &[usize],
+    owners: &[usize],
+    cached_before: &[bool],
+    start: Instant,
+) -> ShardRun {
+    let costs: Vec<f64> = levels
+        .iter()
+        .map(|&l| shard::band_cost(est.get(l).copied().unwrap_or(0)))
+        .collect();
+    let total: f64 = costs.iter().sum();
+    let load = shard::loads(&costs, owners, sh.count());
+    let mut r = ShardRun {
+        shard: sh.to_string(),
+        computed_bands_hz: Vec::new(),
+        cached_bands_hz: Vec::new(),
+        other_bands: 0,
+        cost_share: if total > 0.0 {
+            load.get(sh.index()).copied().unwrap_or(0.0) / total
+        } else {
+            0.0
+        },
+        elapsed_s: start.elapsed().as_secs_f64(),
+    };
+    for (i, b) in bands.iter().enumerate() {
+        if !sh.owns(owners, i) {
+            r.other_bands += 1;
+        } else if cached_before.get(i).copied().unwrap_or(false) {
+            r.cached_bands_hz.push(b.nominal_hz);
+        } else {
+            r.computed_bands_hz.push(b.nominal_hz);
+        }
+    }
+    r
 }
 
 #[allow(clippy::too_many_arguments)]
