@@ -86,7 +86,9 @@
 //! on `N_dofs²` of each band's level), the analytic stages all go to shard 0. The shards open
 //! the store with a shared lock ([`store::ArtifactStore::open_shared`]), the merge exclusively.
 //! `--shard auto` reads the Slurm array task; `railnoise slurm` writes the array job, the
-//! dependent merge job and a driver that submits both.
+//! dependent merge job and a driver that submits both. With the off-by-default `mpi` feature
+//! (rsmpi), `mpirun -np N railnoise run` makes rank r shard r/N, and rank 0 assembles once
+//! every rank has finished.
 //!
 //! ## Current limitations
 //!
@@ -128,7 +130,9 @@
 //!   factorisation. The store's lock is `flock`: on a cluster file system that does not
 //!   support it (Lustre mounted without `flock`) opening the store fails with
 //!   `StoreError::Locked`. Old `OUT/bands/<band>.json` files of earlier versions are not read.
-//!   No MPI ranks yet (issue #15 part 2).
+//!   MPI ranks share nothing but the store (no band is split over ranks; a band too large for
+//!   one node needs a distributed solver, issue #15 part 3), and the MPI test runs the
+//!   analytic path (its stages are all rank 0's).
 
 pub mod axle_box;
 pub mod band_solver;

@@ -425,6 +425,8 @@ fn slurm_writes_an_array_job_a_dependent_merge_and_a_driver() {
         "--",
         "--model",
         "analytic",
+        "--log",
+        "info",
     ]);
     let text = ok(&o);
     assert!(text.contains("submit with: bash"), "{text}");
@@ -442,7 +444,7 @@ fn slurm_writes_an_array_job_a_dependent_merge_and_a_driver() {
                   #SBATCH --partition=debug\n";
     let env = "set -euo pipefail\nexport RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n";
     let cmd = "/opt/railnoise/bin/railnoise run <DIR>/analytic.toml --out <DIR>/run --model \
-               analytic";
+               analytic --log info";
     assert_eq!(
         read("shards.sbatch"),
         format!(
@@ -518,6 +520,41 @@ fn slurm_options_are_validated_with_errors_naming_them() {
         assert!(e.contains(needle), "{args:?}: {e}");
     }
     assert!(!out.exists(), "nothing written on an error");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `mpirun -np 2 railnoise run` (feature `mpi`, and `mpirun` on the PATH): rank r computes
+/// shard r/2, rank 0 assembles; the tables equal an unsharded run's.
+#[cfg(feature = "mpi")]
+#[test]
+fn mpirun_with_two_ranks_equals_an_unsharded_run() {
+    if Command::new("mpirun").arg("--version").output().is_err() {
+        eprintln!("skipped: no mpirun (Debian: openmpi-bin)");
+        return;
+    }
+    let dir = temp_dir("mpi");
+    let file = analytic_scenario(&dir);
+    let whole = dir.join("whole");
+    ok(&run(&file, &whole, &[], &[]));
+    let out = dir.join("mpi");
+    let o = Command::new("mpirun")
+        .args(["--allow-run-as-root", "--oversubscribe", "-np", "2"])
+        .arg(env!("CARGO_BIN_EXE_railnoise"))
+        .arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let text = ok(&o);
+    assert!(text.contains("11 of 11 stages cached"), "{text}");
+    assert_eq!(
+        text.matches("pass-by").count(),
+        1,
+        "rank 0 alone reports: {text}"
+    );
+    assert_eq!(tables(&out), tables(&whole));
+    assert_eq!(artifacts(&out), artifacts(&whole));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

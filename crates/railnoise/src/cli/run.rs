@@ -84,19 +84,34 @@ fn shard_of(a: &RunArgs) -> Result<Option<Shard>, railnoise::shard::ShardError> 
 }
 
 pub fn run(a: RunArgs) -> CliResult {
+    #[cfg(feature = "mpi")]
+    {
+        mpi_ranks::run(a)
+    }
+    #[cfg(not(feature = "mpi"))]
+    {
+        let shard = shard_of(&a)?;
+        run_as(&a, shard, false)
+    }
+}
+
+/// The run as shard `shard` (the whole run for `None`); `quiet`: print nothing (an MPI rank's
+/// shard).
+fn run_as(a: &RunArgs, shard: Option<Shard>, quiet: bool) -> CliResult {
     let start = Instant::now();
     let (mut scenario, base) = super::load_scenario(a.scenario.as_deref())?;
     if let Some(m) = a.model {
         scenario.model = m;
     }
-    let shard = shard_of(&a)?;
     let fe = scenario.model == ModelChoice::Fe;
     if fe && a.dry_run {
-        return dry_run_fe(&scenario, &base, &a, shard);
+        return dry_run_fe(&scenario, &base, a, shard);
     }
     if fe {
         return match shard {
-            Some(sh) => super::run_fe::run_shard(&scenario, &base, &a.out, a.json, &a.fe, sh),
+            Some(sh) => {
+                super::run_fe::run_shard(&scenario, &base, &a.out, a.json, &a.fe, sh, quiet)
+            }
             None => super::run_fe::run(&scenario, &base, &a.out, a.json, &a.fe, start),
         };
     }
@@ -128,7 +143,7 @@ pub fn run(a: RunArgs) -> CliResult {
         return super::print_text(&text);
     }
     if let Some(sh) = shard {
-        return analytic_shard(&scenario, &base, &store_dir, a.json, sh, start);
+        return analytic_shard(&scenario, &base, &store_dir, a.json, sh, start, quiet);
     }
     let store = ArtifactStore::open(&store_dir)?;
     let (results, log) = run_stages(&scenario, &base, Some(&store))?;
@@ -165,6 +180,7 @@ fn analytic_shard(
     json: bool,
     sh: Shard,
     start: Instant,
+    quiet: bool,
 ) -> CliResult {
     let stages = if sh.index() == 0 {
         let store = ArtifactStore::open_shared(store_dir)?;
@@ -172,6 +188,10 @@ fn analytic_shard(
     } else {
         Vec::new()
     };
+    if quiet {
+        tracing::info!("shard {sh}: {} analytic stages", stages.len());
+        return Ok(());
+    }
     if json {
         return super::print_json(&AnalyticShard {
             shard: sh.to_string(),
@@ -224,4 +244,67 @@ fn dry_run_fe(
         ));
     }
     super::print_text(&text)
+}
+
+/// `mpirun -np N railnoise run`: rank r computes shard r/N of the bands into the store, then
+/// (after every rank has finished: an all-reduce of the ranks' failures, which is also the
+/// barrier) rank 0 assembles and writes the results like a plain run. Outside an MPI launcher
+/// (none of [`mpi_ranks::LAUNCHED`] set), on one rank, with `--shard` or `--dry-run`, it is
+/// the plain command.
+#[cfg(feature = "mpi")]
+mod mpi_ranks {
+    use mpi::collective::SystemOperation;
+    use mpi::traits::{Communicator, CommunicatorCollectives};
+
+    use super::*;
+
+    /// Variables the MPI launchers set (Open MPI's mpirun, PMI/PMIx: MPICH's hydra, srun).
+    const LAUNCHED: [&str; 4] = [
+        "OMPI_COMM_WORLD_SIZE",
+        "PMI_SIZE",
+        "PMIX_RANK",
+        "MPI_LOCALNRANKS",
+    ];
+
+    pub(super) fn run(a: RunArgs) -> CliResult {
+        let shard = shard_of(&a)?;
+        // MPI only under an MPI launcher: a plain run of an `mpi` build does not start MPI
+        if !LAUNCHED.iter().any(|v| std::env::var_os(v).is_some()) {
+            return run_as(&a, shard, false);
+        }
+        let Some(universe) = mpi::initialize() else {
+            return run_as(&a, shard, false);
+        };
+        let world = universe.world();
+        let (rank, size) = (world.rank(), world.size());
+        if size <= 1 || shard.is_some() || a.dry_run {
+            return if rank == 0 {
+                run_as(&a, shard, false)
+            } else {
+                Ok(())
+            };
+        }
+        let mine = usize::try_from(rank)
+            .ok()
+            .zip(usize::try_from(size).ok())
+            .and_then(|(r, n)| Shard::new(r, n))
+            .ok_or_else(|| format!("MPI rank {rank} of {size}: not a shard"))?;
+        let done = run_as(&a, Some(mine), true);
+        let failed = i32::from(done.is_err());
+        let mut any = 0i32;
+        world.all_reduce_into(&failed, &mut any, SystemOperation::max());
+        done?;
+        if any != 0 {
+            return Err(format!(
+                "MPI rank {rank}: another rank failed, so nothing was assembled; run again \
+                 (the bands already stored are kept)"
+            )
+            .into());
+        }
+        if rank == 0 {
+            run_as(&a, None, false)
+        } else {
+            Ok(())
+        }
+    }
 }

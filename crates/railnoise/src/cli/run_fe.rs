@@ -90,10 +90,23 @@ pub fn run_shard(
     json: bool,
     a: &FeArgs,
     shard: Shard,
+    quiet: bool,
 ) -> CliResult {
-    let bar = progress_bar();
+    let bar = if quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        progress_bar()
+    };
     let r = run_fe_shard(scenario, base, out, &a.options(), shard, &|p| show(&bar, p))?;
     bar.finish_and_clear();
+    if quiet {
+        tracing::info!(
+            "shard {}: computed bands {:?} Hz",
+            r.shard,
+            r.computed_bands_hz
+        );
+        return Ok(());
+    }
     if json {
         return super::print_json(&r);
     }

@@ -86,11 +86,16 @@ fn bad(option: &'static str, value: &str, allowed: impl Into<String>) -> SlurmOp
     }
 }
 
-/// The run options after `--`, checked by the `run` command's own parser.
+/// The run options after `--`, checked by the `run` command's own parser (and the global
+/// options, which `railnoise run` accepts after its name too).
 #[derive(Parser)]
 struct RunCheck {
     #[command(flatten)]
-    run: super::run::RunArgs,
+    _run: super::run::RunArgs,
+    #[arg(long = "log")]
+    _log: Option<String>,
+    #[arg(long = "max-memory")]
+    _max_memory: Option<String>,
 }
 
 /// sbatch --time: MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS, or UNLIMITED.
