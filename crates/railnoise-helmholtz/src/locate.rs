@@ -1,128 +1,78 @@
-//! Point location in the FE mesh: a uniform bucket grid of cell bounding
-//! boxes, then Newton inversion of the isoparametric map of each candidate.
+//! Point location in the FE space: the workspace's one locator,
+//! [`railnoise_mesh::PointLocator`] (an R-tree of cell boxes, then Newton inversion of the
+//! isoparametric map), over the space's 3-D cells, with interpolation and gradients of the
+//! FE pressure by fem's elements.
+//!
+//! A point on a curved boundary may fall a hair outside every cell's isoparametric image
+//! (the P2 faces are curved, the receiver is placed on the exact surface): such a point is
+//! accepted in the closest cell when it lies within 10⁻⁶ of that cell's size.
 
 use railnoise_core::c64;
-use railnoise_fem::{ElementType, FeSpace, Jacobian, Shape, MAX_NODES};
+use railnoise_fem::{FeSpace, Jacobian, MAX_NODES};
+use railnoise_mesh::CellType;
 
 use crate::error::HelmholtzError;
 
-/// Finds the cell and reference coordinates of a point.
+/// Accepted distance outside a curved cell, relative to the cell's size.
+const BOUNDARY_TOLERANCE: f64 = 1e-6;
+
+/// Finds the cell (block, index in block) and reference coordinates of a point in an
+/// [`FeSpace`].
 #[derive(Debug, Clone)]
 pub struct PointLocator {
-    lo: [f64; 3],
-    cell: [f64; 3],
-    dims: [usize; 3],
-    buckets: Vec<Vec<(u32, u32)>>,
-}
-
-fn inside(shape: Shape, xi: [f64; 3], tol: f64) -> bool {
-    match shape {
-        Shape::Tetrahedron => xi.iter().all(|&v| v >= -tol) && xi[0] + xi[1] + xi[2] <= 1.0 + tol,
-        Shape::Hexahedron => xi.iter().all(|v| v.abs() <= 1.0 + tol),
-        Shape::Wedge => {
-            xi[0] >= -tol && xi[1] >= -tol && xi[0] + xi[1] <= 1.0 + tol && xi[2].abs() <= 1.0 + tol
-        }
-        _ => false,
-    }
-}
-
-fn centre(shape: Shape) -> [f64; 3] {
-    match shape {
-        Shape::Tetrahedron => [0.25; 3],
-        Shape::Wedge => [1.0 / 3.0, 1.0 / 3.0, 0.0],
-        _ => [0.0; 3],
-    }
+    inner: railnoise_mesh::PointLocator,
+    /// Locator cell → (block, cell in block, cell size in m).
+    cells: Vec<(u32, u32, f64)>,
 }
 
 impl PointLocator {
-    /// Index the cells of `space` (3-D cells only).
+    /// Index the 3-D cells of `space`.
     pub fn new(space: &FeSpace) -> Result<Self, HelmholtzError> {
         let nodes = space.nodes();
-        let mut boxes = Vec::new();
-        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        let mut cells = Vec::new();
+        let mut index = Vec::new();
         for (bi, b) in space.blocks().iter().enumerate() {
+            let ct = CellType::from(b.element());
+            if ct.dim() != 3 {
+                continue;
+            }
             for e in 0..b.len() {
-                let (mut l, mut h) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-                for &i in b.nodes(e) {
+                let c = b.nodes(e);
+                let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+                for &i in c {
                     for d in 0..3 {
-                        l[d] = l[d].min(nodes[i][d]);
-                        h[d] = h[d].max(nodes[i][d]);
+                        lo[d] = lo[d].min(nodes[i][d]);
+                        hi[d] = hi[d].max(nodes[i][d]);
                     }
                 }
-                // curved cells bulge a little beyond their nodes
-                for d in 0..3 {
-                    let m = 0.05 * (h[d] - l[d]) + 1e-12;
-                    l[d] -= m;
-                    h[d] += m;
-                    lo[d] = lo[d].min(l[d]);
-                    hi[d] = hi[d].max(h[d]);
-                }
-                boxes.push((bi as u32, e as u32, l, h));
+                let size = (0..3).map(|d| hi[d] - lo[d]).fold(0.0, f64::max);
+                index.push((bi as u32, e as u32, size));
+                cells.push((ct, c.to_vec()));
             }
         }
-        if boxes.is_empty() {
-            return Ok(PointLocator {
-                lo: [0.0; 3],
-                cell: [1.0; 3],
-                dims: [1, 1, 1],
-                buckets: vec![Vec::new()],
-            });
-        }
-        let n = boxes.len() as f64;
-        let ext: Vec<f64> = (0..3).map(|d| (hi[d] - lo[d]).max(1e-12)).collect();
-        let vol = ext[0] * ext[1] * ext[2];
-        let h = (vol / n).cbrt();
-        let dims = [0, 1, 2].map(|d| ((ext[d] / h).ceil() as usize).clamp(1, 512));
-        let cell = [0, 1, 2].map(|d| ext[d] / dims[d] as f64);
-        let mut buckets = vec![Vec::new(); dims[0] * dims[1] * dims[2]];
-        for (bi, e, l, hh) in boxes {
-            let i0 = [0, 1, 2]
-                .map(|d| (((l[d] - lo[d]) / cell[d]).floor().max(0.0) as usize).min(dims[d] - 1));
-            let i1 = [0, 1, 2]
-                .map(|d| (((hh[d] - lo[d]) / cell[d]).floor().max(0.0) as usize).min(dims[d] - 1));
-            for i in i0[0]..=i1[0] {
-                for j in i0[1]..=i1[1] {
-                    for k in i0[2]..=i1[2] {
-                        buckets[(i * dims[1] + j) * dims[2] + k].push((bi, e));
-                    }
-                }
-            }
-        }
+        let inner = railnoise_mesh::PointLocator::from_cells(nodes.to_vec(), cells)?;
         Ok(PointLocator {
-            lo,
-            cell,
-            dims,
-            buckets,
+            inner,
+            cells: index,
         })
     }
 
-    /// The cell (block, index in block) and reference coordinates of `x`, if inside the mesh.
-    pub fn locate(&self, space: &FeSpace, x: [f64; 3]) -> Option<((usize, usize), [f64; 3])> {
-        let mut idx = [0usize; 3];
-        for d in 0..3 {
-            let t = (x[d] - self.lo[d]) / self.cell[d];
-            if !(0.0..=self.dims[d] as f64).contains(&t) {
-                return None;
-            }
-            idx[d] = (t as usize).min(self.dims[d] - 1);
-        }
-        let bucket = &self.buckets[(idx[0] * self.dims[1] + idx[1]) * self.dims[2] + idx[2]];
-        let mut best: Option<((usize, usize), [f64; 3], f64)> = None;
-        for &(b, e) in bucket {
-            let blk = &space.blocks()[b as usize];
-            if let Some(xi) = invert(blk.element(), space, blk.nodes(e as usize), x) {
-                let shape = blk.element().shape();
-                if inside(shape, xi, 1e-9) {
-                    return Some(((b as usize, e as usize), xi));
+    /// The cell (block, index in block) and reference coordinates of `x`, if inside the mesh
+    /// (or within [`BOUNDARY_TOLERANCE`] of a curved boundary cell).
+    pub fn locate(&self, _space: &FeSpace, x: [f64; 3]) -> Option<((usize, usize), [f64; 3])> {
+        let loc = match self.inner.locate(x) {
+            Some(l) => l,
+            None => {
+                let l = self.inner.closest(x)?;
+                let size = self.cells.get(l.cell)?.2;
+                if l.distance > BOUNDARY_TOLERANCE * size {
+                    return None;
                 }
-                // keep the nearest miss for points on curved boundaries
-                let miss = outside_distance(shape, xi);
-                if miss < 1e-6 && best.as_ref().is_none_or(|b| miss < b.2) {
-                    best = Some(((b as usize, e as usize), xi, miss));
-                }
+                l
             }
-        }
-        best.map(|(c, xi, _)| (c, xi))
+        };
+        let &(b, e, _) = self.cells.get(loc.cell)?;
+        Some(((b as usize, e as usize), loc.local))
     }
 
     /// Σ N_i(ξ) u_i in cell `cell`.
@@ -157,12 +107,11 @@ impl PointLocator {
         let nn = et.n_nodes();
         let mut dn = [[0.0; 3]; MAX_NODES];
         et.shape_gradients(xi, &mut dn[..nn]);
-        let xs: Vec<[f64; 3]> = blk
-            .nodes(cell.1)
-            .iter()
-            .map(|&i| space.nodes()[i])
-            .collect();
-        let jac = Jacobian::from_gradients(3, &xs, &dn[..nn]);
+        let mut xs = [[0.0; 3]; MAX_NODES];
+        for (a, &i) in blk.nodes(cell.1).iter().enumerate() {
+            xs[a] = space.nodes()[i];
+        }
+        let jac = Jacobian::from_gradients(3, &xs[..nn], &dn[..nn]);
         let mut g = [c64::new(0.0, 0.0); 3];
         for (a, &i) in blk.nodes(cell.1).iter().enumerate() {
             for d in 0..3 {
@@ -174,60 +123,4 @@ impl PointLocator {
         }
         g
     }
-}
-
-fn outside_distance(shape: Shape, xi: [f64; 3]) -> f64 {
-    match shape {
-        Shape::Hexahedron => xi
-            .iter()
-            .map(|v| (v.abs() - 1.0).max(0.0))
-            .fold(0.0, f64::max),
-        Shape::Tetrahedron => {
-            let s = xi[0] + xi[1] + xi[2] - 1.0;
-            xi.iter().map(|v| (-v).max(0.0)).fold(s.max(0.0), f64::max)
-        }
-        _ => f64::INFINITY,
-    }
-}
-
-/// Newton inversion of the isoparametric map of one cell.
-fn invert(et: ElementType, space: &FeSpace, cell: &[usize], x: [f64; 3]) -> Option<[f64; 3]> {
-    let nn = et.n_nodes();
-    let mut xs = [[0.0; 3]; MAX_NODES];
-    for (a, &i) in cell.iter().enumerate() {
-        xs[a] = space.nodes()[i];
-    }
-    let mut xi = centre(et.shape());
-    let mut n = [0.0; MAX_NODES];
-    let mut dn = [[0.0; 3]; MAX_NODES];
-    for _ in 0..25 {
-        et.shape_values(xi, &mut n[..nn]);
-        et.shape_gradients(xi, &mut dn[..nn]);
-        let mut y = [0.0; 3];
-        for a in 0..nn {
-            for d in 0..3 {
-                y[d] += n[a] * xs[a][d];
-            }
-        }
-        let jac = Jacobian::from_gradients(3, &xs[..nn], &dn[..nn]);
-        if jac.det == 0.0 || !jac.det.is_finite() {
-            return None;
-        }
-        let r = [x[0] - y[0], x[1] - y[1], x[2] - y[2]];
-        let mut step = [0.0; 3];
-        for b in 0..3 {
-            step[b] =
-                jac.inverse[b][0] * r[0] + jac.inverse[b][1] * r[1] + jac.inverse[b][2] * r[2];
-        }
-        for b in 0..3 {
-            xi[b] += step[b];
-        }
-        if xi.iter().any(|v| !v.is_finite() || v.abs() > 5.0) {
-            return None;
-        }
-        if step.iter().map(|s| s.abs()).sum::<f64>() < 1e-13 {
-            return Some(xi);
-        }
-    }
-    None
 }

@@ -29,7 +29,7 @@ pub struct Location {
 }
 
 /// A spatial index over the cells of a mesh (its region cells or some face sets).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct PointLocator {
     nodes: Vec<[f64; 3]>,
     cells: Vec<(CellType, Vec<usize>)>,
@@ -79,6 +79,33 @@ impl PointLocator {
         Ok(Self::build(mesh.nodes.clone(), cells))
     }
 
+    /// Index arbitrary cells over `nodes` (e.g. the cells of an FE space whose nodes are not a
+    /// [`Mesh`]'s); the cells keep the given order. A node index outside `nodes` or a cell with
+    /// the wrong node count is an error.
+    pub fn from_cells(
+        nodes: Vec<[f64; 3]>,
+        cells: Vec<(CellType, Vec<usize>)>,
+    ) -> Result<Self, MeshError> {
+        for (i, (ct, c)) in cells.iter().enumerate() {
+            if c.len() != ct.n_nodes() {
+                return Err(MeshError::OutOfRange {
+                    field: format!("node count of a {ct} cell"),
+                    value: c.len() as f64,
+                    allowed: format!("{}", ct.n_nodes()),
+                });
+            }
+            if let Some(&bad) = c.iter().find(|&&n| n >= nodes.len()) {
+                return Err(MeshError::NodeIndexOutOfRange {
+                    block: "located cells".into(),
+                    cell: i,
+                    node: bad,
+                    n_nodes: nodes.len(),
+                });
+            }
+        }
+        Ok(Self::build(nodes, cells))
+    }
+
     fn build(nodes: Vec<[f64; 3]>, cells: Vec<(CellType, Vec<usize>)>) -> Self {
         let entries: Vec<Entry> = cells
             .par_iter()
@@ -108,8 +135,14 @@ impl PointLocator {
         self.cells.is_empty()
     }
 
-    fn coords(&self, cell: usize) -> Vec<[f64; 3]> {
-        self.cells[cell].1.iter().map(|&n| self.nodes[n]).collect()
+    /// The nodal coordinates of `cell`, on the stack (no allocation in the search loops).
+    fn coords(&self, cell: usize) -> ([[f64; 3]; shape::MAX_NODES], usize) {
+        let mut xs = [[0.0; 3]; shape::MAX_NODES];
+        let c = &self.cells[cell].1;
+        for (x, &n) in xs.iter_mut().zip(c) {
+            *x = self.nodes[n];
+        }
+        (xs, c.len().min(shape::MAX_NODES))
     }
 
     /// The cell containing `p` (relative tolerance 1e-9 on the reference cell), with its
@@ -123,8 +156,8 @@ impl PointLocator {
         for e in self.tree.locate_in_envelope_intersecting(&env) {
             let i = e.data;
             let ct = self.cells[i].0;
-            let coords = self.coords(i);
-            let (xi, x) = invert(ct, &coords, p, false);
+            let (xs, n) = self.coords(i);
+            let (xi, x) = invert(ct, &xs[..n], p, false);
             let d = shape::norm(shape::sub(x, p));
             if d <= 1e-9 * self.scale && shape::inside_reference(ct, xi, 1e-9) {
                 let loc = Location {
@@ -158,8 +191,8 @@ impl PointLocator {
             }
             let i = e.data;
             let ct = self.cells[i].0;
-            let coords = self.coords(i);
-            let (xi, x) = invert(ct, &coords, p, true);
+            let (xs, n) = self.coords(i);
+            let (xi, x) = invert(ct, &xs[..n], p, true);
             let d = shape::norm(shape::sub(x, p));
             if best
                 .as_ref()
@@ -262,10 +295,10 @@ fn clamp(ct: CellType, xi: &mut [f64; 3]) {
 fn invert(ct: CellType, coords: &[[f64; 3]], p: [f64; 3], project: bool) -> ([f64; 3], [f64; 3]) {
     let d = ct.dim();
     let mut xi = shape::reference_centre(ct);
-    let mut x = shape::map_point(ct, coords, xi);
+    let refs = ct.reference_nodes();
+    let (mut x, mut j) = shape::map_and_jacobian(ct, &refs, coords, xi);
     for _ in 0..30 {
         let r = shape::sub(p, x);
-        let j = shape::jacobian(ct, coords, xi);
         // normal equations (JᵀJ) δ = Jᵀ r, d ≤ 3
         let mut a = [[0.0; 3]; 3];
         let mut b = [0.0; 3];
@@ -291,7 +324,7 @@ fn invert(ct: CellType, coords: &[[f64; 3]], p: [f64; 3], project: bool) -> ([f6
         }
         let step: f64 = (0..d).map(|k| (next[k] - xi[k]).abs()).fold(0.0, f64::max);
         xi = next;
-        x = shape::map_point(ct, coords, xi);
+        (x, j) = shape::map_and_jacobian(ct, &refs, coords, xi);
         if step < 1e-13 {
             break;
         }

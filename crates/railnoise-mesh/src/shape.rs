@@ -37,13 +37,18 @@ fn lagrange2(x: f64, node: f64) -> (f64, f64) {
 
 /// Evaluate the shape functions of `ct` at local coordinates `xi`.
 pub fn shape(ct: CellType, xi: [f64; 3]) -> ShapeValues {
+    shape_with(ct, &ct.reference_nodes(), xi)
+}
+
+/// [`shape`] with the reference nodes `refs = ct.reference_nodes()` computed once by the
+/// caller (Newton loops evaluate many points of one cell type).
+pub fn shape_with(ct: CellType, refs: &[[f64; 3]], xi: [f64; 3]) -> ShapeValues {
     use CellType::*;
     let mut s = ShapeValues {
         n: ct.n_nodes(),
         values: [0.0; MAX_NODES],
         gradients: [[0.0; 3]; MAX_NODES],
     };
-    let refs = ct.reference_nodes();
     match ct {
         Line2 | Quad4 | Hex8 | Line3 | Quad9 | Hex27 => {
             let d = ct.dim();
@@ -221,6 +226,30 @@ pub fn map_point(ct: CellType, coords: &[[f64; 3]], xi: [f64; 3]) -> [f64; 3] {
         }
     }
     x
+}
+
+/// x(ξ) and the Jacobian columns ∂x/∂ξ_k (k < dim) from one shape evaluation; `refs` is
+/// `ct.reference_nodes()`.
+pub fn map_and_jacobian(
+    ct: CellType,
+    refs: &[[f64; 3]],
+    coords: &[[f64; 3]],
+    xi: [f64; 3],
+) -> ([f64; 3], [[f64; 3]; 3]) {
+    let s = shape_with(ct, refs, xi);
+    let mut x = [0.0; 3];
+    let mut j = [[0.0; 3]; 3];
+    for i in 0..s.n.min(coords.len()) {
+        for m in 0..3 {
+            x[m] += s.values[i] * coords[i][m];
+        }
+        for k in 0..ct.dim() {
+            for m in 0..3 {
+                j[k][m] += s.gradients[i][k] * coords[i][m];
+            }
+        }
+    }
+    (x, j)
 }
 
 /// Jacobian columns ∂x/∂ξ_k (k < dim) at `xi`.

@@ -126,3 +126,34 @@ fn surface_transfer_between_non_conforming_meshes_converges() {
     let bad = Transfer::to_points(&fine, &["outer"], &[[0.0; 3]]).unwrap();
     assert!(bad.apply(&[1.0; 3]).is_err());
 }
+
+#[test]
+fn from_cells_locates_like_new_and_rejects_bad_cells() {
+    let x = Axis::uniform(0.0, 1.0, 2).unwrap();
+    let mesh = box_mesh(&x, &x, &x, CellType::Tet10, "air").unwrap();
+    let cells: Vec<(CellType, Vec<usize>)> = mesh
+        .cells()
+        .map(|c| (c.cell_type, c.nodes.to_vec()))
+        .collect();
+    let a = PointLocator::new(&mesh).unwrap();
+    let b = PointLocator::from_cells(mesh.nodes.clone(), cells.clone()).unwrap();
+    for p in [[0.1, 0.2, 0.3], [0.9, 0.5, 0.05], [0.5, 0.5, 0.5]] {
+        let (la, lb) = (a.locate(p).unwrap(), b.locate(p).unwrap());
+        assert_eq!(la.cell, lb.cell);
+        assert!((0..3).all(|k| (la.point[k] - p[k]).abs() < 1e-12));
+    }
+    let mut bad = cells.clone();
+    bad[3].1[2] = mesh.nodes.len();
+    match PointLocator::from_cells(mesh.nodes.clone(), bad) {
+        Err(railnoise_mesh::MeshError::NodeIndexOutOfRange { cell: 3, node, .. }) => {
+            assert_eq!(node, mesh.nodes.len())
+        }
+        other => panic!("expected NodeIndexOutOfRange, got {other:?}"),
+    }
+    let mut short = cells;
+    short[0].1.pop();
+    assert!(matches!(
+        PointLocator::from_cells(mesh.nodes.clone(), short),
+        Err(railnoise_mesh::MeshError::OutOfRange { .. })
+    ));
+}
