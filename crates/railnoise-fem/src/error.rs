@@ -117,6 +117,30 @@ pub enum FemError {
     /// A failure inside faer (allocation, index overflow).
     #[error("sparse linear algebra failed: {0}")]
     Backend(String),
+    /// MUMPS returned a negative INFOG(1) (feature `mumps`).
+    #[error("MUMPS {phase} failed: INFOG(1) = {code} ({meaning}), INFOG(2) = {detail}")]
+    Mumps {
+        /// The phase: analysis, factorisation, solve, MPI initialisation.
+        phase: String,
+        /// INFOG(1) (or the MPI error code).
+        code: i32,
+        /// INFOG(2): the detail MUMPS gives with the code.
+        detail: i32,
+        /// MUMPS's meaning of the code.
+        meaning: String,
+    },
+    /// An option value whose backend is not compiled into this build.
+    #[error("{option} = {value:?} needs railnoise built with the `{feature}` feature: {how}")]
+    FeatureDisabled {
+        /// The option.
+        option: String,
+        /// The value chosen.
+        value: String,
+        /// The Cargo feature that provides it.
+        feature: String,
+        /// How to enable it.
+        how: String,
+    },
     /// The mesh failed its structural check.
     #[error("mesh: {0}")]
     Mesh(String),

@@ -124,6 +124,53 @@
 //! solver into each rayon worker (the symbolic part is shared through an
 //! `Arc`) and build it with `.with_parallelism(Par::Seq)`.
 //!
+//! ## MUMPS backend (`MumpsLu`, feature `mumps`, off by default)
+//!
+//! `MumpsLu` is MUMPS 5.5's multifrontal LU (CERFACS/Inria et al.; CeCILL-C
+//! licence, LGPL-compatible, linked dynamically) as a [`LinearSolver`] for
+//! [`c64`] (`zmumps`) and `f64` (`dmumps`). Build: Debian's `libmumps-dev`
+//! (the MPI build, which pulls Open MPI) and `libopenmpi-dev`, then
+//! `cargo build --features mumps`; without the feature nothing of it is
+//! compiled and the default build needs only Rust. [`SolverBackend`]
+//! (`faer_lu` default, `mumps { out_of_core, ranks }`, serde) selects it in
+//! the Helmholtz and coupled solves; choosing `mumps` in a build without the
+//! feature is [`FemError::FeatureDisabled`], naming the option and the packages.
+//!
+//! * **FFI**: MUMPS's instance struct (`ZMUMPS_STRUC_C`) changes layout between
+//!   versions, so it never crosses into Rust: a C shim (`src/mumps/shim.c`,
+//!   compiled by `cc` from the build script, only with the feature) is built
+//!   against the installed headers and exposes an opaque pointer and setters
+//!   (no bindgen, no libclang; a `_Static_assert` pins 32-bit `MUMPS_INT`). The
+//!   `unsafe` code is confined to `src/mumps/ffi.rs`.
+//! * **Phases**: `analyse` = JOB −1 (SYM 0, or 2 with
+//!   `MumpsOptions::symmetric`: lower triangle, LDLᵀ, checked Aᵀ = A) and
+//!   JOB 1 once per pattern; `factorise` = JOB 2 only, so a band's frequencies
+//!   reuse the analysis; `solve_many_in_place` = JOB 3 with dense column-major
+//!   right-hand sides (NRHS = n_rhs, LRHS = n); Drop = JOB −2. Indices 1-based.
+//! * **ICNTLs**: 1–4 silence the output (errors come back through INFOG);
+//!   5 = 0 assembled input; 18 = 0 centralised on one rank, 18 = 3 distributed
+//!   assembled input on several (each rank passes a contiguous block of CSC
+//!   columns of about nnz/ranks entries); 22 = 1 out-of-core with OOC_TMPDIR
+//!   (`MumpsOptions::ooc_tmpdir`, else `MUMPS_OOC_TMPDIR` or `/tmp`);
+//!   14 the workspace relaxation (MUMPS's default; INFOG(1) −8/−9/−17/−20 retry
+//!   the factorisation once with max(2·ICNTL(14), ICNTL(14) + 40)). Ordering,
+//!   scaling and pivoting stay MUMPS's defaults (ICNTL(7) automatic).
+//! * **Errors**: INFOG(1) < 0 is [`FemError::Mumps`] with the phase, INFOG(1),
+//!   INFOG(2) and MUMPS's meaning (`mumps_error_meaning`); −10 (numerically
+//!   singular) and −6 (structurally singular) are [`FemError::SingularSystem`].
+//!   After the analysis the estimated memory per rank (INFOG(16), out-of-core
+//!   INFOG(26)) is checked against `railnoise_core::check_memory`.
+//! * **MPI**: the parallel library needs MPI even on one rank. On first use the
+//!   shim calls `MPI_Init_thread(MPI_THREAD_SERIALIZED)` unless the application
+//!   initialised MPI (e.g. through rsmpi, in which case it also finalises); it
+//!   registers `MPI_Finalize` at exit otherwise. A plain run is an Open MPI
+//!   singleton. All MUMPS and MPI calls of a process go through one lock.
+//!   [`MumpsRanks::This`] (default) factorises on `MPI_COMM_SELF` — each rank
+//!   its own system, as when ranks split bands; [`MumpsRanks::All`] on
+//!   `MPI_COMM_WORLD` — every rank makes the same calls with the same matrix,
+//!   the right-hand sides are read on rank 0 and the solution is broadcast.
+//!   The communicator reaches Fortran through `MPI_Comm_c2f`.
+//!
 //! ## Cost and its growth with the DOFs N
 //!
 //! * Pattern: O(nnz log) once. nnz(A) ≈ 27 N for P2 tetrahedra (scalar).
@@ -241,16 +288,29 @@
 //! * Face-set assembly runs on one thread (surfaces are small next to the
 //!   volume).
 //! * Multipoint constraint weights are real; inhomogeneities may be complex.
-//! * No distributed memory; the conditioning probe costs one extra solve per
+//! * MUMPS (`MumpsLu`): only Debian's 5.5 MPI build is wired (the build
+//!   script links `zmumps`, `dmumps`, `mumps_common`, `mpi`; other locations via
+//!   `MUMPS_INCLUDE_DIR`/`MUMPS_LIB_DIR`/`MPI_INCLUDE_DIR`/`MPI_LIB_DIR`). With
+//!   [`MumpsRanks::All`] every rank still assembles the whole matrix and passes
+//!   its share (no distributed assembly), and the right-hand sides and solution
+//!   are centralised on rank 0 and broadcast; the analysis is sequential
+//!   (ICNTL(28) default, no ParMETIS/PT-Scotch). One MUMPS call at a time per
+//!   process (MPI serialised), so rayon workers do not factorise in parallel
+//!   through MUMPS; use ranks. The memory check uses MUMPS's per-rank estimate
+//!   and does not add up ranks sharing one node.
+//! * faer's solvers have no distributed memory (MUMPS has); the conditioning probe costs one extra solve per
 //!   factorisation (switch it off with `with_probe(None)` once a model is
 //!   known to be well posed).
 
 mod assembly;
+mod backend;
 mod constraints;
 mod element;
 mod error;
 mod kernels;
 mod mtx;
+#[cfg(feature = "mumps")]
+mod mumps;
 mod norms;
 mod ordering;
 mod quadrature;
@@ -262,6 +322,7 @@ mod values;
 pub mod verification;
 
 pub use assembly::{Assembler, Cell, CellKernel, CellLoad, Face, FaceKernel, FaceLoad};
+pub use backend::{MumpsRanks, SolverBackend};
 pub use constraints::Constraints;
 pub use element::{ElementType, Shape, MAX_NODES};
 pub use error::FemError;
@@ -270,6 +331,8 @@ pub use mtx::{
     read_matrix_market, read_vector_market, write_matrix_market, write_system_export,
     write_vector_market, ExportData, ExportEntry, ExportFrequency,
 };
+#[cfg(feature = "mumps")]
+pub use mumps::{mumps_error_meaning, MumpsLu, MumpsOptions, MumpsScalar};
 pub use norms::{error_norms, interpolate, rate, ErrorNorms};
 pub use ordering::{
     check_permutation, metis_ordering, nested_dissection, nested_dissection_csc, FillOrdering,

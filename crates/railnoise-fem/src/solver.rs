@@ -70,11 +70,36 @@ pub trait LinearSolver<T: Scalar>: Send + Sync {
     fn name(&self) -> &'static str;
 }
 
+/// A boxed solver (e.g. from [`crate::SolverBackend::complex_solver`]) is a solver.
+impl<T: Scalar, S: LinearSolver<T> + ?Sized> LinearSolver<T> for Box<S> {
+    fn analyse(&mut self, pattern: &SparsityPattern) -> Result<(), FemError> {
+        (**self).analyse(pattern)
+    }
+    fn factorise(&mut self, a: &SparseMatrix<T>) -> Result<(), FemError> {
+        (**self).factorise(a)
+    }
+    fn solve_in_place(&self, b: &mut [T]) -> Result<(), FemError> {
+        (**self).solve_in_place(b)
+    }
+    fn solve_many_in_place(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
+        (**self).solve_many_in_place(b, n_rhs)
+    }
+    fn n(&self) -> usize {
+        (**self).n()
+    }
+    fn stats(&self) -> SolverStats {
+        (**self).stats()
+    }
+    fn name(&self) -> &'static str {
+        (**self).name()
+    }
+}
+
 /// Default relative error bound of the conditioning probe (see
 /// [`SparseLu::with_probe`]).
 pub const DEFAULT_PROBE_TOLERANCE: f64 = 1e-4;
 
-fn check_rhs(n: usize, len: usize, n_rhs: usize) -> Result<(), FemError> {
+pub(crate) fn check_rhs(n: usize, len: usize, n_rhs: usize) -> Result<(), FemError> {
     if n_rhs == 0 || len != n * n_rhs {
         return Err(FemError::SizeMismatch {
             what: format!("right-hand sides ({n_rhs} column(s) of length {n})"),
@@ -85,7 +110,7 @@ fn check_rhs(n: usize, len: usize, n_rhs: usize) -> Result<(), FemError> {
     Ok(())
 }
 
-fn check_pattern(
+pub(crate) fn check_pattern(
     analysed: &Option<Arc<SparsityPattern>>,
     a: &SparseMatrix<impl Scalar>,
 ) -> Result<(), FemError> {
@@ -114,7 +139,7 @@ fn check_pattern(
 
 /// A deterministic probe vector with entries in [1, 2).
 /// A non-finite entry in a solution means a (numerically) singular factor.
-fn finite_solution<T: Scalar>(b: &[T], n: usize) -> Result<(), FemError> {
+pub(crate) fn finite_solution<T: Scalar>(b: &[T], n: usize) -> Result<(), FemError> {
     match b.iter().position(|v| !v.finite()) {
         Some(i) => Err(FemError::SingularSystem {
             n,

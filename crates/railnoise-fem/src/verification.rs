@@ -304,3 +304,80 @@ pub fn cube_space(element: ElementType, n: usize, distortion: f64) -> Result<FeS
     }
     Ok(s)
 }
+
+/// The complex Helmholtz system A(k) = K − k²M + ik B of the unit cube with P2
+/// tetrahedra and an impedance (ρc) condition on the whole boundary (B: boundary
+/// mass): complex-symmetric, non-Hermitian, non-singular for real k > 0. Used to
+/// check solver backends against each other.
+#[derive(Debug, Clone)]
+pub struct ImpedanceCube {
+    /// Stiffness ∫∇u·∇v.
+    pub k: crate::SparseMatrix<f64>,
+    /// Mass ∫uv.
+    pub m: crate::SparseMatrix<f64>,
+    /// Boundary mass ∫_Γ uv.
+    pub b: crate::SparseMatrix<f64>,
+}
+
+impl ImpedanceCube {
+    /// `n` cube cells per side (6n³ P2 tetrahedra, (2n + 1)³ DOFs).
+    pub fn new(n: usize) -> Result<ImpedanceCube, FemError> {
+        let space = unit_cube(n, Family::Tet, 1)?.to_quadratic(false)?;
+        let asm = Assembler::new(&space)?;
+        let k = asm.matrix(&space, &Laplace { coefficient: 1.0 })?;
+        let m = asm.matrix(&space, &Mass { coefficient: 1.0 })?;
+        let mut b = asm.zero_matrix::<f64>();
+        asm.add_face_matrix(
+            &space,
+            "boundary",
+            &crate::FaceMass { coefficient: 1.0 },
+            &mut b,
+        )?;
+        Ok(ImpedanceCube { k, m, b })
+    }
+
+    /// Unknowns.
+    pub fn n(&self) -> usize {
+        self.k.n()
+    }
+
+    /// The shared pattern.
+    pub fn pattern(&self) -> &std::sync::Arc<crate::SparsityPattern> {
+        self.k.pattern()
+    }
+
+    /// A(k); with `skew`, plus 0.3i on every strictly upper entry, which makes
+    /// it unsymmetric (for the LU paths).
+    pub fn system(
+        &self,
+        wavenumber: f64,
+        skew: bool,
+    ) -> Result<crate::SparseMatrix<c64>, FemError> {
+        let mut a = crate::SparseMatrix::<c64>::zeros(self.k.pattern().clone());
+        a.set_linear_combination(&[
+            (c64::new(1.0, 0.0), &self.k),
+            (c64::new(-wavenumber * wavenumber, 0.0), &self.m),
+            (c64::new(0.0, wavenumber), &self.b),
+        ])?;
+        if skew {
+            let p = self.k.pattern().clone();
+            let cp = p.col_ptr();
+            let v = a.values_mut();
+            for j in 0..p.n() {
+                for (q, &i) in p.column(j).iter().enumerate() {
+                    if i < j {
+                        v[cp[j] + q] += c64::new(0.0, 0.3);
+                    }
+                }
+            }
+        }
+        Ok(a)
+    }
+
+    /// A deterministic set of `n_rhs` right-hand sides (column-major).
+    pub fn rhs(&self, n_rhs: usize) -> Vec<c64> {
+        (0..self.n() * n_rhs)
+            .map(|i| c64::new(((i * 37) % 101) as f64 / 101.0 - 0.5, ((i * 11) % 7) as f64))
+            .collect()
+    }
+}
