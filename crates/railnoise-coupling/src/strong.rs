@@ -32,7 +32,7 @@ use std::sync::Arc;
 
 use railnoise_core::c64;
 use railnoise_fem::{
-    FaceValues, FeSpace, LinearSolver, Par, QuadratureRule, SparseLu, SparseMatrix,
+    FaceValues, FeSpace, LinearSolver, Par, QuadratureRule, SolverBackend, SparseLu, SparseMatrix,
     SparsityPattern, MAX_NODES,
 };
 use railnoise_helmholtz::model::{AcousticModel, Solution};
@@ -311,6 +311,19 @@ impl StrongCoupling {
         Ok(s)
     }
 
+    /// A solver of the configured `backend` (faer's LU by default, MUMPS with
+    /// railnoise-fem's `mumps` feature) with the symbolic analysis of the pattern done;
+    /// pass it to the solves like the faer one.
+    pub fn analysed_solver_with(
+        &self,
+        par: Par,
+        backend: &SolverBackend,
+    ) -> Result<Box<dyn LinearSolver<c64>>, CouplingError> {
+        let mut s = backend.complex_solver(par)?;
+        s.analyse(&self.pattern)?;
+        Ok(s)
+    }
+
     /// The monolithic matrix at `frequency_hz`.
     pub fn matrix(
         &self,
@@ -348,7 +361,7 @@ impl StrongCoupling {
         frequency_hz: f64,
         structure_load: &[c64],
         fluid_rhs: &[c64],
-        solver: &mut SparseLu<c64>,
+        solver: &mut (impl LinearSolver<c64> + ?Sized),
     ) -> Result<CoupledSolution, CouplingError> {
         let red = &assembled.reduction;
         if structure_load.len() != red.n_full() {

@@ -381,3 +381,51 @@ impl ImpedanceCube {
             .collect()
     }
 }
+
+/// Run the calling test binary's test `name` (an `#[ignore]`d worker) under `mpirun -np
+/// <ranks>` (Open MPI, as root, oversubscribed) and return its output: `Ok(None)` (with
+/// a note on stderr) when `mpirun` is not installed, `Err(output)` when the run fails or
+/// the worker did not run. Test support for the MPI cases of the `mumps` feature.
+pub fn mpirun_self(name: &str, ranks: usize) -> Result<Option<String>, String> {
+    use std::process::Command;
+    if Command::new("mpirun").arg("--version").output().is_err() {
+        eprintln!("note: mpirun not found; the {ranks}-rank case {name} is skipped");
+        return Ok(None);
+    }
+    let exe = std::env::current_exe().map_err(|e| format!("the test binary's path: {e}"))?;
+    let mut cmd = Command::new("mpirun");
+    // this process may be an MPI singleton already: its Open MPI/PMIx variables would
+    // make mpirun's children join it instead of starting fresh
+    for (k, _) in std::env::vars_os() {
+        let k = k.to_string_lossy().into_owned();
+        if k.starts_with("OMPI_") || k.starts_with("PMIX_") || k.starts_with("OPAL_") {
+            cmd.env_remove(k);
+        }
+    }
+    let out = cmd
+        .args(["--allow-run-as-root", "--oversubscribe", "-np"])
+        .arg(ranks.to_string())
+        .arg(&exe)
+        .args([
+            name,
+            "--exact",
+            "--ignored",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        // containers often forbid the cross-memory attach of Open MPI's shared-memory transport
+        .env("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
+        .output()
+        .map_err(|e| format!("mpirun does not start: {e}"))?;
+    let text = format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    if !out.status.success() || !text.contains("1 passed") {
+        return Err(format!(
+            "mpirun -np {ranks} {name} failed or ran no test:\n{text}"
+        ));
+    }
+    Ok(Some(text))
+}

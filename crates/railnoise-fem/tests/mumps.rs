@@ -283,7 +283,9 @@ mod with_mumps {
     /// assembled input); skipped with a note when `mpirun` is not installed.
     #[test]
     fn two_mpi_ranks_match_faer() {
-        let Some(out) = super::common::mpirun_self("with_mumps::rank_worker", 2) else {
+        let Some(out) =
+            railnoise_fem::verification::mpirun_self("with_mumps::rank_worker", 2).unwrap()
+        else {
             return;
         };
         assert!(out.contains("ranks 2,"), "{out}");

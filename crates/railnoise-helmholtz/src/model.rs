@@ -8,7 +8,7 @@ use std::time::Instant;
 use railnoise_core::{c64, Air};
 use railnoise_fem::{
     AcousticSource, Assembler, ElementType, FaceMass, FeSpace, Laplace, LinearSolver, Mass, Par,
-    QuadratureRule, SparseLu, SparseMatrix, SparsityPattern,
+    QuadratureRule, SolverBackend, SparseLu, SparseMatrix, SparsityPattern,
 };
 use railnoise_mesh::Mesh;
 use rayon::prelude::*;
@@ -338,13 +338,26 @@ impl AcousticModel {
         Ok(s)
     }
 
+    /// A solver of the configured `backend` (faer's LU by default, MUMPS with
+    /// railnoise-fem's `mumps` feature) with the symbolic analysis of the pattern done;
+    /// pass it to the solves like the faer one.
+    pub fn analysed_solver_with(
+        &self,
+        par: Par,
+        backend: &SolverBackend,
+    ) -> Result<Box<dyn LinearSolver<c64>>, HelmholtzError> {
+        let mut s = backend.complex_solver(par)?;
+        s.analyse(&self.pattern)?;
+        Ok(s)
+    }
+
     /// Solve at `frequency_hz` for the sum of `sources`, reusing `solver`'s
     /// symbolic factorisation.
     pub fn solve(
         &self,
         frequency_hz: f64,
         sources: &[&dyn AcousticSource],
-        solver: &mut SparseLu<c64>,
+        solver: &mut (impl LinearSolver<c64> + ?Sized),
     ) -> Result<Solution, HelmholtzError> {
         let h = self.harmonic(frequency_hz)?;
         let t = Instant::now();

@@ -24,7 +24,7 @@ use std::time::Instant;
 use railnoise_core::{c64, Air};
 use railnoise_fem::{
     Assembler, Cell, CellKernel, Constraints, ElementType, FeSpace, FeValues, FemError, Laplace,
-    LinearSolver, Mass, Par, QuadratureRule, SparseLu, SparseMatrix,
+    LinearSolver, Mass, Par, QuadratureRule, SolverBackend, SparseLu, SparseMatrix,
 };
 use railnoise_mesh::profile::{triangulate, TriangulateOptions};
 use railnoise_mesh::{Mesh, PointLocator as MeshLocator};
@@ -303,6 +303,19 @@ impl ReducedModel {
         Ok(s)
     }
 
+    /// A solver of the configured `backend` (faer's LU by default, MUMPS with
+    /// railnoise-fem's `mumps` feature) with the symbolic analysis of the pattern done;
+    /// pass it to the solves like the faer one.
+    pub fn analysed_solver_with(
+        &self,
+        par: Par,
+        backend: &SolverBackend,
+    ) -> Result<Box<dyn LinearSolver<c64>>, HelmholtzError> {
+        let mut s = backend.complex_solver(par)?;
+        s.analyse(self.k.pattern())?;
+        Ok(s)
+    }
+
     /// A = K + n²K_n + ikC − k²M into `a` (the model's pattern).
     pub fn fill_system(&self, k: c64, order: usize, a: &mut SparseMatrix<c64>) {
         let n2 = (order * order) as f64;
@@ -331,7 +344,7 @@ impl ReducedModel {
         order: usize,
         rhs: &mut [c64],
         n_rhs: usize,
-        solver: &mut SparseLu<c64>,
+        solver: &mut (impl LinearSolver<c64> + ?Sized),
     ) -> Result<(), HelmholtzError> {
         let n = self.n_dofs();
         if rhs.len() != n * n_rhs {
