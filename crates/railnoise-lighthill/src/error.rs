@@ -37,6 +37,37 @@ pub enum LighthillError {
         /// The limit.
         limit_bytes: u64,
     },
+    /// A file could not be read.
+    #[error("cannot read {path}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A file of an external LES is malformed.
+    #[error("{path}:{line}: expected {expected}, found {found}")]
+    Parse {
+        /// The file.
+        path: String,
+        /// Line (1-based; 0 when unknown).
+        line: usize,
+        /// What the reader expected.
+        expected: String,
+        /// What it found.
+        found: String,
+    },
+    /// A valid input this reader does not support.
+    #[error("{path}: {what} are not supported; {hint}")]
+    Unsupported {
+        /// The file.
+        path: String,
+        /// What is not supported.
+        what: String,
+        /// How to get a supported file.
+        hint: String,
+    },
     /// From the finite-element layer.
     #[error("finite elements")]
     Fem(#[from] railnoise_fem::FemError),

@@ -96,6 +96,44 @@
 //! closed form is Müller & Obermeier's rotating quadrupole
 //! p̂ = −iρΓ⁴/(64π³r₀⁴c²) H₂⁽²⁾(kr) e^{−2iθ} ([`exact::corotating_pair`]).
 //!
+//! ## External LES ([`external`], [`openfoam`], [`vtk_series`])
+//!
+//! For flows larger than one machine, the velocity time series of another solver (OpenFOAM
+//! on MPI, say) feeds the same chain. Two readers implement [`VelocitySeries`] (sample
+//! positions, times, one step read at a time, so memory holds one step):
+//!
+//! * [`OpenFoamCase`]: the time directories with a `U` file, sorted numerically; the cell
+//!   centres from `postProcess -func writeCellCentres` (`0/C`, `constant/C` or the first
+//!   time's `C`; `constant/polyMesh` is not read). ASCII `volVectorField`s with
+//!   `internalField uniform (a b c)`, `nonuniform List<vector> N (...)` or `N{(a b c)}`;
+//!   binary and compressed files are refused with what to set (`writeFormat ascii`,
+//!   `writeCompression off`); malformed files name the file, the line and what was
+//!   expected ([`LighthillError::Parse`]).
+//! * [`VtuSeries`]: a `.pvd` collection of `.vtu` files (as `foamToVTK` writes them), the
+//!   array `U` as cell data (at the cells' vertex averages) or point data; ASCII, inline
+//!   base64 and appended raw or base64 data, Int/UInt/Float of 8–64 bits, either byte
+//!   order; compressed data and multi-piece files are refused.
+//!
+//! Both require **equally spaced times** (each step within 10⁻⁶ of the first; the error
+//! names the two directories or files where the spacing changes); [`feed`] re-bases the
+//! times to t₀ + mΔt with the mean step, so six-digit directory names do not reach the DFT.
+//! A [`Frame`] permutes the series' axes into the project's (`yxz`: the series' x–z plane
+//! becomes the acoustic slab's y–z plane).
+//!
+//! **Resampling: nearest sample** ([`NearestResampler`]). Each cell centre of the
+//! accumulator's structured LES grid takes the velocity of the nearest sample, found once
+//! with the mesh crate's `PointCloudLocator` (an R-tree: O(N log N) to build, O(M log N)
+//! for the M grid centres), then one gather per step. Why not inverse-distance or a
+//! feed at scattered points: the accumulator's derivatives ∂_jT̂_ij and the trilinear
+//! mapping are built on the structured grid, and nearest-sample keeps the finite-volume
+//! solution's own cell values (no smoothing of the velocity, whose square is the source).
+//! Its error for a smooth field is |Δu| ≤ |∇u|·d, d the distance to the nearest sample
+//! (≤ half a sample cell's diagonal; 0 where the grid's centres are the samples), so
+//! |ΔT_ij| ≤ ρ(2|u||Δu| + |Δu|²) and per bin |ΔT̂| ≤ (power scale)·(N/2)·max|ΔT| (tested;
+//! the largest d is reported). Choose the source grid at or below the LES's spacing; a
+//! centre farther than `max_gap` from every sample (outside the LES, inside a body) is
+//! an error.
+//!
 //! ## Cost
 //!
 //! * Accumulation: per sample, cells × bins × 6 complex multiply-adds per open block
@@ -125,7 +163,9 @@
 //!   the interpolation is trilinear and the derivatives second order.
 //! * Errors inside `FlowObserver::observe` are reported as `FlowError::Inconsistent` with
 //!   this crate's message (the flow crate's trait fixes the error type).
-//! * No reader for external (OpenFOAM, VTK) velocity series yet; no wall model, so the
+//! * External series: ASCII OpenFOAM fields only (no binary, no compressed, no
+//!   decomposed `processor*` directories: reconstruct first); VTU without compression;
+//!   nearest-sample resampling is first order in the sample spacing. No wall model, so the
 //!   LES's resolved cut-off (railnoise-flow's `WheelRailCase::resolution`) bounds the bins.
 //! * The seed's aero stage (LES → accumulator → BandSolver in `railnoise run`) is not
 //!   wired in yet.
@@ -134,13 +174,19 @@ mod accumulator;
 pub mod domain;
 mod error;
 pub mod exact;
+pub mod external;
 mod mapping;
+pub mod openfoam;
 mod region;
 pub mod verify;
+pub mod vtk_series;
 mod welch;
 
 pub use accumulator::{BlockSpectrum, LighthillAccumulator, Tensor6};
 pub use error::LighthillError;
+pub use external::{feed, FeedReport, Frame, NearestResampler, VelocitySeries};
 pub use mapping::{divergence, LighthillSource, SourceMapping};
+pub use openfoam::OpenFoamCase;
 pub use region::{tukey, SourceRegion};
+pub use vtk_series::{Association, VtuSeries};
 pub use welch::WelchPlan;

@@ -101,7 +101,8 @@
 //!   outward-oriented; [`Mesh::face_set_geometry`] gives centroids, unit normals and areas.
 //! * [`PointLocator`]: an R-tree (rstar) of cell bounding boxes; `locate` inverts the
 //!   isoparametric map by Newton's method and returns the cell and local coordinates;
-//!   `closest` projects onto surface cells. [`Transfer`] is the resulting sparse
+//!   `closest` projects onto surface cells. [`PointCloudLocator`]: the nearest of a cloud of
+//!   sample points (cell centres of an external LES), on the same R-tree. [`Transfer`] is the resulting sparse
 //!   interpolation operator from one surface's nodes to another's (non-conforming
 //!   structure–air coupling): build once, apply at every frequency.
 //!
@@ -152,7 +153,7 @@ pub use generate::{
     SphereSector, WavelengthSizing,
 };
 pub use gmsh::{read_msh, write_msh};
-pub use locate::{Location, PointLocator, Transfer};
+pub use locate::{Location, PointCloudLocator, PointLocator, Transfer};
 pub use mesh::{BadCell, CellBlock, CellRef, FaceSet, Mesh, NodeSet, Region, ValidationReport};
 pub use profile::{
     chn60_profile, crh3_wheel_profile, extrude_x, revolve_about_y, section_properties, sweep,

@@ -208,6 +208,59 @@ impl PointLocator {
     }
 }
 
+/// The nearest of a cloud of sample points (the cell centres of a finite-volume mesh, the
+/// points of a VTU file): the same R-tree as [`PointLocator`], for samples without cells.
+/// Building is O(N log N), each query O(log N).
+#[derive(Debug)]
+pub struct PointCloudLocator {
+    tree: RTree<GeomWithData<[f64; 3], usize>>,
+    len: usize,
+}
+
+impl PointCloudLocator {
+    /// Index `points` (their order is the index returned by [`Self::nearest`]).
+    pub fn new(points: &[[f64; 3]]) -> Result<Self, MeshError> {
+        if let Some((node, p)) = points
+            .iter()
+            .enumerate()
+            .find(|(_, p)| p.iter().any(|x| !x.is_finite()))
+        {
+            return Err(MeshError::NonFiniteNode { node, coords: *p });
+        }
+        let entries = points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| GeomWithData::new(*p, i))
+            .collect();
+        Ok(PointCloudLocator {
+            tree: RTree::bulk_load(entries),
+            len: points.len(),
+        })
+    }
+
+    /// Number of indexed points.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Is the index empty?
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The index of the point nearest to `p` and its distance; `None` for an empty index
+    /// or a non-finite `p`.
+    pub fn nearest(&self, p: [f64; 3]) -> Option<(usize, f64)> {
+        if p.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        self.tree
+            .nearest_neighbor_iter_with_distance_2(&p)
+            .next()
+            .map(|(e, d2)| (e.data, d2.sqrt()))
+    }
+}
+
 fn bbox(nodes: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
