@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use std::time::Instant;
 
 use railnoise_core::{c64, Air, Receiver};
-use railnoise_fem::{FeSpace, LinearSolver, Par, SparseLu, SparseMatrix};
+use railnoise_fem::{FeSpace, LinearSolver, Par, SolverBackend, SparseMatrix};
 use railnoise_helmholtz::infinite::Envelope;
 use railnoise_helmholtz::model::{AcousticModel, InfiniteBoundary, ModelSpec, Solution};
 use railnoise_mesh::profile::wheel_dims;
@@ -484,7 +484,7 @@ pub struct AirDomain {
     pub build_s: f64,
     /// Timing of the last band.
     pub last: SolveStats,
-    solver: SparseLu<c64>,
+    solver: Box<dyn LinearSolver<c64>>,
     receivers: Vec<Receiver>,
 }
 
@@ -498,6 +498,28 @@ impl AirDomain {
         air: Air,
         ie_order: usize,
         receivers: Vec<Receiver>,
+    ) -> Result<Self, FeChainError> {
+        Self::with_backend(
+            level,
+            mesh,
+            g,
+            air,
+            ie_order,
+            receivers,
+            &SolverBackend::FaerLu,
+        )
+    }
+
+    /// [`AirDomain::new`] with the sparse direct solver `backend` (the scenario's
+    /// `acoustic_domain.solver`).
+    pub fn with_backend(
+        level: usize,
+        mesh: Mesh,
+        g: &AirGeometry,
+        air: Air,
+        ie_order: usize,
+        receivers: Vec<Receiver>,
+        backend: &SolverBackend,
     ) -> Result<Self, FeChainError> {
         let t0 = Instant::now();
         let (h_max, h_near) = edge_sizes(&mesh, 0.5)?;
@@ -513,7 +535,7 @@ impl AirDomain {
             }),
         };
         let model = AcousticModel::new(space, spec)?;
-        let solver = model.analysed_solver(Par::rayon(0))?;
+        let solver = model.analysed_solver_with(Par::rayon(0), backend)?;
         Ok(AirDomain {
             level,
             mesh,

@@ -551,13 +551,14 @@ fn build_level(
     for _ in 0..level {
         mesh = domain::refine(&mesh, g)?.0;
     }
-    let domain = AirDomain::new(
+    let domain = AirDomain::with_backend(
         level,
         mesh,
         g,
         s.air,
         s.acoustic_domain.infinite_element_order as usize,
         receivers,
+        &s.acoustic_domain.solver.backend(),
     )?;
     let space = domain.model.space();
     let maps = [

@@ -191,3 +191,48 @@ impl From<ContactFilterChoice> for String {
         }
     }
 }
+
+/// `acoustic_domain.solver`: the sparse direct solver of the acoustic FE systems.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AcousticSolverChoice {
+    /// faer's sparse LU, in RAM (pure Rust): the default.
+    #[default]
+    Faer,
+    /// MUMPS's LU in RAM (a build with `--features mumps`), one system per process.
+    Mumps,
+    /// MUMPS's LU with the factors on disk (`MUMPS_OOC_TMPDIR`, else `/tmp`).
+    MumpsOutOfCore,
+}
+
+impl AcousticSolverChoice {
+    /// The TOML name.
+    pub fn name(self) -> &'static str {
+        match self {
+            AcousticSolverChoice::Faer => "faer",
+            AcousticSolverChoice::Mumps => "mumps",
+            AcousticSolverChoice::MumpsOutOfCore => "mumps-out-of-core",
+        }
+    }
+
+    /// True for the default (the key is then left out of a written scenario, so the
+    /// scenario's text and its stage hashes do not change).
+    pub fn is_default(&self) -> bool {
+        *self == AcousticSolverChoice::Faer
+    }
+
+    /// The fem backend. MUMPS factorises each system on its own process
+    /// (`MumpsRanks::This`): MPI ranks of a run split the bands between them.
+    pub fn backend(self) -> railnoise_fem::SolverBackend {
+        use railnoise_fem::{MumpsRanks, SolverBackend};
+        match self {
+            AcousticSolverChoice::Faer => SolverBackend::FaerLu,
+            AcousticSolverChoice::Mumps | AcousticSolverChoice::MumpsOutOfCore => {
+                SolverBackend::Mumps {
+                    out_of_core: self == AcousticSolverChoice::MumpsOutOfCore,
+                    ranks: MumpsRanks::This,
+                }
+            }
+        }
+    }
+}

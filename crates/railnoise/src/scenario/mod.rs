@@ -16,8 +16,8 @@ mod validate;
 use serde::{Deserialize, Serialize};
 
 pub use choices::{
-    CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice, ContactModel, GridFrame,
-    ModelChoice, RailProfile, TrackModelChoice,
+    AcousticSolverChoice, CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice,
+    ContactModel, GridFrame, ModelChoice, RailProfile, TrackModelChoice,
 };
 pub use les::LesGrid;
 pub use rolling::{PassBySettings, Rolling, RoughnessTable};

@@ -3,7 +3,7 @@
 use railnoise_core::BandFraction;
 use serde::{Deserialize, Serialize};
 
-use super::choices::{ContactModel, RailProfile};
+use super::choices::{AcousticSolverChoice, ContactModel, RailProfile};
 
 /// Operating condition.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -142,6 +142,10 @@ pub struct AcousticDomain {
     pub max_element_size: f64,
     /// Target elements per wavelength at each band's upper edge. Seed: 10.
     pub elements_per_wavelength: f64,
+    /// Sparse direct solver of the FE chain's air systems: "faer" (default), "mumps" or
+    /// "mumps-out-of-core" (both need a build with `--features mumps`).
+    #[serde(default, skip_serializing_if = "AcousticSolverChoice::is_default")]
+    pub solver: AcousticSolverChoice,
 }
 
 /// Large-eddy simulation of the near-field flow.
@@ -266,6 +270,7 @@ impl crate::Scenario {
                 min_element_size: 0.005,
                 max_element_size: 0.05,
                 elements_per_wavelength: 10.0,
+                solver: AcousticSolverChoice::Faer,
             },
             les: Les {
                 inlet_speed_kmh: 350.0,

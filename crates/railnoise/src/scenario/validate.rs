@@ -165,6 +165,16 @@ impl Scenario {
             2.0,
             100.0,
         )?;
+        if !a.solver.backend().available() {
+            return Err(ScenarioError::UnknownChoice {
+                key: "acoustic_domain.solver".into(),
+                value: a.solver.name().into(),
+                allowed: "faer (this railnoise was built without the `mumps` feature: install \
+                          Debian's libmumps-dev and libopenmpi-dev, then build with \
+                          `cargo build --release --features mumps`)"
+                    .into(),
+            });
+        }
 
         let l = &self.les;
         positive("les.inlet_speed_kmh", l.inlet_speed_kmh, 600.0)?;
