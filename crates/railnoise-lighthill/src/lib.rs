@@ -175,6 +175,7 @@ pub mod domain;
 mod error;
 pub mod exact;
 pub mod external;
+pub mod external_slab;
 mod mapping;
 pub mod openfoam;
 mod region;

@@ -488,3 +488,200 @@ fn a_source_grid_outside_the_les_is_refused() {
         "{e}"
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// The Re = 100 cylinder wake: the committed OpenFOAM fixture against our own LES, through
+// the same chain and the same acoustic slab.
+
+use railnoise_core::Air;
+use railnoise_flow::{
+    Boundaries, Boundary, Cylinder, FlowConfig, FlowSolver, ImmersedSolid, SolidMotion, TimeStep,
+};
+use railnoise_lighthill::external_slab::{slab_spectra, MemorySeries, SlabOptions, SlabReport};
+
+const SAMPLE_DT: f64 = 0.75;
+const SAMPLES: usize = 64;
+
+fn fixture() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/openfoam/cylinder_re100")
+}
+
+fn wake_options(frame: Frame) -> SlabOptions {
+    SlabOptions {
+        frame,
+        box_min: [0.0, 0.6, -1.9],
+        box_max: [0.1, 8.4, 1.9],
+        spacing: 0.1,
+        taper: 0.25,
+        max_gap: 0.2,
+        block_len: 32,
+        overlap: 0.5,
+        blocks: 3,
+        first_step: 0,
+        bands: None,
+        // D = 1 m, U = 1 m/s at Mach 0.1
+        air: Air {
+            density: 1.0,
+            speed_of_sound: 10.0,
+            ..Air::default()
+        },
+        cells_across: 8.0,
+        ie_order: 6,
+        radii: vec![40.0],
+        angles_deg: (0..12).map(|i| 30.0 * i as f64).collect(),
+    }
+}
+
+/// Our LES of the same cylinder (run_cylinder's set-up: D = 1, U = 1, x–z plane, inlet at
+/// −10, convective outlet at 15, slip walls at ±12), sampled every 0.75 D/U from `t_rec`
+/// inside the wake box, as a series in its own axes (x, y, z).
+fn our_les(cells_per_diameter: usize, t_rec: f64) -> MemorySeries {
+    let h = 1.0 / cells_per_diameter as f64;
+    let lx = 25.0;
+    let nx = (lx / h).round() as usize;
+    let z = Grid::clustered_z(-12.0, 12.0, [-1.0, 1.0], h, 1.06).unwrap();
+    let grid = Grid::stretched(nx, 1, [-10.0, 0.0, 0.0], [lx, h], z).unwrap();
+    let boundaries = Boundaries {
+        faces: [
+            [
+                Boundary::uniform_inlet([1.0, 0.0, 0.0]),
+                Boundary::ConvectiveOutlet,
+            ],
+            [Boundary::Periodic, Boundary::Periodic],
+            [Boundary::Slip, Boundary::Slip],
+        ],
+    };
+    let cyl = Cylinder {
+        centre: [0.0; 3],
+        axis: 1,
+        radius: 0.5,
+        motion: SolidMotion::Fixed,
+    };
+    let solids: Vec<Box<dyn ImmersedSolid>> = vec![Box::new(cyl)];
+    let dt = SAMPLE_DT / (SAMPLE_DT / (0.5 * h)).ceil();
+    let cfg = FlowConfig {
+        grid: grid.clone(),
+        boundaries,
+        viscosity: 0.01,
+        density: 1.0,
+        smagorinsky: None,
+        time_step: TimeStep::Fixed(dt),
+        blow_up_velocity: 1e3,
+    };
+    let mut s = FlowSolver::new(cfg, solids).unwrap();
+    s.set_velocity(|x| {
+        [
+            1.0,
+            0.0,
+            0.05 * (-(x[0] - 2.0).powi(2) - x[2].powi(2)).exp(),
+        ]
+    })
+    .unwrap();
+    let every = (SAMPLE_DT / dt).round() as u64;
+    let keep: Vec<usize> = (0..grid.cells())
+        .filter(|&q| {
+            let x = grid.cell_centre(q % grid.nx + 1, 1, q / grid.nx + 1);
+            (0.3..=8.7).contains(&x[0]) && (-2.2..=2.2).contains(&x[2])
+        })
+        .collect();
+    let mut series = MemorySeries {
+        // the slab's centre plane (the 2-D field does not vary along y)
+        positions: keep
+            .iter()
+            .map(|&q| {
+                let x = grid.cell_centre(q % grid.nx + 1, 1, q / grid.nx + 1);
+                [x[0], 0.05, x[2]]
+            })
+            .collect(),
+        ..Default::default()
+    };
+    let first = (t_rec / dt).round() as u64;
+    let mut u = vec![];
+    while series.times.len() < SAMPLES {
+        s.step().unwrap();
+        if s.steps() >= first && (s.steps() - first) % every == 0 {
+            s.cell_velocity_into(&mut u);
+            series.times.push(s.steps() as f64 * dt);
+            series.steps.push(keep.iter().map(|&q| u[q]).collect());
+        }
+    }
+    series
+}
+
+fn level_db(ms: f64) -> f64 {
+    10.0 * ms.log10()
+}
+
+fn summary(name: &str, r: &SlabReport) -> (f64, f64) {
+    let nb = r.receivers.len() as f64;
+    let per_bin: Vec<f64> = r
+        .bin_mean_square
+        .iter()
+        .map(|v| v.iter().sum::<f64>() / nb)
+        .collect();
+    let total: f64 = per_bin.iter().sum();
+    let peak = per_bin.iter().copied().fold(0.0, f64::max);
+    println!(
+        "{name}: peak St {:.4} (bin {:.4}), peak bin {:.2} dB, all bins {:.2} dB re 1 Pa², \
+         {} blocks, {} DOFs; read {:.3} s for {} steps × {} samples, locate {:.3} s, \
+         resample {:.4} s, accumulate {:.3} s, solve {:.2} s",
+        r.peak_hz,
+        r.resolution_hz,
+        level_db(peak),
+        level_db(total),
+        r.blocks,
+        r.ndof,
+        r.feed.read_s,
+        r.feed.steps,
+        r.feed.samples,
+        r.feed.locate_s,
+        r.feed.resample_s,
+        r.feed.accumulate_s,
+        r.solve_s
+    );
+    for (f, v) in r.bin_hz.iter().zip(&per_bin) {
+        print!(" {f:.3}:{:.1}", level_db(*v));
+    }
+    println!();
+    (level_db(peak), level_db(total))
+}
+
+/// The OpenFOAM fixture and our LES peak at the same Strouhal bin with levels within
+/// 2 dB. Our LES at 8 cells per D here (RAILNOISE_SLOW_TESTS=1: 16, the flow crate's
+/// verified resolution).
+#[test]
+fn cylinder_wake_openfoam_fixture_and_our_les_agree() {
+    let case = OpenFoamCase::open(&fixture(), None).unwrap();
+    assert_eq!(case.times().len(), SAMPLES);
+    let t = std::time::Instant::now();
+    let foam = slab_spectra(
+        &case,
+        &wake_options(Frame::from_letters("yxz", [0.0; 3]).unwrap()),
+    )
+    .unwrap();
+    println!("OpenFOAM chain {:.1} s", t.elapsed().as_secs_f64());
+    let slow = std::env::var("RAILNOISE_SLOW_TESTS").is_ok_and(|v| v == "1");
+    let cpd = if slow { 16 } else { 8 };
+    let t = std::time::Instant::now();
+    let les = our_les(cpd, 100.5);
+    println!(
+        "our LES ({cpd} cells per D) {:.1} s",
+        t.elapsed().as_secs_f64()
+    );
+    let ours = slab_spectra(
+        &les,
+        &wake_options(Frame::from_letters("yxz", [0.0; 3]).unwrap()),
+    )
+    .unwrap();
+    let (fp, ft) = summary("OpenFOAM v1912", &foam);
+    let (op, ot) = summary(&format!("railnoise LES {cpd}/D"), &ours);
+    assert_eq!(foam.resolution_hz, ours.resolution_hz);
+    assert!(
+        (foam.peak_hz - ours.peak_hz).abs() < 0.5 * foam.resolution_hz,
+        "{} vs {}",
+        foam.peak_hz,
+        ours.peak_hz
+    );
+    assert!((fp - op).abs() <= 2.0, "peak bin {fp:.2} vs {op:.2} dB");
+    assert!((ft - ot).abs() <= 2.0, "all bins {ft:.2} vs {ot:.2} dB");
+}
