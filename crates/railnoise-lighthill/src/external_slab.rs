@@ -80,7 +80,7 @@ pub struct SlabReport {
     pub resolution_hz: f64,
     /// Welch mean square per bin and receiver, Pa² (`[bin][receiver]`).
     pub bin_mean_square: Vec<Vec<f64>>,
-    /// Band centres, Hz (empty without bands).
+    /// Centres of the bands that hold at least one bin, Hz (empty without bands).
     pub band_hz: Vec<f64>,
     /// Band mean square per band and receiver, Pa² (sum of the band's bins).
     pub band_mean_square: Vec<Vec<f64>>,
@@ -111,7 +111,7 @@ pub fn slab_spectra(
     check_range("ie_order", o.ie_order as f64, 1.0, 12.0)?;
     let (lo, hi) = (o.box_min, o.box_max);
     for d in 0..3 {
-        if !(hi[d] > lo[d]) {
+        if hi[d].is_nan() || lo[d].is_nan() || hi[d] <= lo[d] {
             return Err(LighthillError::Inconsistent {
                 field: "source box".into(),
                 message: format!("axis {d}: max {} must exceed min {}", hi[d], lo[d]),
@@ -226,12 +226,18 @@ pub fn slab_spectra(
     if let Some(bands) = &o.bands {
         for (i, band) in bands.iter().enumerate() {
             let mut ms = vec![0.0; xs.len()];
+            let mut any = false;
             for (b, f) in bin_hz.iter().enumerate() {
                 if bands.position_of(*f) == Some(i) {
+                    any = true;
                     for (m, v) in ms.iter_mut().zip(&bin_mean_square[b]) {
                         *m += v;
                     }
                 }
+            }
+            // a band narrower than the bin spacing may hold no bin: no level, not zero
+            if !any {
+                continue;
             }
             band_hz.push(band.centre_hz);
             band_mean_square.push(ms);

@@ -134,6 +134,22 @@
 //! centre farther than `max_gap` from every sample (outside the LES, inside a body) is
 //! an error.
 //!
+//! **The chain for a 2-D series** ([`external_slab::slab_spectra`], `railnoise
+//! lighthill`): the series → a source grid of one cell across x over a box in the y–z
+//! plane → accumulator → mapping → the [`domain::disk_slab`] around the box (cylindrical
+//! infinite elements) → one LU per DFT bin, every Welch block a right-hand side → Welch
+//! mean square per bin and per band at receivers.
+//!
+//! **OpenFOAM against our LES** (`tests/external.rs`, the Re = 100 cylinder wake of
+//! `fixtures/openfoam/cylinder_re100`, OpenFOAM v1912 `pimpleFoam` on 6 144 cells, St 0.164
+//! from its lift; our LES with `run_cylinder`'s set-up at 8 cells per D): the wake box
+//! x ∈ [0.6, 8.4] D, z ∈ [−1.9, 1.9] D on a 0.1 D source grid, 64 samples every 0.75 D/U
+//! from t = 100.5, 3 Welch blocks of 32 (bins of 1/24 ≈ 0.042 in St), taper 0.25, c₀ = 10U
+//! (M = 0.1), receivers at 40 D. Untuned: both peak in the bin **St = 1/6**; the peak bin's
+//! receiver-mean level differs by **0.82 dB** (−71.98 vs −71.16 dB re 1 Pa²) and the sum
+//! over the 15 bins by **0.55 dB**. (This is Lighthill's volume term of the wake only;
+//! the cylinder's surface dipole, which dominates its real sound, is not in this chain.)
+//!
 //! ## Cost
 //!
 //! * Accumulation: per sample, cells × bins × 6 complex multiply-adds per open block
@@ -146,6 +162,13 @@
 //!   quadrupole's 34k points, ≈ 1.3 s for the vortex slab (its outer cells take 16³ points).
 //!   It grows linearly with the LES cells in the region and the number of bins × blocks;
 //!   the factorisation (once per band) is the acoustic chain's.
+//!
+//! * External series (measured in `tests/external.rs` on the shared 2-core machine, dev
+//!   profile): reading the fixture's ASCII `U` costs 1.4 ms per step of 1 622 cells
+//!   (≈ 0.9 µs per cell, linear in the cells); the locator and its 2 964 queries 17 ms once;
+//!   the resampling gather 0.4 ms per step (linear in the source-grid cells). Both are small
+//!   beside the accumulation (cells × bins per sample) and the solves (one LU per bin:
+//!   ≈ 1.2 s each for the 8 715-DOF slab).
 //!
 //! ## Current limitations
 //!
@@ -163,7 +186,9 @@
 //!   the interpolation is trilinear and the derivatives second order.
 //! * Errors inside `FlowObserver::observe` are reported as `FlowError::Inconsistent` with
 //!   this crate's message (the flow crate's trait fixes the error type).
-//! * External series: ASCII OpenFOAM fields only (no binary, no compressed, no
+//! * External series: the standalone chain ([`external_slab`], `railnoise lighthill`)
+//!   is 2-D (the y–z slab); a 3-D external LES feeds [`feed`] and the accumulator, but its
+//!   acoustic domain is the main job's. ASCII OpenFOAM fields only (no binary, no compressed, no
 //!   decomposed `processor*` directories: reconstruct first); VTU without compression;
 //!   nearest-sample resampling is first order in the sample spacing. No wall model, so the
 //!   LES's resolved cut-off (railnoise-flow's `WheelRailCase::resolution`) bounds the bins.

@@ -493,7 +493,7 @@ fn a_source_grid_outside_the_les_is_refused() {
 // The Re = 100 cylinder wake: the committed OpenFOAM fixture against our own LES, through
 // the same chain and the same acoustic slab.
 
-use railnoise_core::Air;
+use railnoise_core::{Air, BandFraction, BandSet};
 use railnoise_flow::{
     Boundaries, Boundary, Cylinder, FlowConfig, FlowSolver, ImmersedSolid, SolidMotion, TimeStep,
 };
@@ -599,7 +599,7 @@ fn our_les(cells_per_diameter: usize, t_rec: f64) -> MemorySeries {
     let mut u = vec![];
     while series.times.len() < SAMPLES {
         s.step().unwrap();
-        if s.steps() >= first && (s.steps() - first) % every == 0 {
+        if s.steps() >= first && (s.steps() - first).is_multiple_of(every) {
             s.cell_velocity_into(&mut u);
             series.times.push(s.steps() as f64 * dt);
             series.steps.push(keep.iter().map(|&q| u[q]).collect());
@@ -647,20 +647,23 @@ fn summary(name: &str, r: &SlabReport) -> (f64, f64) {
 }
 
 /// The OpenFOAM fixture and our LES peak at the same Strouhal bin with levels within
-/// 2 dB. Our LES at 8 cells per D here (RAILNOISE_SLOW_TESTS=1: 16, the flow crate's
-/// verified resolution).
+/// 2 dB (measured, untuned: both at St 1/6 on bins of 1/24; peak bin −71.98 vs −71.16 dB,
+/// all 15 bins −69.64 vs −69.09 dB with our LES at 8 cells per D). Here the bins of the
+/// 1/3-octave bands 0.125–0.4 Hz and our LES at 8 cells per D; RAILNOISE_SLOW_TESTS=1: all
+/// bins and 16 cells per D (the flow crate's verified resolution).
 #[test]
 fn cylinder_wake_openfoam_fixture_and_our_les_agree() {
     let case = OpenFoamCase::open(&fixture(), None).unwrap();
     assert_eq!(case.times().len(), SAMPLES);
-    let t = std::time::Instant::now();
-    let foam = slab_spectra(
-        &case,
-        &wake_options(Frame::from_letters("yxz", [0.0; 3]).unwrap()),
-    )
-    .unwrap();
-    println!("OpenFOAM chain {:.1} s", t.elapsed().as_secs_f64());
     let slow = std::env::var("RAILNOISE_SLOW_TESTS").is_ok_and(|v| v == "1");
+    let mut o = wake_options(Frame::from_letters("yxz", [0.0; 3]).unwrap());
+    if !slow {
+        // the bins from 0.125 to 0.375 Hz (the Strouhal tone, its neighbours and 2 St)
+        o.bands = Some(BandSet::from_range(BandFraction::Third, 0.125, 0.4).unwrap());
+    }
+    let t = std::time::Instant::now();
+    let foam = slab_spectra(&case, &o).unwrap();
+    println!("OpenFOAM chain {:.1} s", t.elapsed().as_secs_f64());
     let cpd = if slow { 16 } else { 8 };
     let t = std::time::Instant::now();
     let les = our_les(cpd, 100.5);
@@ -668,11 +671,7 @@ fn cylinder_wake_openfoam_fixture_and_our_les_agree() {
         "our LES ({cpd} cells per D) {:.1} s",
         t.elapsed().as_secs_f64()
     );
-    let ours = slab_spectra(
-        &les,
-        &wake_options(Frame::from_letters("yxz", [0.0; 3]).unwrap()),
-    )
-    .unwrap();
+    let ours = slab_spectra(&les, &o).unwrap();
     let (fp, ft) = summary("OpenFOAM v1912", &foam);
     let (op, ot) = summary(&format!("railnoise LES {cpd}/D"), &ours);
     assert_eq!(foam.resolution_hz, ours.resolution_hz);

@@ -3,6 +3,7 @@
 mod axle_box;
 mod bands;
 mod flow;
+mod lighthill;
 mod mesh;
 mod receptance_periodic;
 mod run;
@@ -78,6 +79,8 @@ enum Command {
     Mesh(mesh::MeshCmd),
     /// The wheel–rail LES (seed §3.2.1): probes, VTK snapshots, checkpoint/resume, progress with ETA.
     Flow(flow::FlowArgs),
+    /// Lighthill sources of an external 2-D LES (OpenFOAM time directories or a VTU series): band spectra at receivers.
+    Lighthill(lighthill::LighthillArgs),
     /// Axle-box vibration of the seed's validation case (225 km/h): spectrum and overall level.
     AxleBox(axle_box::AxleBoxArgs),
     /// Surface vibration of the FE wheel or track for a contact-force spectrum (tables, VTU).
@@ -99,6 +102,7 @@ pub fn main() -> std::process::ExitCode {
         Command::Spectrum(args) => spectrum::run(args),
         Command::Verify(cmd) => verify::run(cmd),
         Command::Flow(args) => flow::run(args),
+        Command::Lighthill(args) => lighthill::run(args),
         Command::Receptance(args) => structure::receptance(args),
         Command::Modes(args) => structure::modes(args),
         Command::Run(args) => run::run(args),
