@@ -107,7 +107,8 @@ pub fn slab_spectra(
     o: &SlabOptions,
 ) -> Result<SlabReport, LighthillError> {
     check_range("spacing", o.spacing, 1e-6, 1e6)?;
-    check_range("cells_across", o.cells_across, 0.5, 64.0)?;
+    // fewer cells leave the disk's square-to-circle blend with inverted corner cells
+    check_range("cells_across", o.cells_across, 4.0, 64.0)?;
     check_range("ie_order", o.ie_order as f64, 1.0, 12.0)?;
     let (lo, hi) = (o.box_min, o.box_max);
     for d in 0..3 {

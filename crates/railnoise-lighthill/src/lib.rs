@@ -164,11 +164,14 @@
 //!   the factorisation (once per band) is the acoustic chain's.
 //!
 //! * External series (measured in `tests/external.rs` on the shared 2-core machine, dev
-//!   profile): reading the fixture's ASCII `U` costs 1.4 ms per step of 1 622 cells
-//!   (≈ 0.9 µs per cell, linear in the cells); the locator and its 2 964 queries 17 ms once;
-//!   the resampling gather 0.4 ms per step (linear in the source-grid cells). Both are small
-//!   beside the accumulation (cells × bins per sample) and the solves (one LU per bin:
-//!   ≈ 1.2 s each for the 8 715-DOF slab).
+//!   profile): reading the fixture's ASCII `U` costs 1.4 ms per step of 1 622 cells; a
+//!   synthetic 200 000-cell case (4.5 MB per `U`, `railnoise lighthill` on `/tmp`) 95 ms per
+//!   step, **≈ 0.5 µs per cell**, linear in the cells (one pass, one step in memory). The
+//!   locator (built once): 17 ms for 2 964 source-grid cells over 1 622 samples, 2.0 s for
+//!   157 500 over 200 000 (O(N log N + M log N)). The resampling gather per step: 0.4 ms
+//!   and 6.6 ms (linear in the source-grid cells). Both are small beside the accumulation
+//!   (cells × bins per sample) and the solves (one LU per bin: ≈ 1.2 s each for the
+//!   8 715-DOF slab).
 //!
 //! ## Current limitations
 //!
