@@ -87,9 +87,15 @@ impl Band {
         }
     }
 
-    /// Nominal label as the standard writes it: "31.5", "1000", "12500".
+    /// Nominal label as the standard writes it: "31.5", "1000", "12500"; below 1 Hz
+    /// "0.315", "0.125" (the preferred number's own digits, never rounded), and from 1 MHz
+    /// or below 1 mHz in exponent form, "3.15e6", so a label stays short at any index.
     pub fn label(&self) -> String {
-        format_nominal(self.nominal_hz)
+        let third_index = match self.fraction {
+            BandFraction::Third => self.index,
+            BandFraction::Octave => self.index.saturating_mul(3),
+        };
+        nominal_label(third_index)
     }
 
     /// Bandwidth, Hz.
@@ -109,12 +115,37 @@ fn nominal_third(index: i32) -> f64 {
     NOMINAL_THIRD_OCTAVE_MANTISSAS[m] * 10f64.powi(decade)
 }
 
-fn format_nominal(f: f64) -> String {
-    if (f - f.round()).abs() < 1e-9 {
-        format!("{}", f.round() as i64)
+/// The digits of the preferred numbers `NOMINAL_THIRD_OCTAVE_MANTISSAS` (1.0 → "1",
+/// 3.15 → "315"): labels are written from these, not from the rounded f64.
+const NOMINAL_THIRD_OCTAVE_DIGITS: [&str; 10] =
+    ["1", "125", "16", "2", "25", "315", "4", "5", "63", "8"];
+
+/// Label of the 1/3-octave band `index` (x = 0 is 1 kHz): decimal between 1 mHz and
+/// 1 MHz, exponent form outside.
+fn nominal_label(index: i32) -> String {
+    let m = index.rem_euclid(10) as usize;
+    let digits = NOMINAL_THIRD_OCTAVE_DIGITS[m];
+    // value = 0.d1d2d3 · 10^(decade + 1), i.e. the first digit sits at 10^decade
+    let decade = 3 + index.div_euclid(10);
+    if !(-3..6).contains(&decade) {
+        let (head, tail) = digits.split_at(1);
+        return if tail.is_empty() {
+            format!("{head}e{decade}")
+        } else {
+            format!("{head}.{tail}e{decade}")
+        };
+    }
+    let n = digits.len() as i32;
+    if decade + 1 >= n {
+        // integer: the digits, then zeros
+        let zeros = (decade + 1 - n) as usize;
+        format!("{digits}{}", "0".repeat(zeros))
+    } else if decade >= 0 {
+        let (int, frac) = digits.split_at((decade + 1) as usize);
+        format!("{int}.{frac}")
     } else {
-        let s = format!("{f:.2}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
+        let zeros = (-decade - 1) as usize;
+        format!("0.{}{digits}", "0".repeat(zeros))
     }
 }
 

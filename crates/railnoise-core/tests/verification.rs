@@ -40,6 +40,34 @@ fn octave_centres_and_edges_follow_iec_61260_1() {
 }
 
 #[test]
+fn band_labels_stay_short_at_the_extremes() {
+    // 1 Hz … 20 kHz: the preferred numbers' own digits, never rounded to two decimals
+    let labels: Vec<String> = BandSet::thirds(1.0, 20.0)
+        .unwrap()
+        .iter()
+        .map(|b| b.label())
+        .collect();
+    assert_eq!(
+        labels,
+        ["1", "1.25", "1.6", "2", "2.5", "3.15", "4", "5", "6.3", "8", "10", "12.5", "16", "20"]
+    );
+    let third = |x: i32| Band::new(BandFraction::Third, x).label();
+    // below 1 Hz (was "0.13" and "0.32")
+    assert_eq!(third(-39), "0.125");
+    assert_eq!(third(-35), "0.315");
+    assert_eq!(third(-60), "0.001");
+    // far outside: exponent form, not 20 digits
+    assert_eq!(third(-61), "8e-4");
+    assert_eq!(third(35), "3.15e6");
+    assert_eq!(third(1000), "1e103");
+    assert_eq!(Band::new(BandFraction::Octave, 12).label(), "4e6");
+    for x in -400..400 {
+        let l = third(x);
+        assert!(l.len() <= 8, "band {x}: {l}");
+    }
+}
+
+#[test]
 fn nominal_labels_are_the_preferred_numbers() {
     let set = BandSet::thirds(25.0, 20000.0).unwrap();
     let labels: Vec<String> = set.iter().map(|b| b.label()).collect();

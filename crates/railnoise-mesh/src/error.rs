@@ -4,7 +4,12 @@ use crate::cell::CellType;
 
 /// Errors of the mesh crate. Each names what is wrong and where.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum MeshError {
+    /// A memory estimate above the limit ([`railnoise_core::check_memory`]), made before a
+    /// generator or reader allocates.
+    #[error(transparent)]
+    Core(#[from] railnoise_core::CoreError),
     /// An argument lies outside its allowed range (or is NaN/infinite).
     #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]
     OutOfRange {

@@ -244,6 +244,16 @@ pub fn structured_block(
     };
     let npc = ct.n_nodes();
     let per_hex = offsets.len();
+    // What this allocates: connectivity, the used/renumbering maps of the fine grid and the
+    // kept coordinates (an upper bound: every fine node kept).
+    let n_fine_est = nf[0] as f64 * nf[1] as f64 * nf[2] as f64;
+    let word = std::mem::size_of::<usize>() as f64;
+    let bytes = total as f64 * (per_hex * npc) as f64 * word + n_fine_est * (1.0 + word + 24.0);
+    railnoise_core::check_memory(
+        &format!("a structured mesh of {total} {} cells", ct.name()),
+        bytes,
+        "a coarser mesh size or a smaller domain",
+    )?;
     let mut conn = vec![0usize; total * per_hex * npc];
     conn.par_chunks_mut(per_hex * npc)
         .enumerate()
@@ -321,6 +331,7 @@ pub fn box_mesh(
 
 /// Which part of a sphere a shell covers; cut planes become symmetry face sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub enum SphereSector {
     /// The whole sphere.
     Full,

@@ -35,8 +35,8 @@ pub fn parse_msh(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
     let mut entity_phys: HashMap<(i32, i32), Vec<i32>> = HashMap::new();
     let mut node_index: HashMap<u64, usize> = HashMap::new();
     let mut nodes: Vec<[f64; 3]> = Vec::new();
-    // (dim, entity tag, cell type, connectivity as node tags)
-    let mut elem_blocks: Vec<(i32, i32, CellType, Vec<u64>, usize)> = Vec::new();
+    // (dim, entity tag, cell type, connectivity as node indices)
+    let mut elem_blocks: Vec<(i32, i32, CellType, Vec<usize>, usize)> = Vec::new();
     let mut saw_format = false;
     while let Some(line) = r.next_line_opt() {
         let line = line.trim().to_string();
@@ -124,6 +124,12 @@ pub fn parse_msh(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
                 let n_nodes = tokens.size()?;
                 tokens.size()?;
                 tokens.size()?;
+                // a header may claim any count: estimate coordinates + tag map first
+                railnoise_core::check_memory(
+                    &format!("the {n_nodes} nodes of {file}"),
+                    n_nodes as f64 * (24.0 + 32.0),
+                    "a coarser mesh",
+                )?;
                 nodes.reserve(n_nodes.min(100_000_000) as usize);
                 for _ in 0..n_blocks {
                     let _dim = tokens.int()?;
@@ -169,7 +175,8 @@ pub fn parse_msh(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
                             let mut conn = Vec::new();
                             for _ in 0..n {
                                 tokens.size()?;
-                                conn.push(tokens.size()?);
+                                let t = tokens.size()?;
+                                conn.push(node_of(&tokens, &node_index, dim, tag, t)?);
                             }
                             elem_blocks.push((0, tag, CellType::Line2, conn, 1));
                             continue;
@@ -183,11 +190,13 @@ pub fn parse_msh(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
                     let npc = ct.n_nodes();
                     let mut conn = Vec::with_capacity((n.min(50_000_000) as usize) * npc);
                     let perm = ct.from_gmsh_permutation();
-                    let mut buf = vec![0u64; npc];
+                    let mut buf = vec![0usize; npc];
                     for _ in 0..n {
                         tokens.size()?;
                         for b in buf.iter_mut() {
-                            *b = tokens.size()?;
+                            let t = tokens.size()?;
+                            // Resolved here, where the token's line (or byte offset) is known.
+                            *b = node_of(&tokens, &node_index, dim, tag, t)?;
                         }
                         match perm {
                             Some(p) => conn.extend(p.iter().map(|&i| buf[i])),
@@ -230,23 +239,35 @@ pub fn parse_msh(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
             message: "no $MeshFormat section: not a Gmsh file".into(),
         });
     }
-    build(
-        nodes,
-        node_index,
-        elem_blocks,
-        &entity_phys,
-        &physical_names,
-        file,
-    )
+    build(nodes, elem_blocks, &entity_phys, &physical_names)
+}
+
+/// The node index of Gmsh node tag `t` in an element of entity (`dim`, `tag`); `$Nodes` comes
+/// before `$Elements` in MSH 4.1, so an unknown tag is an error at the token that names it.
+fn node_of(
+    tokens: &Tokens<'_, '_>,
+    node_index: &HashMap<u64, usize>,
+    dim: i32,
+    tag: i32,
+    t: u64,
+) -> Result<usize, MeshError> {
+    node_index.get(&t).copied().ok_or_else(|| {
+        let hint = if node_index.is_empty() {
+            " (no $Nodes section before $Elements)"
+        } else {
+            ""
+        };
+        tokens.error(format!(
+            "element of entity ({dim}, {tag}) refers to unknown node tag {t}{hint}"
+        ))
+    })
 }
 
 fn build(
     nodes: Vec<[f64; 3]>,
-    node_index: HashMap<u64, usize>,
-    blocks: Vec<(i32, i32, CellType, Vec<u64>, usize)>,
+    blocks: Vec<(i32, i32, CellType, Vec<usize>, usize)>,
     entity_phys: &HashMap<(i32, i32), Vec<i32>>,
     names: &HashMap<(i32, i32), String>,
-    file: &str,
 ) -> Result<Mesh, MeshError> {
     let max_dim = blocks.iter().map(|b| b.0).max().unwrap_or(0);
     let mut mesh = Mesh::new();
@@ -255,21 +276,7 @@ fn build(
     let mut groups: Vec<((i32, i32), Vec<CellBlock>)> = Vec::new();
     let mut points: Vec<((i32, i32), Vec<usize>)> = Vec::new();
     for (dim, tag, ct, conn, _) in blocks {
-        let mut idx = Vec::with_capacity(conn.len());
-        for t in &conn {
-            match node_index.get(t) {
-                Some(&i) => idx.push(i),
-                None => {
-                    return Err(MeshError::Parse {
-                        file: file.into(),
-                        line: 0,
-                        message: format!(
-                            "element of entity ({dim}, {tag}) refers to unknown node tag {t}"
-                        ),
-                    })
-                }
-            }
-        }
+        let idx = conn;
         let phys = entity_phys.get(&(dim, tag)).cloned().unwrap_or_default();
         let keys: Vec<(i32, i32)> = if phys.is_empty() {
             if dim == max_dim {

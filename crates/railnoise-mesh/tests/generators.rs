@@ -274,3 +274,33 @@ fn curved_quadratic_cells_have_positive_jacobians_at_every_gauss_point() {
         assert!(min_det(&m) > 0.0, "cylinder {angle}");
     }
 }
+
+/// A request beyond the memory limit is refused from its estimate, before allocating (the
+/// limit is this test binary's: 4 GiB, far above what the other tests here need).
+#[test]
+fn a_huge_mesh_is_refused_before_it_is_allocated() {
+    railnoise_core::memory::set_memory_limit(4 << 30);
+    // 300³ hex27 cells: about 5.8 GB of connectivity alone
+    let axis = Axis::uniform(0.0, 1.0, 300).unwrap();
+    let t = std::time::Instant::now();
+    match box_mesh(&axis, &axis, &axis, CellType::Hex27, "air") {
+        Err(MeshError::Core(railnoise_core::CoreError::InsufficientMemory(m))) => {
+            assert!(m.what.contains("27000000 hex27 cells"), "{}", m.what);
+            assert_eq!(m.limit_from, "--max-memory");
+        }
+        other => panic!("{:?}", other.map(|m| m.n_nodes())),
+    }
+    // refused from the estimate: no time spent filling gigabytes
+    assert!(t.elapsed().as_secs_f64() < 5.0);
+    // a .msh header claiming 10⁹ nodes likewise
+    let head = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 1000000000 1 1000000000\n";
+    assert!(matches!(
+        railnoise_mesh::gmsh::parse_msh(head.as_bytes(), "big.msh"),
+        Err(MeshError::Core(
+            railnoise_core::CoreError::InsufficientMemory(_)
+        ))
+    ));
+    // a small mesh still builds under the same limit
+    let small = Axis::uniform(0.0, 1.0, 4).unwrap();
+    assert!(box_mesh(&small, &small, &small, CellType::Hex27, "air").is_ok());
+}

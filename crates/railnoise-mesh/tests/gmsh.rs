@@ -114,6 +114,19 @@ fn malformed_files_name_the_line_or_offset() {
         MeshError::Parse { line, .. } => assert_eq!(line, nodes + 2),
         other => panic!("{other:?}"),
     }
+    // an unknown node tag in the last element line is reported at that line (was line 0)
+    let mut bad: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
+    let end = lines.iter().position(|l| *l == "$EndElements").unwrap();
+    let mut fields: Vec<String> = bad[end - 1].split_whitespace().map(String::from).collect();
+    *fields.last_mut().unwrap() = "987654321".into();
+    bad[end - 1] = fields.join(" ");
+    match parse_msh(bad.join("\n").as_bytes(), "bad.msh").unwrap_err() {
+        MeshError::Parse { line, message, .. } => {
+            assert!(message.contains("unknown node tag 987654321"), "{message}");
+            assert_eq!(line, end, "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
     assert!(matches!(
         parse_msh(b"$MeshFormat\n2.2 0 8\n$EndMeshFormat\n", "old.msh"),
         Err(MeshError::Parse { line: 2, .. })

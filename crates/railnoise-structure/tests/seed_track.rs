@@ -297,3 +297,49 @@ fn rail_head_normal_velocity_near_the_contact_is_i_omega_times_the_contact_displ
         "{r:?}"
     );
 }
+
+/// `receptance --store` with the Krylov path: each row is on disk when its progress tick
+/// comes (not at the end of the sweep), and a rerun answers from the store without solving.
+#[test]
+fn krylov_sweep_writes_each_row_to_the_store_as_it_finishes() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let mut s = small_rail(FastenerLayout::FootprintVertices).unwrap();
+    s.method = SweepMethod::Krylov {
+        size: 60,
+        shift_hz: 5.0,
+    };
+    let path = std::env::temp_dir().join(format!(
+        "railnoise-krylov-store-{}.jsonl",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_file(&path);
+    let freqs = log_frequencies(100.0, 2000.0, 2).unwrap();
+    let rows_on_disk = || {
+        std::fs::read_to_string(&path)
+            .map(|t| t.lines().count().saturating_sub(1))
+            .unwrap_or(0)
+    };
+    let ticks = AtomicUsize::new(0);
+    let behind = AtomicUsize::new(0);
+    let store = railnoise_structure::SweepStore::open(&path, "small rail").unwrap();
+    let first = s
+        .point_receptance(&freqs, Some(&store), || {
+            let t = ticks.fetch_add(1, Ordering::SeqCst) + 1;
+            // rows finished in parallel may be ahead of the ticks, never behind them
+            if rows_on_disk() < t {
+                behind.fetch_add(1, Ordering::SeqCst);
+            }
+        })
+        .unwrap();
+    assert_eq!(ticks.load(Ordering::SeqCst), freqs.len());
+    assert_eq!(behind.load(Ordering::SeqCst), 0);
+    assert_eq!(rows_on_disk(), freqs.len());
+    drop(store);
+    // the rerun reads every row back; the answers are the stored ones, bit for bit
+    let store = railnoise_structure::SweepStore::open(&path, "small rail").unwrap();
+    assert_eq!(store.len_done(), freqs.len());
+    s.clear_krylov_model();
+    let again = s.point_receptance(&freqs, Some(&store), || {}).unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert_eq!(first.points, again.points);
+}

@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use railnoise_core::fmt::escape_markdown;
 use railnoise_core::{BandSet, CoreError, Quantity, Spectrum};
 use railnoise_post::{PostError, Weighting};
 use railnoise_rolling::contact::correlated_filter_band_db;
@@ -25,6 +26,7 @@ use crate::{Scenario, ScenarioError};
 
 /// Errors of a pipeline run.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum PipelineError {
     /// The scenario is invalid.
     #[error(transparent)]
@@ -890,18 +892,10 @@ fn directivity_file(i: usize) -> String {
 }
 
 /// Text from the scenario in a Markdown table cell: no HTML, no cell breaks.
-fn md_text(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('|', "\\|")
-        .replace(['\n', '\r'], " ")
-}
-
 fn report_md(r: &RollingResults, sm: &Summary) -> String {
     use std::fmt::Write as _;
     let mut m = String::new();
-    let _ = writeln!(m, "# railnoise run: {}\n", md_text(&r.title));
+    let _ = writeln!(m, "# railnoise run: {}\n", escape_markdown(&r.title));
     let _ = writeln!(
         m,
         "Analytic (TWINS-style) rolling-noise path of `railnoise-rolling` at {} km/h; \
@@ -971,7 +965,7 @@ fn report_md(r: &RollingResults, sm: &Summary) -> String {
         let _ = writeln!(
             m,
             "![Directivity on arc {}]({})\n",
-            md_text(&d.set),
+            escape_markdown(&d.set),
             directivity_file(i)
         );
     }
@@ -982,8 +976,8 @@ fn report_md(r: &RollingResults, sm: &Summary) -> String {
         let _ = writeln!(
             m,
             "| {} | {} | {:.2} | {:.3} | {:.1} | {:.1} | {:.1} | {:.1} |",
-            md_text(&x.set),
-            md_text(&x.name),
+            escape_markdown(&x.set),
+            escape_markdown(&x.name),
             x.y,
             x.z,
             a(&x.rail),
@@ -996,7 +990,7 @@ fn report_md(r: &RollingResults, sm: &Summary) -> String {
         let _ = writeln!(
             m,
             "\n## Directivity on arc `{}` (overall, dB(A))\n",
-            md_text(&d.set)
+            escape_markdown(&d.set)
         );
         let _ = writeln!(
             m,

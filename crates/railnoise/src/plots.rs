@@ -25,17 +25,23 @@ fn plot_err(path: &Path, e: impl std::fmt::Display) -> String {
     format!("{}: {e}", path.display())
 }
 
-/// Nominal octave centres (31.5 Hz … 16 kHz) within `[f0, f1]`: one tick an octave keeps the
-/// labels apart at any range (every 1/3-octave centre made "900" and "1000" run together).
+/// Nominal octave centres (…, 0.5, 1, 2, …, 31.5, 63, …, 16 000, 31 500, … Hz) within
+/// `[f0, f1]`: one tick an octave keeps the labels apart at any range (every 1/3-octave
+/// centre made "900" and "1000" run together).
 pub fn octave_ticks(f0: f64, f1: f64) -> Vec<f64> {
-    const OCTAVES: [f64; 10] = [
-        31.5, 63.0, 125.0, 250.0, 500.0, 1000.0, 2000.0, 4000.0, 8000.0, 16000.0,
-    ];
-    let ticks: Vec<f64> = OCTAVES
-        .iter()
-        .copied()
-        .filter(|f| *f >= f0 && *f <= f1)
-        .collect();
+    let mut ticks = Vec::new();
+    if f0.is_finite() && f1.is_finite() && f0 > 0.0 && f1 > f0 {
+        // octave x has its centre near 1000·2^x
+        let lo = ((f0 / 1000.0).log2().floor() as i32 - 1).clamp(-60, 60);
+        let hi = ((f1 / 1000.0).log2().ceil() as i32 + 1).clamp(-60, 60);
+        ticks.extend(
+            (lo..=hi)
+                .map(|x| {
+                    railnoise_core::Band::new(railnoise_core::BandFraction::Octave, x).nominal_hz
+                })
+                .filter(|f| *f >= f0 && *f <= f1),
+        );
+    }
     if ticks.len() >= 2 {
         ticks
     } else {
@@ -43,15 +49,28 @@ pub fn octave_ticks(f0: f64, f1: f64) -> Vec<f64> {
     }
 }
 
-/// "125", "1k", "31.5", "1.25k" (nominal values to two decimals, trailing zeros dropped).
+/// "125", "1k", "31.5", "1.25k", "0.315", "3.15" (three significant digits, trailing zeros
+/// dropped; kHz from 1 kHz).
 pub fn hz_label(f: f64) -> String {
     if f >= 1000.0 {
-        let k = format!("{:.2}", f / 1000.0);
-        format!("{}k", k.trim_end_matches('0').trim_end_matches('.'))
-    } else if (f - f.round()).abs() < 1e-9 {
-        format!("{f:.0}")
+        format!("{}k", three_digits(f / 1000.0))
     } else {
-        format!("{f:.1}")
+        three_digits(f)
+    }
+}
+
+/// `v` to three significant digits, trailing zeros dropped ("1.25", "0.315", "800").
+fn three_digits(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decade = v.abs().log10().floor() as i32;
+    let precision = (2 - decade).clamp(0, 17) as usize;
+    let s = format!("{v:.precision$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
     }
 }
 
@@ -322,5 +341,20 @@ mod tests {
         assert_eq!(hz_label(10000.0), "10k");
         // A range narrower than an octave still gets its two ends.
         assert_eq!(octave_ticks(300.0, 400.0), vec![300.0, 400.0]);
+        // The extremes: 1 Hz … 20 kHz and beyond keep one tick an octave and short labels.
+        let t = octave_ticks(0.9, 40000.0);
+        let labels: Vec<String> = t.iter().map(|f| hz_label(*f)).collect();
+        assert_eq!(
+            labels,
+            [
+                "1", "2", "4", "8", "16", "31.5", "63", "125", "250", "500", "1k", "2k", "4k",
+                "8k", "16k", "31.5k"
+            ]
+        );
+        assert_eq!(hz_label(1.25), "1.25");
+        assert_eq!(hz_label(0.315), "0.315");
+        assert_eq!(hz_label(3.15), "3.15");
+        assert_eq!(hz_label(12500.0), "12.5k");
+        assert_eq!(hz_label(1258.925), "1.26k");
     }
 }

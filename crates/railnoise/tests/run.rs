@@ -123,6 +123,8 @@ fn run_reads_a_scenario_with_a_user_roughness_csv_and_a_scenario_table() {
         });
     s.rolling.track_model = railnoise::scenario::TrackModelChoice::EulerBernoulliContinuous;
     s.operation.speed_kmh = 250.0;
+    // User text reaches report.md escaped: no tags, links or table cells from a title.
+    s.title = "<b>[x](http://e)|*t*".into();
     let file = dir.join("s.toml");
     std::fs::write(&file, s.to_toml_string()).unwrap();
     let out = dir.join("out");
@@ -135,7 +137,12 @@ fn run_reads_a_scenario_with_a_user_roughness_csv_and_a_scenario_table() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // Held bands are reported on stderr as a warning.
     assert!(String::from_utf8_lossy(&o.stderr).contains("end value held"));
-    assert!(out.join("report.md").is_file());
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains(r"# railnoise run: &lt;b&gt;\[x\]\(http://e\)\|\*t\*"),
+        "{}",
+        report.lines().next().unwrap_or("")
+    );
 }
 
 #[test]

@@ -245,7 +245,11 @@ pub fn write_all(
 
 fn report_md(r: &FeResults, a: Option<&RollingResults>, title: &str) -> String {
     let mut m = String::new();
-    let _ = writeln!(m, "# {title}: FE rolling-noise chain\n");
+    let _ = writeln!(
+        m,
+        "# {}: FE rolling-noise chain\n",
+        railnoise_core::fmt::escape_markdown(title)
+    );
     let unresolved: Vec<String> = r
         .bands
         .iter()
@@ -395,7 +399,7 @@ fn report_md(r: &FeResults, a: Option<&RollingResults>, title: &str) -> String {
         }
         let _ = writeln!(m, "{h}\n{sep}");
         for x in &arc {
-            let mut row = format!("| {} |", x.name);
+            let mut row = format!("| {} |", railnoise_core::fmt::escape_markdown(&x.name));
             for &c in &cols {
                 let _ = write!(row, " {:.1} |", x.total.levels_db[c]);
             }
