@@ -83,6 +83,7 @@ fn factorisation(c: &mut Criterion) {
                 FillOrdering::Faer => "amd",
                 FillOrdering::NestedDissection => "nd",
                 FillOrdering::Metis => "metis",
+                other => other.name(),
             };
             let mut ld = SparseLblt::<c64>::new().with_probe(None).with_ordering(o);
             ld.analyse(asm.pattern()).expect("analyse");
@@ -168,7 +169,7 @@ fn key(o: FillOrdering) -> &'static str {
     match o {
         FillOrdering::Faer => "faer (AMD / COLAMD)",
         FillOrdering::NestedDissection => "nested dissection",
-        FillOrdering::Metis => "METIS",
+        other => other.name(),
     }
 }
 

@@ -4,8 +4,12 @@
 //!   a report with the measured error beside each reference.
 //! * `cargo xtask bench-report` summarises criterion results from `target/criterion`.
 //! * `cargo xtask tidy` checks layout rules (also run as a test).
+//! * `cargo xtask feature-check` checks every publishable crate alone with
+//!   `--no-default-features` and with each of its features (CI runs it in the dev profile:
+//!   `cargo run -p xtask -- feature-check`).
 
 mod bench_report;
+mod features;
 mod tidy;
 mod validate;
 
@@ -22,6 +26,8 @@ struct Cli {
 enum Cmd {
     /// Check layout rules: crate docs, front-end dependencies.
     Tidy,
+    /// `cargo check` each publishable crate alone: `--no-default-features`, then each feature.
+    FeatureCheck,
     /// Summarise criterion results (run `cargo bench -p railnoise-benches` first).
     BenchReport {
         /// Where to write the markdown table.
@@ -43,6 +49,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.cmd {
         Cmd::Tidy => tidy::run(&tidy::workspace_root()),
+        Cmd::FeatureCheck => features::run(&tidy::workspace_root()),
         Cmd::BenchReport { out } => {
             let root = tidy::workspace_root();
             let target = std::env::var_os("CARGO_TARGET_DIR")

@@ -80,6 +80,11 @@ pub fn run(root: &Path) -> Result<(), String> {
                 }
             }
         }
+        // A published crate ships only its own folder: embedded files must lie inside it.
+        problems.extend(embeds_outside(&dir, &name));
+        if !dir.join("README.md").is_file() {
+            problems.push(format!("crates/{name}: no README.md (crates.io page)"));
+        }
         // Version numbers belong in [workspace.dependencies].
         for section in ["dependencies", "dev-dependencies"] {
             if let Some(deps) = value.get(section).and_then(|d| d.as_table()) {
@@ -105,8 +110,75 @@ pub fn run(root: &Path) -> Result<(), String> {
     }
 }
 
+/// `include_str!`/`include_bytes!` paths in `dir/src` that resolve outside `dir` (or to no
+/// file): `cargo package` would ship a crate that does not build.
+fn embeds_outside(dir: &Path, name: &str) -> Vec<String> {
+    let mut problems = Vec::new();
+    let Ok(crate_dir) = dir.canonicalize() else {
+        return problems;
+    };
+    let mut stack = vec![dir.join("src")];
+    while let Some(d) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let path = e.path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            if path.extension().and_then(|x| x.to_str()) != Some("rs") {
+                continue;
+            }
+            let Ok(src) = std::fs::read_to_string(&path) else {
+                continue;
+            };
+            for mac in ["include_str!(\"", "include_bytes!(\""] {
+                for (at, _) in src.match_indices(mac) {
+                    let rest = &src[at + mac.len()..];
+                    let Some(end) = rest.find('"') else { continue };
+                    let target = path.parent().unwrap_or(dir).join(&rest[..end]);
+                    let inside = target
+                        .canonicalize()
+                        .is_ok_and(|t| t.starts_with(&crate_dir));
+                    if !inside {
+                        let shown = path.strip_prefix(dir).unwrap_or(&path);
+                        problems.push(format!(
+                            "crates/{name}/{}: embeds `{}`, outside the crate (move it to crates/{name}/data/)",
+                            shown.display(),
+                            &rest[..end]
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    problems
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn an_embed_outside_the_crate_is_named() {
+        let root = std::env::temp_dir().join(format!("railnoise-tidy-{}", std::process::id()));
+        let src = root.join("c/src");
+        std::fs::create_dir_all(&src).unwrap();
+        std::fs::write(root.join("outside.csv"), "x").unwrap();
+        std::fs::create_dir_all(root.join("c/data")).unwrap();
+        std::fs::write(root.join("c/data/inside.csv"), "x").unwrap();
+        std::fs::write(
+            src.join("lib.rs"),
+            "const A: &str = include_str!(\"../data/inside.csv\");\n\
+             const B: &str = include_str!(\"../../outside.csv\");\n",
+        )
+        .unwrap();
+        let p = super::embeds_outside(&root.join("c"), "c");
+        let _ = std::fs::remove_dir_all(&root);
+        assert_eq!(p.len(), 1, "{p:?}");
+        assert!(p[0].contains("../../outside.csv"), "{p:?}");
+    }
+
     #[test]
     fn workspace_is_tidy() {
         if let Err(e) = super::run(&super::workspace_root()) {

@@ -2,6 +2,7 @@ use thiserror::Error;
 
 /// Errors of the core vocabulary. Each names the offending field and value.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum CoreError {
     /// A number lies outside its allowed range (or is NaN/infinite).
     #[error("{field} = {} is out of range; allowed {allowed}", crate::Short(*value))]

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 /// A physical quantity expressed in decibels, with its reference value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum Quantity {
     /// Sound pressure, re 20 µPa (field quantity).
     SoundPressure,

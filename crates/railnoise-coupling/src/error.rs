@@ -5,6 +5,7 @@ use thiserror::Error;
 /// Errors of the coupling stage. Each names the option or face set, the value
 /// and what is allowed; errors of the crates below are kept as sources.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum CouplingError {
     /// A parameter lies outside its allowed range (or is NaN/infinite).
     #[error("{field} = {value} is out of range; allowed {allowed}")]

@@ -120,3 +120,8 @@ pub mod strong;
 
 pub use error::CouplingError;
 pub use one_way::{OneWayTransfer, SurfaceMotion, SurfaceVelocitySource, TransferOptions};
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -64,6 +64,7 @@ impl Default for TransferOptions {
 
 /// The structure's motion on its face set, as nodal values of its FE space.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub enum SurfaceMotion<'a> {
     /// Complex displacement amplitude u, m, laid out as the structure space's
     /// DOFs (3 components per node); v = iωu.

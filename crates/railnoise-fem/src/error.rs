@@ -3,6 +3,7 @@ use thiserror::Error;
 /// Errors of the finite-element layer. Each names what was wrong, the value,
 /// and where (element, DOF, file) when that is known.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum FemError {
     /// A number lies outside its allowed range (or is NaN/infinite).
     #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]

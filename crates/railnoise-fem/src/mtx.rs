@@ -139,6 +139,7 @@ pub fn read_matrix_market(path: &Path) -> Result<SparseMatrix<c64>, FemError> {
 
 /// The data of one exported file.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub enum ExportData<'a> {
     /// A real sparse matrix (`<name>.mtx`, coordinate real general).
     RealMatrix(&'a SparseMatrix<f64>),

@@ -21,6 +21,7 @@ use crate::sparse::SparsityPattern;
 
 /// Which fill-reducing ordering a solver's `analyse` computes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum FillOrdering {
     /// faer's built-in ordering: COLAMD for [`crate::SparseLu`], AMD for
     /// [`crate::SparseCholesky`] and [`crate::SparseLblt`].

@@ -36,6 +36,7 @@ impl Inlet {
 
 /// Condition on one face of the box.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub enum Boundary {
     /// Periodic with the opposite face (both faces of a direction must say so).
     Periodic,

@@ -360,16 +360,14 @@ pub fn run_cylinder(
     })
 }
 
-/// Reference data shipped in `fixtures/flow/` (see its README for the sources).
+/// Reference data shipped in `crates/railnoise-flow/data/flow/` (see its README for the sources).
 pub mod reference {
     /// Ghia, Ghia & Shin (1982) Table I: u on the vertical centre line (y, u) for Re 100 and 1000.
-    pub const GHIA_U: &str =
-        include_str!("../../../fixtures/flow/ghia1982_u_vertical_centreline.csv");
+    pub const GHIA_U: &str = include_str!("../data/flow/ghia1982_u_vertical_centreline.csv");
     /// Ghia, Ghia & Shin (1982) Table II: v on the horizontal centre line (x, v) for Re 100 and 1000.
-    pub const GHIA_V: &str =
-        include_str!("../../../fixtures/flow/ghia1982_v_horizontal_centreline.csv");
+    pub const GHIA_V: &str = include_str!("../data/flow/ghia1982_v_horizontal_centreline.csv");
     /// 512³ spectral DNS of the Taylor–Green vortex at Re 1600: t, K, 2νΩ, Ω.
-    pub const TGV_1600_DNS: &str = include_str!("../../../fixtures/flow/tgv_re1600_dns.csv");
+    pub const TGV_1600_DNS: &str = include_str!("../data/flow/tgv_re1600_dns.csv");
 
     /// Parse a numeric CSV with one header line.
     pub fn parse(text: &str) -> Vec<Vec<f64>> {

@@ -2,7 +2,15 @@ use thiserror::Error;
 
 /// Errors of the flow solver. Each names the field, the value and what is allowed.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum FlowError {
+    /// The run's interrupt flag ([`crate::RunOptions::interrupt`]) was raised: the run stopped
+    /// after step `step` and wrote its checkpoint (when it has one).
+    #[error("interrupted after step {step}; the checkpoint holds it")]
+    Interrupted {
+        /// The last step taken.
+        step: u64,
+    },
     /// A parameter outside its allowed range (or NaN).
     #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]
     OutOfRange {

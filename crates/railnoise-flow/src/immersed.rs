@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 /// Prescribed rigid motion of a solid.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[non_exhaustive]
 pub enum SolidMotion {
     /// At rest (the seed holds wheel, rail and slab fixed).
     #[default]

@@ -5,6 +5,8 @@ use crate::grid::Grid;
 use crate::solver::{FlowSolver, StepReport};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// One instant of the flow, as observers see it: cell-centred fields on the grid.
 #[derive(Debug, Clone, Copy)]
@@ -557,6 +559,10 @@ pub struct RunOptions {
     /// Identity of the inputs (see [`FlowSolver::save_checkpoint_with_key`]): a checkpoint
     /// written with another key is refused with [`FlowError::CheckpointMismatch`].
     pub checkpoint_key: String,
+    /// Polled after every step: once true, the run stops there with
+    /// [`FlowError::Interrupted`], after flushing the observers and writing the checkpoint
+    /// (a front end sets it from SIGINT/SIGTERM).
+    pub interrupt: Option<Arc<AtomicBool>>,
 }
 
 /// Run to `opts.steps`, resuming from the checkpoint if there is one; every
@@ -601,6 +607,13 @@ pub fn run(
                 }
                 s.save_checkpoint_with_key(cp, &opts.checkpoint_key)?;
             }
+        }
+        if opts
+            .interrupt
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::SeqCst))
+        {
+            return Err(FlowError::Interrupted { step: report.step });
         }
         Ok(())
     });

@@ -34,6 +34,7 @@ impl Default for Smagorinsky {
 
 /// Time-step control.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[non_exhaustive]
 pub enum TimeStep {
     /// A fixed step, s.
     Fixed(f64),

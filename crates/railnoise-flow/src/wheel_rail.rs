@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 /// Reference frame of the wheel–rail flow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum Frame {
     /// The seed's set-up: air enters at the train speed; wheel, rail and slab at rest.
     Seed,

@@ -60,6 +60,7 @@ fn a_run_writes_probes_and_vtr_and_resumes_from_its_checkpoint() {
         checkpoint_every: 2,
         checkpoint: Some(cp.clone()),
         checkpoint_key: String::new(),
+        interrupt: None,
     };
     // Uninterrupted reference run of 6 steps.
     let mut reference = cases::taylor_green_3d(8, 100.0, 0.05).unwrap();
@@ -117,4 +118,47 @@ fn a_run_writes_probes_and_vtr_and_resumes_from_its_checkpoint() {
     let vtr_text = std::fs::read_to_string(dir.join("tgv_0000002.vtr")).unwrap();
     assert!(vtr_text.contains("RectilinearGrid") && vtr_text.contains("Name=\"velocity\""));
     assert!(dir.join("tgv.pvd").exists());
+}
+
+#[test]
+fn a_raised_interrupt_flag_stops_after_the_step_with_a_checkpoint_and_a_rerun_resumes() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    let dir = tmpdir("interrupt");
+    let cp = dir.join("state.ckpt");
+    let flag = Arc::new(AtomicBool::new(false));
+    let opts = RunOptions {
+        steps: 5,
+        snapshot_every: 1,
+        checkpoint_every: 0,
+        checkpoint: Some(cp.clone()),
+        checkpoint_key: "k".into(),
+        interrupt: Some(flag.clone()),
+    };
+    let mut count = Count(0, 0.0);
+    let mut a = cases::taylor_green_3d(8, 100.0, 0.05).unwrap();
+    let mut steps = 0;
+    // the flag goes up during step 2 (as a signal would): the run stops after it
+    let e = run(&mut a, &opts, &mut [&mut count], |r| {
+        steps = r.step;
+        if r.step == 2 {
+            flag.store(true, Ordering::SeqCst);
+        }
+    })
+    .unwrap_err();
+    assert!(
+        matches!(e, railnoise_flow::FlowError::Interrupted { step: 2 }),
+        "{e:?}"
+    );
+    assert_eq!((steps, count.0), (2, 2));
+    // the checkpoint holds step 2 (checkpoint_every = 0: written only because of the stop)
+    flag.store(false, Ordering::SeqCst);
+    let mut b = cases::taylor_green_3d(8, 100.0, 0.05).unwrap();
+    let mut first = None;
+    let resumed = run(&mut b, &opts, &mut [], |r| {
+        first.get_or_insert(r.step);
+    })
+    .unwrap();
+    assert!(resumed);
+    assert_eq!((first, b.steps()), (Some(3), 5));
 }

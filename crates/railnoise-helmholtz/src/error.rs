@@ -5,6 +5,7 @@ use thiserror::Error;
 /// Errors of the acoustic solver. Each names the field, the value and what is
 /// allowed, or the element, face, frequency or file concerned.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum HelmholtzError {
     /// A parameter lies outside its allowed range (or is NaN/infinite).
     #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]

@@ -67,6 +67,7 @@ const I: c64 = c64 { re: 0.0, im: 1.0 };
 
 /// The envelope the infinite elements sit on: how rays run to infinity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub enum Envelope {
     /// Rays from the pole `centre`; amplitudes decay as 1/r.
     Spherical {

@@ -34,6 +34,7 @@ const I: c64 = c64 { re: 0.0, im: 1.0 };
 
 /// The measure of a plane problem.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum PlaneMeasure {
     /// dA: the 2.5D cross-section (y, z).
     Area,

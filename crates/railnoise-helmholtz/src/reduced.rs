@@ -37,6 +37,7 @@ const I: c64 = c64 { re: 0.0, im: 1.0 };
 
 /// Which reduction of the 3-D problem the plane mesh carries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Reduction {
     /// Cross-section (y, z) of an x-invariant body, one problem per axial wavenumber.
     TwoHalfD,

@@ -5,6 +5,7 @@ use thiserror::Error;
 /// Errors of the Lighthill stage. Each names the option, the value and what is allowed,
 /// and keeps the source error of the crate it came from.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum LighthillError {
     /// A parameter lies outside its allowed range (or is NaN/infinite).
     #[error("{field} = {value} is out of range; allowed {allowed}")]

@@ -144,3 +144,8 @@ pub use error::LighthillError;
 pub use mapping::{divergence, LighthillSource, SourceMapping};
 pub use region::{tukey, SourceRegion};
 pub use welch::WelchPlan;
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

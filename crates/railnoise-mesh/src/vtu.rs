@@ -10,6 +10,7 @@ use crate::mesh::Mesh;
 
 /// A field to write, one value per node (point data) or per cell (cell data).
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub enum Field<'a> {
     /// Real scalar.
     Scalar(&'a [f64]),

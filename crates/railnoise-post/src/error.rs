@@ -3,6 +3,7 @@ use thiserror::Error;
 /// Errors of the post-processing stage. Each names the argument, the value
 /// given and what is allowed.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum PostError {
     /// The time series is shorter than one analysis block.
     #[error("{samples} samples are too few for a block of {block}; give at least {block} samples or a shorter block")]

@@ -9,6 +9,7 @@ use crate::PostError;
 
 /// A frequency weighting of IEC 61672-1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[non_exhaustive]
 pub enum Weighting {
     /// A-weighting: 4 poles at f₁ and f₄ (double), f₂ and f₃; 4 zeros at 0 Hz.
     A,

@@ -8,6 +8,7 @@ use crate::{Narrowband, PostError};
 
 /// Data window applied to each segment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[non_exhaustive]
 pub enum Window {
     /// Periodic Hann, w_n = ½ − ½ cos(2πn/N) (the DFT-even form used for
     /// spectral analysis; its equivalent noise bandwidth is 1.5 bins).
@@ -17,6 +18,14 @@ pub enum Window {
 }
 
 impl Window {
+    /// Short name for tables and JSON: "hann", "rect".
+    pub fn name(self) -> &'static str {
+        match self {
+            Window::Hann => "hann",
+            Window::Rectangular => "rect",
+        }
+    }
+
     /// The N window coefficients.
     pub fn coefficients(self, n: usize) -> Vec<f64> {
         match self {

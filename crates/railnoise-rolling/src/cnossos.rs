@@ -9,8 +9,7 @@ use crate::error::{Result, RollingError};
 use crate::roughness::{energy_sum, to_frequency_bands, BandConversion, TableRoughness};
 
 /// The transfer-function table, copied from `shared/reference/cnossos/`.
-pub const CNOSSOS_TRANSFER_CSV: &str =
-    include_str!("../../../fixtures/cnossos/transfer_functions_2021.csv");
+pub const CNOSSOS_TRANSFER_CSV: &str = include_str!("../data/cnossos/transfer_functions_2021.csv");
 
 /// Track transfer names and columns (Table G-3a).
 pub const TRACK_TRANSFER_NAMES: [(&str, &str); 8] = [

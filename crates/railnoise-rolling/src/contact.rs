@@ -185,6 +185,7 @@ fn solve_eccentricity(ratio: f64) -> f64 {
 
 /// The contact model that supplies a_c.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub enum ContactReceptance {
     /// A fixed contact receptance, m/N (the seed uses 1e-9 m/N).
     Fixed(f64),

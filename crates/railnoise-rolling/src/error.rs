@@ -4,6 +4,7 @@ use thiserror::Error;
 
 /// Errors of `railnoise-rolling`.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum RollingError {
     /// A parameter lies outside its allowed range (or is NaN/infinite).
     #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]

@@ -39,6 +39,7 @@ pub const SHORTEST_BAND: i32 = -5;
 /// A long-wave vertical track irregularity spectrum.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum TrackIrregularity {
     /// German low-disturbance track spectrum (lines for high speed).
     GermanLowDisturbance,

@@ -19,7 +19,7 @@
 //!
 //! Spectra are tables on base-10 1/3-octave wavelength bands λ_w = 10^{w/10} m. Built in:
 //! the CNOSSOS-EU tables (Directive (EU) 2015/996 Annex II as amended by (EU) 2021/1226;
-//! transcribed from NoiseModelling and phonometry, see `fixtures/cnossos/README.md`): rail
+//! transcribed from NoiseModelling and phonometry, see `crates/railnoise-rolling/data/cnossos/README.md`): rail
 //! `iso3095-limit`, `average-network`, `sncf-lgv`; wheel `cast-iron-tread`, `composite-tread`,
 //! `disc-braked`; contact filters A3. User spectra come from a CSV `wavelength_m,level_db`
 //! (errors name the file and line) or from (wavelength, level) pairs. Wheel and rail add by
@@ -66,7 +66,7 @@
 //! * Euler–Bernoulli rail on a continuous support of dynamic stiffness s(ω) per metre:
 //!   EI* w'''' − mω²w + s w = Fδ(x), k⁴ = (mω² − s)/EI*, and
 //!   w(x) = −i/(4EI*k³)·(e^{−ik|x|} − i e^{−k|x|}) F.
-//! * Timoshenko rail: κGA*(w'' − ψ') + (mω² − s)w + Fδ = 0, EI*ψ'' + κGA*(w' − ψ) + ρIω²ψ = 0,
+//! * Timoshenko rail: `κGA*(w'' − ψ') + (mω² − s)w + Fδ = 0`, `EI*ψ'' + κGA*(w' − ψ) + ρIω²ψ = 0`,
 //!   so λ⁴ + [ρIω²/EI* + (mω² − s)/κGA*]λ² − (mω² − s)(κGA* − ρIω²)/(κGA* EI*) = 0; the two
 //!   decaying roots satisfy ψ(0) = 0 and the shear jump κGA*(w' − ψ)(0⁺) = −F/2.
 //! * Supports: one layer s = k_p(1 + iη_p) + iωc_p; two layers
@@ -83,7 +83,7 @@
 //!   with m_n = 1/φ_n(c)² of the mass-normalised shapes (degenerate pairs merged), radiating
 //!   modal masses m_rad = β_n S_family/∫ψ_n² dS from the FE surface, family and nodal
 //!   diameters from the shapes (`railnoise::wheel_modes`; the table
-//!   `fixtures/wheel/fe_seed_wheel_modes.csv` is committed, so no FE solve is needed);
+//!   `crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv` is committed, so no FE solve is needed);
 //!   `illustrative-920mm`, [`wheel::ModalWheel::default_920mm`], a literature-pattern set, not
 //!   CRH3 data.
 //!

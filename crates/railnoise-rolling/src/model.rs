@@ -1,7 +1,7 @@
 //! The coupled analytic rolling-noise model: force, responses, sound power and sound
 //! pressure per band, all per unit roughness.
 
-use railnoise_core::{c64, Air, Band, BandSet, Receiver};
+use railnoise_core::{c64, Air, Band, BandSet, Receiver, Receptance};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{positive, Result, RollingError};
@@ -14,12 +14,30 @@ use crate::wheel::{ModalWheel, ModeFamily};
 
 /// The track model of the rolling path.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum TrackModel {
     /// A continuously supported rail (closed-form waves).
     Continuous(ContinuousTrack),
     /// A discretely supported rail; the moving load is represented by the energy average of
     /// the load above a support and at mid-span.
     Discrete(DiscreteTrack),
+}
+
+/// The point receptance of whichever track model this is (so callers need not match on
+/// the variants, which may grow).
+impl Receptance for TrackModel {
+    fn receptance(&self, frequency_hz: f64) -> std::result::Result<c64, railnoise_core::CoreError> {
+        match self {
+            TrackModel::Continuous(t) => t.receptance(frequency_hz),
+            TrackModel::Discrete(t) => t.receptance(frequency_hz),
+        }
+    }
+    fn name(&self) -> String {
+        match self {
+            TrackModel::Continuous(t) => t.name(),
+            TrackModel::Discrete(t) => t.name(),
+        }
+    }
 }
 
 /// Everything the analytic rolling path needs besides the roughness.

@@ -14,9 +14,9 @@ use crate::error::{speed as check_speed, Result, RollingError};
 /// The CNOSSOS-EU rail roughness and contact-filter table (Directive (EU) 2015/996 Annex II as
 /// amended by (EU) 2021/1226, Tables G-1b and G-2), copied from `shared/reference/cnossos/`.
 pub const CNOSSOS_RAIL_CSV: &str =
-    include_str!("../../../fixtures/cnossos/rail_roughness_contact_filter_2021.csv");
+    include_str!("../data/cnossos/rail_roughness_contact_filter_2021.csv");
 /// The CNOSSOS-EU wheel roughness table (Table G-1a), copied from `shared/reference/cnossos/`.
-pub const CNOSSOS_WHEEL_CSV: &str = include_str!("../../../fixtures/cnossos/wheel_roughness.csv");
+pub const CNOSSOS_WHEEL_CSV: &str = include_str!("../data/cnossos/wheel_roughness.csv");
 
 /// Built-in rail roughness names and their CNOSSOS columns.
 pub const RAIL_ROUGHNESS_NAMES: [(&str, &str); 3] = [
@@ -410,6 +410,7 @@ pub fn energy_sum(name: &str, a: &TableRoughness, b: &TableRoughness) -> TableRo
 /// The Directive gives no rule; the open implementations differ by up to ~1 dB per band.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum BandConversion {
     /// railnoise's rule: each wavelength band's mean-square roughness is spread uniformly over
     /// its band in lg λ, mapped by f = v/λ, and each frequency band receives the share of each

@@ -127,6 +127,7 @@ impl Support {
 /// Beam theory of a continuous track.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum BeamTheory {
     /// Euler–Bernoulli: EI w'''' − mω² w + s w = F δ(x).
     EulerBernoulli,

@@ -183,16 +183,16 @@ impl ModalWheel {
 }
 
 /// The FE-derived modal set of the seed's 920 mm wheel (see [`WheelModalSet::FeSeed`]).
-pub const FE_SEED_WHEEL_MODES_CSV: &str =
-    include_str!("../../../fixtures/wheel/fe_seed_wheel_modes.csv");
+pub const FE_SEED_WHEEL_MODES_CSV: &str = include_str!("../data/wheel/fe_seed_wheel_modes.csv");
 
 /// A named wheel modal set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum WheelModalSet {
     /// The seed's FE wheel (920 mm, hex20, 40 mm elements, bore on the 2000 kg axle node):
     /// natural frequencies, modal masses at the contact and radiating modal masses from the
-    /// FE mode shapes, committed as `fixtures/wheel/fe_seed_wheel_modes.csv` (made by
+    /// FE mode shapes, committed as `crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv` (made by
     /// `railnoise wheel-modes`, see that file's header).
     #[default]
     FeSeed,

@@ -278,7 +278,7 @@ fn band_averages_converge_in_frequency_sampling() {
 fn wheel_modal_sets_parse_and_round_trip() {
     use railnoise_rolling::wheel::{modes_csv, parse_modes_csv};
     let fe = WheelModalSet::FeSeed.modes().expect("committed FE table");
-    // fixtures/wheel/fe_seed_wheel_modes.csv: 63 FE modes 20–6000 Hz, 32 after merging pairs
+    // crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv: 63 FE modes 20–6000 Hz, 32 after merging pairs
     assert_eq!(fe.len(), 32);
     assert!(fe.windows(2).all(|p| p[0].frequency_hz < p[1].frequency_hz));
     assert!(fe.iter().all(|m| (20.0..=6000.0).contains(&m.frequency_hz)));

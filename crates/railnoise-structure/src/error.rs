@@ -3,6 +3,7 @@ use thiserror::Error;
 /// Errors of the structural solvers and models. Each names the field or
 /// object, the value and what was allowed or expected.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum StructureError {
     /// A number lies outside its allowed range (or is NaN/infinite).
     #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]

@@ -18,6 +18,7 @@ use crate::StructureError;
 
 /// How the infinite-structure response is integrated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum FloquetMethod {
     /// Semi-infinite condensation by cyclic reduction: exact to round-off.
     Exact,

@@ -255,6 +255,7 @@ fn footprint(mesh: &Mesh, name: &str) -> Result<Vec<(usize, f64)>, StructureErro
 
 /// How a fastener's pad stiffness and damping are spread over the rail foot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum FastenerLayout {
     /// One spring per vertex of the pad's footprint, weighted by tributary
     /// area (the finest spread the mesh allows).
@@ -505,6 +506,7 @@ pub struct SlabLayer {
 
 /// What is under the fasteners.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Foundation {
     /// Rigid ground (the pads' lower ends fixed): the analytic models' case.
     Rigid,
@@ -576,6 +578,7 @@ struct RomKey {
 
 /// How a [`SeedStructure`] solves a frequency sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum SweepMethod {
     /// One sparse complex LU per frequency (exact; seconds per frequency at 10⁴–10⁵ DOFs).
     Direct,

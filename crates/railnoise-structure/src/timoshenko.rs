@@ -26,6 +26,7 @@ use crate::StructureError;
 
 /// End conditions of a single-span beam.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum BeamSupport {
     /// Both ends free.
     FreeFree,

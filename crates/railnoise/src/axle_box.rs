@@ -62,6 +62,7 @@ pub const SEED_PEAK_HZ: f64 = 40.0;
 
 /// Which receptances drive the axle box.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum AxleBoxModel {
     /// The analytic track of the scenario and the rigid unsprung mass.
     Analytic,

@@ -2,6 +2,7 @@ use thiserror::Error;
 
 /// Errors reading, validating or running a scenario.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum ScenarioError {
     /// The file could not be read.
     #[error("{file}: {message}")]

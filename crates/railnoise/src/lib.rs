@@ -68,7 +68,7 @@
 //! of the P2 + infinite-element system and three right-hand sides (rail, wheel, slab;
 //! [`fe_chain::domain::AirDomain`] implements [`band_solver::BandSolver`]) → complex receiver
 //! pressures per component and their complex sum. The air is body-fitted to wheel, rail and
-//! slab: the committed Gmsh fixture `fixtures/mesh/fe_chain_air.msh` (script beside it; Gmsh
+//! slab: the committed Gmsh fixture `crates/railnoise/data/mesh/fe_chain_air.msh` (script beside it; Gmsh
 //! is not needed to run), refined in Rust per band (tets split in eight, wheel and arc
 //! midpoints projected onto the true surfaces, curved P2 with a fold check). Per band the
 //! level reaching the scenario's elements per wavelength within `--max-dofs` is used; the
@@ -116,6 +116,7 @@
 pub mod axle_box;
 pub mod band_solver;
 pub mod fe_chain;
+pub mod interrupt;
 pub mod output;
 pub mod pipeline;
 pub mod plots;
@@ -131,3 +132,8 @@ mod error;
 
 pub use error::ScenarioError;
 pub use scenario::Scenario;
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -11,6 +11,7 @@ use thiserror::Error;
 
 /// Errors preparing an output folder.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum OutputError {
     /// The operating system refused an operation on a path.
     #[error("{path}: cannot {action}: {source}")]

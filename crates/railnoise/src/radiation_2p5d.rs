@@ -63,6 +63,7 @@ use serde::{Deserialize, Serialize};
 
 /// Errors of the 2.5D track radiation.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Radiation2p5dError {
     /// The structure's response failed.
     #[error(transparent)]

@@ -27,7 +27,7 @@ use std::path::Path;
 use railnoise_core::{BandSet, Quantity, Receiver, Receptance, Spectrum};
 use railnoise_rolling::radiation::PassBy;
 use railnoise_rolling::roughness::{energy_sum, to_frequency_bands};
-use railnoise_rolling::{BandConversion, BandTransfer, HertzContact, TableRoughness, TrackModel};
+use railnoise_rolling::{BandConversion, BandTransfer, HertzContact, TableRoughness};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
@@ -509,10 +509,7 @@ pub fn run_stages(
 /// way.
 fn receptances(s: &Scenario, bands: &BandSet) -> Result<Receptances, PipelineError> {
     let (model, _) = rolling_model(s)?;
-    let track: &dyn Receptance = match &model.track {
-        TrackModel::Continuous(t) => t,
-        TrackModel::Discrete(t) => t,
-    };
+    let track: &dyn Receptance = &model.track;
     let wheel: &dyn Receptance = &model.wheel;
     let rows = bands
         .iter()

@@ -52,6 +52,7 @@ const KEY_DOMAIN: &str = "railnoise-stage-key/1";
 
 /// Errors of the artifact store. Each names the path and keeps the operating system's error.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum StoreError {
     /// A file-system operation failed.
     #[error("artifact store: cannot {action} {}", path.display())]
@@ -100,6 +101,7 @@ pub enum StoreError {
 
 /// The serialiser's error behind [`StoreError::Serialize`].
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum SerializeError {
     /// Of the key's inputs (canonical JSON).
     #[error(transparent)]

@@ -18,6 +18,7 @@ pub const RAIL_ELEMENT_SIZE: f64 = 0.1;
 
 /// What the rail's fasteners stand on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum TrackFoundation {
     /// The scenario's slab, CA mortar and base plate.
     Slab,
@@ -146,6 +147,7 @@ pub fn structure_key(
 
 /// Which FE structure of the seed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum StructureKind {
     /// The wheel with its unsprung mass.
     Wheel,

@@ -22,8 +22,8 @@
 //! * Loss factor: the scenario's wheel material loss factor for every mode (the FE's η).
 //! * Modes with m > [`MAX_MODAL_MASS`] barely couple to the vertical force and are dropped.
 //!
-//! The result is committed as `fixtures/wheel/fe_seed_wheel_modes.csv`
-//! (`railnoise wheel-modes --out fixtures/wheel/fe_seed_wheel_modes.csv`), read by
+//! The result is committed as `crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv`
+//! (`railnoise wheel-modes --out crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv`), read by
 //! `railnoise_rolling::WheelModalSet::FeSeed`, so the analytic path needs no FE solve.
 
 use railnoise_core::c64;

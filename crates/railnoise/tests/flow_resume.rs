@@ -256,3 +256,81 @@ fn a_file_where_the_output_folder_should_be_is_named() {
         "{err}"
     );
 }
+
+/// SIGINT is graceful: the run stops after the current step, writes its checkpoint (here the
+/// only one: checkpoint_every is far beyond the run), exits 130 saying how to resume, and a
+/// rerun continues from that step with every step exactly once.
+#[test]
+fn sigint_stops_after_the_step_with_a_checkpoint_and_a_rerun_resumes() {
+    let dir = tmpdir("sigint");
+    let mut s = railnoise::Scenario::seed();
+    s.les.grid.spacing = 0.1;
+    s.les.grid.probe_every = 1;
+    s.les.grid.vtk_every = 0;
+    s.les.grid.checkpoint_every = 1_000_000;
+    let file = dir.join("coarse.toml");
+    std::fs::write(&file, s.to_toml_string()).unwrap();
+    let out = dir.join("out");
+    let mut child = flow(&file, &out, 1_000_000).spawn().unwrap();
+    // wait for some steps on disk (probes are flushed per row)
+    let t0 = Instant::now();
+    while std::fs::read_to_string(out.join("probes.csv"))
+        .map(|t| t.lines().count() < 20)
+        .unwrap_or(true)
+    {
+        assert!(t0.elapsed() < Duration::from_secs(120), "no progress");
+        assert!(child.try_wait().unwrap().is_none(), "exited early");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::process::Command::new("kill")
+        .arg("-INT")
+        .arg(child.id().to_string())
+        .status()
+        .unwrap();
+    let t1 = Instant::now();
+    let status = loop {
+        if let Some(st) = child.try_wait().unwrap() {
+            break st;
+        }
+        if t1.elapsed() > Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("did not stop within 60 s of SIGINT");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let stderr = {
+        use std::io::Read;
+        let mut e = String::new();
+        child.stderr.take().unwrap().read_to_string(&mut e).unwrap();
+        e
+    };
+    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert!(
+        stderr.contains("interrupted (SIGINT/SIGTERM) after step")
+            && stderr.contains("rerun the same command to resume"),
+        "{stderr}"
+    );
+    assert!(out.join("checkpoint.bin").is_file());
+    let (steps, _) = probe_rows(&out);
+    let k = steps.len() as u64;
+    assert!(k >= 20);
+    assert_eq!(steps, (1..=k).collect::<Vec<_>>());
+    // the rerun starts after step k: k + 5 steps in all, each once
+    let done = flow(&file, &out, k + 5).output().unwrap();
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    let (steps, _) = probe_rows(&out);
+    assert_eq!(steps, (1..=k + 5).collect::<Vec<_>>());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("flow.json")).unwrap()).unwrap();
+    assert_eq!(
+        (
+            summary["resumed"].as_bool(),
+            summary["steps_this_run"].as_u64()
+        ),
+        (Some(true), Some(5))
+    );
+}

@@ -242,7 +242,7 @@ pub fn sections() -> Result<Vec<Section>, String> {
          225 km/h the roughness wavelengths are below 0.31 m, where the irregularity is not added.\n\n\
          **Component shares** (A-weighted sound power of one contact, seed scenario at 350 km/h, \
          100–5000 Hz) for the wheel modal sets: `fe-seed` (the default, from the FE wheel's modes, \
-         `fixtures/wheel/fe_seed_wheel_modes.csv`) and `illustrative-920mm` (literature pattern).",
+         `crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv`) and `illustrative-920mm` (literature pattern).",
         low.overall_db - SEED_MEASURED_DB,
         iso.overall_db - SEED_MEASURED_DB,
     );

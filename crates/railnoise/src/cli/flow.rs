@@ -6,7 +6,7 @@ use std::time::Instant;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use railnoise::Scenario;
-use railnoise_flow::{Frame, ProbeWriter, RunOptions, VtrWriter, WheelRailCase};
+use railnoise_flow::{ProbeWriter, RunOptions, VtrWriter, WheelRailCase};
 
 use super::{CliError, CliResult};
 
@@ -123,10 +123,7 @@ pub fn case_of(s: &Scenario) -> WheelRailCase {
         height: g.height,
         slab_depth: g.slab_depth,
         rail_y: WheelRailCase::seed().rail_y,
-        frame: match g.frame {
-            railnoise::scenario::GridFrame::Train => Frame::Train,
-            railnoise::scenario::GridFrame::Seed => Frame::Seed,
-        },
+        frame: g.frame.into(),
         smagorinsky: l.smagorinsky,
         van_driest: g.van_driest,
         dt: l.dt,
@@ -174,6 +171,7 @@ pub fn run(a: FlowArgs) -> CliResult {
         checkpoint_every: g.checkpoint_every as u64,
         checkpoint: Some(checkpoint.clone()),
         checkpoint_key: key,
+        interrupt: Some(railnoise::interrupt::flag()),
     };
     let bar = ProgressBar::new(total);
     bar.set_style(
@@ -224,6 +222,15 @@ pub fn run(a: FlowArgs) -> CliResult {
                 a.out.display()
             )
             .into());
+        }
+        Err(railnoise_flow::FlowError::Interrupted { step }) => {
+            return Err(railnoise::interrupt::Interrupted {
+                at: format!(
+                    "after step {step} of {total}; {} holds it",
+                    checkpoint.display()
+                ),
+            }
+            .into())
         }
         other => other?,
     };

@@ -93,6 +93,14 @@ pub fn main() -> std::process::ExitCode {
     if let Some(bytes) = cli.max_memory {
         railnoise_core::memory::set_memory_limit(bytes);
     }
+    // The long runs stop at a safe point on SIGINT/SIGTERM (railnoise::interrupt): the FE
+    // chain between bands, the LES after a step. `receptance --store` keeps the default
+    // (immediate exit): it writes each row as it finishes, so a kill loses nothing stored.
+    if matches!(cli.command, Command::Run(_) | Command::Flow(_)) {
+        if let Err(e) = railnoise::interrupt::install() {
+            tracing::warn!("SIGINT/SIGTERM handler not installed: {e}");
+        }
+    }
     let result = match cli.command {
         Command::Scenario(cmd) => scenario::run(cmd),
         Command::Bands(args) => bands::run(args),
@@ -110,10 +118,16 @@ pub fn main() -> std::process::ExitCode {
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("railnoise: error: {}", error_chain(e.as_ref()));
-            std::process::ExitCode::FAILURE
-        }
+        Err(e) => match railnoise::interrupt::find(e.as_ref()) {
+            Some(i) => {
+                eprintln!("railnoise: {i}");
+                std::process::ExitCode::from(railnoise::interrupt::EXIT_CODE)
+            }
+            None => {
+                eprintln!("railnoise: error: {}", error_chain(e.as_ref()));
+                std::process::ExitCode::FAILURE
+            }
+        },
     }
 }
 

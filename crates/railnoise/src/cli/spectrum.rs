@@ -187,10 +187,7 @@ fn finite_or_null(v: f64) -> serde_json::Value {
 }
 
 fn window_name(w: Window) -> &'static str {
-    match w {
-        Window::Hann => "hann",
-        Window::Rectangular => "rect",
-    }
+    w.name()
 }
 
 /// Largest power of two ≤ `samples`, at most [`DEFAULT_BLOCK`] (at least 2,

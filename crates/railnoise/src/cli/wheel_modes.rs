@@ -13,9 +13,9 @@ use super::CliResult;
     after_help = "Modal masses at the contact m = 1/φ(c)² of the mass-normalised FE modes (degenerate \
                   pairs merged), radiating modal masses m_rad = β S_family / ∫ψ_n² dS over the \
                   wheel surface, family and nodal diameters from the mode shape. The committed \
-                  table fixtures/wheel/fe_seed_wheel_modes.csv (the analytic path's default wheel, \
+                  table crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv (the analytic path's default wheel, \
                   `fe-seed`) was made with `railnoise wheel-modes --out \
-                  fixtures/wheel/fe_seed_wheel_modes.csv`."
+                  crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv`."
 )]
 pub struct WheelModesArgs {
     /// Scenario file (TOML); the built-in seed scenario when omitted.

@@ -1,6 +1,6 @@
 //! The acoustic domain of the FE chain: the committed coarse Gmsh fixture of the air around
-//! wheel, rail and slab track (`fixtures/mesh/fe_chain_air.msh`, made by
-//! `fixtures/mesh/fe_chain_air.py`), refined in Rust per band (each tetrahedron split in
+//! wheel, rail and slab track (`crates/railnoise/data/mesh/fe_chain_air.msh`, made by
+//! `crates/railnoise/data/mesh/fe_chain_air.py`), refined in Rust per band (each tetrahedron split in
 //! eight, new boundary nodes projected onto the true wheel surface and the arc), made
 //! quadratic (P2, mid-edge nodes on the wheel and the arc projected too), closed by
 //! Astley–Leis infinite elements on the arc, and solved per band with one factorisation for
@@ -21,7 +21,7 @@ use crate::band_solver::{BandRhs, BandSolver, ReceiverPressures};
 use crate::pipeline::PipelineError;
 
 /// The coarse air fixture (MSH 4.1 binary), level 0 of the per-band refinement.
-pub const FIXTURE: &[u8] = include_bytes!("../../../../fixtures/mesh/fe_chain_air.msh");
+pub const FIXTURE: &[u8] = include_bytes!("../../data/mesh/fe_chain_air.msh");
 
 /// Face sets of the air domain.
 pub const WHEEL_SET: &str = "wheel_surface_air";

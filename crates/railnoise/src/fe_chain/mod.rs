@@ -58,6 +58,7 @@ use transfer::{structure_normal_velocity_energy, SurfaceMap};
 
 /// Errors of the FE chain.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum FeChainError {
     /// A stage of the pipeline (scenario, roughness, structure, post-processing) failed.
     #[error(transparent)]
@@ -151,6 +152,9 @@ pub enum FeChainError {
         /// Bands finished.
         bands: usize,
     },
+    /// SIGINT or SIGTERM: the bands before are stored, a rerun resumes.
+    #[error("{0}")]
+    Interrupted(#[from] crate::interrupt::Interrupted),
 }
 
 impl From<PipelineError> for FeChainError {
@@ -726,6 +730,9 @@ pub fn run_fe(
         if stop_after.is_some_and(|n| computed >= n) {
             return Err(FeChainError::Stopped { bands: computed });
         }
+        crate::interrupt::check(|| {
+            format!("before the {} Hz band ({computed} computed)", b.label())
+        })?;
         let f = b.centre_hz;
         let omega = 2.0 * std::f64::consts::PI * f;
         if structures.is_none() {

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 /// The rolling-noise chain of `railnoise run`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum ModelChoice {
     /// The analytic (TWINS-style) screening path: milliseconds.
     #[default]
@@ -22,6 +23,7 @@ pub enum ModelChoice {
 /// `rolling.track_model`: the analytic track of the rolling path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum TrackModelChoice {
     /// Euler–Bernoulli rail on a continuous two-layer support.
     EulerBernoulliContinuous,
@@ -45,6 +47,7 @@ impl TrackModelChoice {
 /// `les.grid.frame`: the frame of the wheel–rail LES.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum GridFrame {
     /// Wheel, rail and slab at rest in a uniform inflow, as the paper.
     Seed,
@@ -52,9 +55,19 @@ pub enum GridFrame {
     Train,
 }
 
+impl From<GridFrame> for railnoise_flow::Frame {
+    fn from(f: GridFrame) -> Self {
+        match f {
+            GridFrame::Seed => railnoise_flow::Frame::Seed,
+            GridFrame::Train => railnoise_flow::Frame::Train,
+        }
+    }
+}
+
 /// `contact.model`: the contact receptance a_c.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum ContactModel {
     /// The constant `contact.receptance` (the seed's 1e-9 m/N).
     Fixed,
@@ -65,6 +78,7 @@ pub enum ContactModel {
 /// `rail.profile`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum RailProfile {
     /// The Chinese 60 kg/m rail of the seed.
     Chn60,
@@ -148,6 +162,7 @@ table_name!(
 /// `rolling.contact_filter`: "analytic", "none", or a CNOSSOS-EU A3 table name.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
+#[non_exhaustive]
 pub enum ContactFilterChoice {
     /// The correlated filter of the Hertz patch (Remington's, from the contact's semi-axis).
     Analytic,

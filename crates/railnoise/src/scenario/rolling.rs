@@ -70,7 +70,7 @@ pub struct Rolling {
     /// Wheel hub radius, m. Seed: 0.12.
     pub wheel_hub_radius: f64,
     /// Named wheel modal set, used when `wheel_modes` is empty: "fe-seed" (the seed's FE
-    /// wheel, `fixtures/wheel/fe_seed_wheel_modes.csv`) or "illustrative-920mm" (literature
+    /// wheel, `crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv`) or "illustrative-920mm" (literature
     /// pattern, not CRH3 data). Seed: "fe-seed".
     #[serde(default)]
     pub wheel_modal_set: WheelModalSet,
