@@ -219,3 +219,8 @@ pub use openfoam::OpenFoamCase;
 pub use region::{tukey, SourceRegion};
 pub use vtk_series::{Association, VtuSeries};
 pub use welch::WelchPlan;
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
