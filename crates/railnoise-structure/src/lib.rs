@@ -188,9 +188,11 @@
 //!   Krylov sweep of the 8-span model (it has no Krylov model of its own).
 //!   The Floquet trapezoid rule needs ln(1/tol)/(|Im κ₁| L) points, far too
 //!   many for the lightly damped lateral waves; it is there to show the
-//!   transform and its rate, the exact condensation is the default. Scenario
-//!   `track.model = "periodic"` is not wired yet (only the CLI and
-//!   [`PeriodicReceptance`]).
+//!   transform and its rate, the exact condensation is the default. The FE
+//!   chain takes it through scenario `track.model = "periodic"` (the
+//!   `railnoise` crate's `fe_chain::track_model`, per band
+//!   [`PeriodicTrack::solve`], [`PeriodicTrack::transfer_in`] and
+//!   [`PeriodicTrack::span_displacement`]).
 //! * The Krylov basis size is fixed per model (300); its accuracy is checked
 //!   against the direct solve on small models (and on the default wheel by
 //!   the bench's direct mode) only. The cache holds one model: a change of

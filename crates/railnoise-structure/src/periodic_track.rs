@@ -280,43 +280,79 @@ impl PeriodicTrack {
     ) -> Result<Vec<Vec<c64>>, StructureError> {
         use rayon::prelude::*;
         let load = self.rail_top_dof(x_load)?;
+        // the output positions are checked once, before any frequency is solved
+        let at = self.rail_top_outputs(x_load, distances)?;
+        frequencies_hz
+            .par_iter()
+            .map(|&f| {
+                let sol = self.solve(f, &[load], method)?;
+                self.transfer_at(&sol, 0, &at)
+            })
+            .collect()
+    }
+
+    /// The same as [`Self::transfer`] for one solved frequency: the rail-top
+    /// responses of load `load` of `sol` (loaded at x_load, as
+    /// [`Self::rail_top_dof`]`(x_load)` was) at `distances`, m/N.
+    pub fn transfer_in(
+        &self,
+        sol: &PeriodicSolution,
+        load: usize,
+        x_load: f64,
+        distances: &[f64],
+    ) -> Result<Vec<c64>, StructureError> {
+        let at = self.rail_top_outputs(x_load, distances)?;
+        self.transfer_at(sol, load, &at)
+    }
+
+    /// (span, reduced rail-top DOF) of each distance from x_load.
+    fn rail_top_outputs(
+        &self,
+        x_load: f64,
+        distances: &[f64],
+    ) -> Result<Vec<(i64, usize)>, StructureError> {
         let half = 0.5 * self.length();
-        let at: Vec<(i64, usize)> = distances
+        let red = &self.cell.reduction;
+        distances
             .iter()
             .map(|&d| {
                 let x = x_load + d;
                 let n = ((x + half) / self.length()).floor();
                 let local = (x - n * self.length()).clamp(-half, half);
-                Ok((n as i64, self.rail_top_dof(local)?))
-            })
-            .collect::<Result<_, StructureError>>()?;
-        let red = &self.cell.reduction;
-        let at: Vec<(i64, usize)> = at
-            .into_iter()
-            .map(|(n, dof)| {
+                let dof = self.rail_top_dof(local)?;
                 red.reduced(dof)
-                    .map(|r| (n, r))
+                    .map(|r| (n as i64, r))
                     .ok_or_else(|| StructureError::BadIndex {
                         what: "output DOF (constrained)".into(),
                         index: dof,
                         count: red.n_full(),
                     })
             })
-            .collect::<Result<_, _>>()?;
+            .collect()
+    }
+
+    fn transfer_at(
+        &self,
+        sol: &PeriodicSolution,
+        load: usize,
+        at: &[(i64, usize)],
+    ) -> Result<Vec<c64>, StructureError> {
+        let field = sol
+            .fields
+            .get(load)
+            .ok_or_else(|| StructureError::BadIndex {
+                what: "periodic load".into(),
+                index: load,
+                count: sol.fields.len(),
+            })?;
         let lo = at.iter().map(|a| a.0).min().unwrap_or(0);
         let hi = at.iter().map(|a| a.0).max().unwrap_or(0) + 1;
-        frequencies_hz
-            .par_iter()
-            .map(|&f| {
-                let sol = self.solve(f, &[load], method)?;
-                let faces = sol.fields[0].faces(lo, hi);
-                at.iter()
-                    .map(|&(n, r)| {
-                        let k = (n - lo) as usize;
-                        self.cell
-                            .dof_response(&sol.condensed, 0, n, &faces[k], &faces[k + 1], r)
-                    })
-                    .collect()
+        let faces = field.faces(lo, hi);
+        at.iter()
+            .map(|&(n, r)| {
+                let k = (n - lo) as usize;
+                self.cell
+                    .dof_response(&sol.condensed, load, n, &faces[k], &faces[k + 1], r)
             })
             .collect()
     }

@@ -7,6 +7,7 @@ use std::time::Instant;
 use clap::Args;
 use railnoise::fe_chain::{report, run_fe, AirSource, FeOptions, FeProgress};
 use railnoise::pipeline::{run_rolling, Writer};
+use railnoise::scenario::FeTrackModel;
 use railnoise::Scenario;
 
 use super::CliResult;
@@ -41,6 +42,11 @@ pub struct FeArgs {
     /// FE chain: element size of the FE rail along the track, m (default 0.1).
     #[arg(long)]
     rail_h: Option<f64>,
+    /// FE chain: the track model (overrides the scenario's `track.model`): fe-8-span (the
+    /// finite model of `slab_track.spans` spans) or periodic (the infinite track from one
+    /// fastener span; the report then compares both with the analytic track).
+    #[arg(long, value_enum)]
+    track: Option<FeTrackModel>,
 }
 
 impl FeArgs {
@@ -67,6 +73,17 @@ pub fn run(
     a: &FeArgs,
     start: Instant,
 ) -> CliResult {
+    let owned;
+    let scenario = match a.track {
+        Some(t) if t != scenario.track.model => {
+            let mut changed = scenario.clone();
+            changed.track.model = t;
+            changed.validate()?;
+            owned = changed;
+            &owned
+        }
+        _ => scenario,
+    };
     let bar = indicatif::ProgressBar::new(0);
     bar.set_style(
         indicatif::ProgressStyle::with_template(

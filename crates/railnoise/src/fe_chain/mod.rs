@@ -10,12 +10,20 @@
 //! - R² is the band's mean-square effective roughness (combined rail + wheel roughness with
 //!   the contact filter, [`crate::pipeline::effective_roughness_bands`]);
 //! - a_w, a_r are the FE point receptances of the wheel (with its unsprung mass) and of the
-//!   track (CHN60 on fasteners on the CRTS II slab) at the contact, from
-//!   [`railnoise_structure::SeedStructure::point_receptance`] (Krylov);
+//!   track (CHN60 on fasteners on the CRTS II slab) at the contact: the wheel from
+//!   [`railnoise_structure::SeedStructure`] (Krylov), the track from the model
+//!   `track.model` names ([`track_model`]): `fe-8-span`, the finite model of
+//!   `slab_track.spans` spans with the contact at mid-span (the default, the seed's), or
+//!   `periodic`, the infinite track from one fastener span (Floquet–Bloch, exact
+//!   semi-infinite condensation) with the contact at mid-span or above a fastener
+//!   (`track.contact`);
 //! - the rms contact force is F = R/|a_w + a_r + a_c|; the wheel is loaded by +F (up), the
-//!   rail by −F (down), and their full nodal displacements u give v = iωu on the surfaces;
+//!   rail by −F (down), and their full nodal displacements u give v = iωu on the surfaces
+//!   (the periodic track: each span's field from the inverse Floquet transform, the spans
+//!   under the air laid end to end);
 //! - [`transfer`] maps the wheel's and the track's surface velocity vectors onto the air's
-//!   `wheel_surface_air`, `rail_surface_air` and `track_surface_air` (slab) face sets;
+//!   `wheel_surface_air`, `rail_surface_air` and `track_surface_air` (slab) face sets, the
+//!   same closest-point transfer for both track models;
 //! - [`domain::AirDomain`] (a [`crate::band_solver::BandSolver`]) factorises
 //!   A = K + ikC − k²M (+ infinite elements) once and solves the three right-hand sides;
 //! - p_c at each receiver (rms phasors, Pa) gives L_c = 10 lg(|p_c|²/p_ref²) per component
@@ -33,11 +41,21 @@
 //! ([`FeOptions::max_dofs`]); the achieved elements per wavelength, the expected error from
 //! the sphere convergence table ([`accuracy`]) and whether the band is resolved go into the
 //! results. Every finished band is written at once (atomically) to `bands/<band>.json`, keyed
-//! by a hash of everything that made it; a rerun loads it instead of recomputing.
+//! by a hash of everything that made it (the whole scenario, so the track model too: a
+//! periodic band never answers for an 8-span run); a rerun loads it instead of recomputing.
+//!
+//! With the periodic track, each band also records the finite model's a_r and both models'
+//! decay rates ([`track_model::TrackModels`]), and the report compares them with the analytic
+//! track ([`report_track`]: `track_models.csv`, `track_models.svg`, a `report.md` section,
+//! `track_models` in `summary.json`). Cost: one periodic condensation per band (dense work in
+//! the face DOFs, tens of seconds; see `docs/performance.md`) plus the finite model's Krylov
+//! model once; small beside the acoustic factorisations of the upper bands.
 
 pub mod accuracy;
 pub mod domain;
 pub mod report;
+pub mod report_track;
+pub mod track_model;
 pub mod transfer;
 
 use std::path::{Path, PathBuf};
@@ -51,9 +69,10 @@ use thiserror::Error;
 
 use crate::band_solver::BandRhs;
 use crate::pipeline::{effective_roughness_bands, LabelledSpectrum, PipelineError};
-use crate::structures::{seed_track, seed_wheel, TrackFoundation};
+use crate::structures::seed_wheel;
 use crate::Scenario;
 use domain::{AirDomain, AirGeometry, RAIL_SET, SLAB_SET, WHEEL_SET};
+use track_model::{ChainTrack, TrackModels};
 use transfer::{structure_normal_velocity_energy, SurfaceMap};
 
 /// Errors of the FE chain.
@@ -267,6 +286,9 @@ pub struct BandResult {
     pub structure_s: f64,
     /// Peak resident memory of the process so far, MB (Linux VmHWM; 0 where unknown).
     pub peak_memory_mb: f64,
+    /// The periodic and the finite track side by side (runs with `track.model = "periodic"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track_models: Option<TrackModels>,
 }
 
 /// The acoustic summary of one band, as `--json` gives it.
@@ -530,7 +552,7 @@ pub fn plan_levels(
 
 struct Structures {
     wheel: SeedStructure,
-    track: SeedStructure,
+    track: ChainTrack,
 }
 
 /// The per-level state: the domain and the structure → air maps.
@@ -560,10 +582,11 @@ fn build_level(
         receivers,
     )?;
     let space = domain.model.space();
+    let [rail, slab] = st.track.maps(space, [RAIL_SET, SLAB_SET])?;
     let maps = [
-        SurfaceMap::new(&st.track, &["rail_surface"], space, RAIL_SET)?,
+        rail,
         SurfaceMap::new(&st.wheel, &["wheel_surface"], space, WHEEL_SET)?,
-        SurfaceMap::new(&st.track, &["track_surface"], space, SLAB_SET)?,
+        slab,
     ];
     Ok(Level { domain, maps })
 }
@@ -737,7 +760,7 @@ pub fn run_fe(
             });
             structures = Some(Structures {
                 wheel: seed_wheel(s, o.structure_h.0)?,
-                track: seed_track(s, o.structure_h.1, TrackFoundation::Slab)?,
+                track: ChainTrack::build(s, o.structure_h.1, g.length)?,
             });
         }
         let st = structures.as_ref().ok_or(FeChainError::AirMesh {
@@ -768,12 +791,12 @@ pub fn run_fe(
         // structure
         let t0 = Instant::now();
         let aw = st.wheel.point_receptance(&[f], None, || {})?.points[0];
-        let ar = st.track.point_receptance(&[f], None, || {})?.points[0];
-        let (aw, ar) = (c64::new(aw.re, aw.im), c64::new(ar.re, ar.im));
+        let tb = st.track.band(f)?;
+        let (aw, ar) = (c64::new(aw.re, aw.im), tb.receptance);
         let sum = aw + ar + c64::new(s.contact.receptance, 0.0);
         let force = r_ms[i].sqrt() / sum.norm();
         let uw = st.wheel.harmonic_displacement(f, c64::new(force, 0.0))?;
-        let ut = st.track.harmonic_displacement(f, c64::new(-force, 0.0))?;
+        let ut = tb.displacement(c64::new(-force, 0.0));
         let ms = |st: &SeedStructure, set: &str, u: &[c64]| -> Result<f64, FeChainError> {
             let faces = st.face_normal_velocities(set, f, u)?;
             let a: f64 = faces.iter().map(|x| x.area).sum();
@@ -789,8 +812,8 @@ pub fn run_fe(
         };
         let mean_square_velocity = [
             ms(&st.wheel, "wheel_surface", &uw)?,
-            ms(&st.track, "rail_surface", &ut)?,
-            ms(&st.track, "track_surface", &ut)?,
+            tb.mean_square_velocity(0, force),
+            tb.mean_square_velocity(1, force),
         ];
         let structure_s = t0.elapsed().as_secs_f64();
         // air
@@ -804,9 +827,9 @@ pub fn run_fe(
         ];
         let half = g.length / 2.0;
         let e_struct = [
-            structure_normal_velocity_energy(&st.track, "rail_surface", f, &ut, half)?,
+            tb.normal_velocity_energy(0, force, half),
             structure_normal_velocity_energy(&st.wheel, "wheel_surface", f, &uw, f64::INFINITY)?,
-            structure_normal_velocity_energy(&st.track, "track_surface", f, &ut, half)?,
+            tb.normal_velocity_energy(1, force, half),
         ];
         let mut transfer_ratio = [0.0; 3];
         for k in 0..3 {
@@ -856,6 +879,7 @@ pub fn run_fe(
             solve_s: lv.domain.last.solve_s,
             structure_s,
             peak_memory_mb: peak_memory_mb(),
+            track_models: tb.models,
         };
         if let Some(d) = &band_dir {
             let path = d.join(format!("{}.json", b.label()));

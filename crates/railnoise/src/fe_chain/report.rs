@@ -71,6 +71,10 @@ pub struct FeSummary<'a> {
     pub computed_bands: usize,
     /// Seconds.
     pub elapsed_s: f64,
+    /// Per band |a_r| and decay rate of the finite, periodic and analytic tracks (runs with
+    /// the periodic track; [`super::report_track`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub track_models: Option<Vec<super::report_track::TrackModelRow>>,
 }
 
 /// One receiver's overall levels.
@@ -118,6 +122,7 @@ pub fn summary(r: &FeResults) -> FeSummary<'_> {
         ie_order: r.ie_order,
         computed_bands: r.computed_bands,
         elapsed_s: r.elapsed_s,
+        track_models: None,
     }
 }
 
@@ -237,9 +242,24 @@ pub fn write_all(
     put("response.csv", &t)?;
     let p = dir.join("results.json");
     put("results.json", &json_text(r, &p)?)?;
+    let track = super::report_track::rows(r, analytic);
+    let mut plots = Vec::new();
+    if let Some(rows) = &track {
+        put("track_models.csv", &super::report_track::csv(rows))?;
+        let p = dir.join("track_models.svg");
+        super::report_track::svg(&p, rows)?;
+        plots.push(p);
+    }
     let p = dir.join("summary.json");
-    put("summary.json", &json_text(&summary(r), &p)?)?;
-    put("report.md", &report_md(r, analytic, title))?;
+    let mut sum = summary(r);
+    sum.track_models = track.clone();
+    put("summary.json", &json_text(&sum, &p)?)?;
+    let mut md = report_md(r, analytic, title);
+    if let Some(rows) = &track {
+        md.push_str(&super::report_track::markdown(rows));
+    }
+    put("report.md", &md)?;
+    files.extend(plots);
     Ok(files)
 }
 
@@ -439,8 +459,9 @@ fn report_md(r: &FeResults, a: Option<&RollingResults>, title: &str) -> String {
     let _ = writeln!(
         m,
         "\nFE velocities are surface-averaged normal velocities of the whole radiating surface \
-         (wheel, rail over the 8-span model, slab track); the analytic ones are the analytic \
-         model's own (see its manual)."
+         (wheel; rail and slab over the length of the finite model, `slab_track.spans` spans, \
+         for either track model); the analytic ones are the analytic model's own (see its \
+         manual)."
     );
     // per band accuracy and cost
     let _ = writeln!(m, "\n## Per band: mesh, expected accuracy, cost\n");

@@ -21,9 +21,8 @@ use super::FeChainError;
 
 const I: c64 = c64 { re: 0.0, im: 1.0 };
 
-/// The structure's radiating face sets as a surface mesh on all its nodes.
-fn structure_surface(s: &SeedStructure, sets: &[&str]) -> Result<Mesh, FeChainError> {
-    let space = &s.model.space;
+/// A structure's radiating face sets as a surface mesh on all the nodes of its FE space.
+pub fn structure_surface(space: &FeSpace, sets: &[&str]) -> Result<Mesh, FeChainError> {
     let mut m = Mesh::new();
     m.nodes = space.nodes().to_vec();
     for set in sets {
@@ -62,7 +61,19 @@ impl SurfaceMap {
         air: &FeSpace,
         air_set: &str,
     ) -> Result<Self, FeChainError> {
-        let source = structure_surface(structure, sets)?;
+        let source = structure_surface(&structure.model.space, sets)?;
+        Self::from_surface(&source, sets, air, air_set)
+    }
+
+    /// The map from the face sets `sets` of the surface mesh `source` to the air set
+    /// `air_set` of `air`; [`Self::source`] then takes a displacement vector on `source`'s
+    /// nodes (3 per node).
+    pub fn from_surface(
+        source: &Mesh,
+        sets: &[&str],
+        air: &FeSpace,
+        air_set: &str,
+    ) -> Result<Self, FeChainError> {
         let mut on = vec![false; air.n_nodes()];
         for fb in air.face_set(air_set)? {
             for f in 0..fb.len() {
@@ -73,7 +84,7 @@ impl SurfaceMap {
         }
         let air_nodes: Vec<usize> = (0..on.len()).filter(|&i| on[i]).collect();
         let pts: Vec<[f64; 3]> = air_nodes.iter().map(|&i| air.nodes()[i]).collect();
-        let transfer = Transfer::to_points(&source, sets, &pts)?;
+        let transfer = Transfer::to_points(source, sets, &pts)?;
         let max_gap = transfer.gaps.iter().copied().fold(0.0, f64::max);
         Ok(SurfaceMap {
             air_set: air_set.into(),

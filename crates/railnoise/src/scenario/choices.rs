@@ -42,6 +42,43 @@ impl TrackModelChoice {
     }
 }
 
+/// `track.model`: the FE chain's track.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
+)]
+pub enum FeTrackModel {
+    /// The finite model of `slab_track.spans` fastener spans with symmetric ends (the seed's 8).
+    #[default]
+    #[serde(rename = "fe-8-span")]
+    #[value(name = "fe-8-span")]
+    Fe8Span,
+    /// The infinite periodic track from one fastener span (Floquet–Bloch cell).
+    #[serde(rename = "periodic")]
+    #[value(name = "periodic")]
+    Periodic,
+}
+
+impl FeTrackModel {
+    /// The TOML name.
+    pub fn name(self) -> &'static str {
+        match self {
+            FeTrackModel::Fe8Span => "fe-8-span",
+            FeTrackModel::Periodic => "periodic",
+        }
+    }
+}
+
+/// `track.contact`: where the wheel–rail contact sits in the fastener span.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactPosition {
+    /// Mid-way between two fasteners.
+    #[default]
+    MidSpan,
+    /// Directly above a fastener.
+    Support,
+}
+
 /// `les.grid.frame`: the frame of the wheel–rail LES.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

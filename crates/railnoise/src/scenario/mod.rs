@@ -11,17 +11,19 @@ mod choices;
 mod les;
 mod rolling;
 mod seed;
+mod track;
 mod validate;
 
 use serde::{Deserialize, Serialize};
 
 pub use choices::{
-    CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice, ContactModel, GridFrame,
-    ModelChoice, RailProfile, TrackModelChoice,
+    CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice, ContactModel,
+    ContactPosition, FeTrackModel, GridFrame, ModelChoice, RailProfile, TrackModelChoice,
 };
 pub use les::LesGrid;
 pub use rolling::{PassBySettings, Rolling, RoughnessTable};
 pub use seed::*;
+pub use track::Track;
 
 use crate::ScenarioError;
 
@@ -60,6 +62,10 @@ pub struct Scenario {
     /// Which rolling-noise chain `railnoise run` runs (`--model` overrides it).
     #[serde(default)]
     pub model: ModelChoice,
+    /// The FE chain's track model and contact position (`[track]`; `--track` overrides the
+    /// model).
+    #[serde(default)]
+    pub track: Track,
 }
 
 /// The dotted key (`contact.model`) of the `key = value` line at byte `at`, from the last

@@ -138,6 +138,7 @@ impl Scenario {
         layer("slab_track.slab", &s.slab)?;
         layer("slab_track.mortar", &s.mortar)?;
         layer("slab_track.base_plate", &s.base_plate)?;
+        self.track.check()?;
 
         self.rolling.check(self)?;
         positive("contact.receptance", self.contact.receptance, 1e-3)?;
