@@ -8,6 +8,7 @@ use std::time::Instant;
 use clap::Args;
 use railnoise::fe_chain::{report, run_fe, run_fe_shard, AirSource, FeOptions, FeProgress};
 use railnoise::pipeline::{run_rolling, Writer};
+use railnoise::scenario::FeTrackModel;
 use railnoise::shard::Shard;
 use railnoise::Scenario;
 
@@ -43,6 +44,11 @@ pub struct FeArgs {
     /// FE chain: element size of the FE rail along the track, m (default 0.1).
     #[arg(long)]
     rail_h: Option<f64>,
+    /// FE chain: the track model (overrides the scenario's `track.model`): fe-8-span (the
+    /// finite model of `slab_track.spans` spans) or periodic (the infinite track from one
+    /// fastener span; the report then compares both with the analytic track).
+    #[arg(long, value_enum)]
+    track: Option<FeTrackModel>,
 }
 
 impl FeArgs {
@@ -82,6 +88,23 @@ fn show(bar: &indicatif::ProgressBar, p: FeProgress<'_>) {
     bar.set_message(format!("band {}/{}: {}", p.done, p.total, p.message));
 }
 
+/// The scenario with `--track` applied (validated when it changes anything).
+fn with_track<'a>(
+    scenario: &'a Scenario,
+    a: &FeArgs,
+    owned: &'a mut Option<Scenario>,
+) -> Result<&'a Scenario, super::CliError> {
+    match a.track {
+        Some(t) if t != scenario.track.model => {
+            let mut changed = scenario.clone();
+            changed.track.model = t;
+            changed.validate()?;
+            Ok(owned.insert(changed))
+        }
+        _ => Ok(scenario),
+    }
+}
+
 /// `--shard`: this shard's bands into OUT/store, no tables.
 pub fn run_shard(
     scenario: &Scenario,
@@ -92,6 +115,8 @@ pub fn run_shard(
     shard: Shard,
     quiet: bool,
 ) -> CliResult {
+    let mut owned = None;
+    let scenario = with_track(scenario, a, &mut owned)?;
     let bar = if quiet {
         indicatif::ProgressBar::hidden()
     } else {
@@ -133,6 +158,8 @@ pub fn run(
     a: &FeArgs,
     start: Instant,
 ) -> CliResult {
+    let mut owned = None;
+    let scenario = with_track(scenario, a, &mut owned)?;
     let bar = progress_bar();
     let progress = |p: FeProgress<'_>| show(&bar, p);
     let r = run_fe(scenario, base, Some(out), &a.options(), &progress)?;
