@@ -163,17 +163,27 @@ impl LighthillAccumulator {
         // T_ij = ρ0 u_i u_j at the region's cell centres
         let r = &self.region;
         let [nx, ny, _] = r.n;
+        let (k, [gx, gy, _]) = (r.coarsen, r.grid_n);
+        let inv = density / (k * k * k) as f64;
         self.tensor.par_iter_mut().enumerate().for_each(|(q, t)| {
             let (a, b, c) = (q % nx, (q / nx) % ny, q / (nx * ny));
-            let u = velocity[r.grid_index(a, b, c)];
-            *t = [
-                density * u[0] * u[0],
-                density * u[1] * u[1],
-                density * u[2] * u[2],
-                density * u[0] * u[1],
-                density * u[0] * u[2],
-                density * u[1] * u[2],
-            ];
+            let first = r.grid_index(a, b, c);
+            // the mean of u_i u_j over the region cell's k³ LES cells
+            let mut s = [0.0; 6];
+            for dz in 0..k {
+                for dy in 0..k {
+                    for dx in 0..k {
+                        let u = velocity[first + dx + gx * (dy + gy * dz)];
+                        s[0] += u[0] * u[0];
+                        s[1] += u[1] * u[1];
+                        s[2] += u[2] * u[2];
+                        s[3] += u[0] * u[1];
+                        s[4] += u[0] * u[2];
+                        s[5] += u[1] * u[2];
+                    }
+                }
+            }
+            *t = s.map(|v| v * inv);
         });
         let n = self.plan.block_len;
         if self.samples.is_multiple_of(self.plan.hop) && self.started < self.plan.max_blocks {
@@ -249,6 +259,169 @@ impl LighthillAccumulator {
             start_time: blk.start_time,
             spectra,
         }
+    }
+}
+
+const STATE_MAGIC: &[u8; 8] = b"RNLHACC1";
+
+/// Little-endian reader of [`LighthillAccumulator::save_state`]'s bytes.
+struct StateReader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl StateReader<'_> {
+    fn word(&mut self) -> Result<u64, LighthillError> {
+        let w = self
+            .bytes
+            .get(self.at..self.at + 8)
+            .and_then(|b| b.try_into().ok())
+            .map(u64::from_le_bytes)
+            .ok_or_else(|| state_error("truncated"))?;
+        self.at += 8;
+        Ok(w)
+    }
+    fn real(&mut self) -> Result<f64, LighthillError> {
+        self.word().map(f64::from_bits)
+    }
+    fn count(&mut self, max: usize) -> Result<usize, LighthillError> {
+        let n = self.word()?;
+        usize::try_from(n)
+            .ok()
+            .filter(|&n| n <= max)
+            .ok_or_else(|| state_error(&format!("count {n} above {max}")))
+    }
+    fn tensors_c(&mut self, n: usize) -> Result<Vec<Tensor6<c64>>, LighthillError> {
+        (0..n)
+            .map(|_| {
+                let mut t = [c64::new(0.0, 0.0); 6];
+                for v in t.iter_mut() {
+                    *v = c64::new(self.real()?, self.real()?);
+                }
+                Ok(t)
+            })
+            .collect()
+    }
+}
+
+fn state_error(m: &str) -> LighthillError {
+    LighthillError::Inconsistent {
+        field: "accumulator state".into(),
+        message: m.into(),
+    }
+}
+
+impl LighthillAccumulator {
+    /// Everything accumulated so far (samples, open and finished blocks), as bytes for a
+    /// checkpoint; [`LighthillAccumulator::restore_state`] continues from them exactly.
+    pub fn save_state(&self) -> Vec<u8> {
+        let cells = self.region.len();
+        let bins = self.plan.bins.len();
+        let mut b =
+            Vec::with_capacity(64 + (self.open.len() + self.finished.len()) * cells * bins * 96);
+        let mut put = |w: u64| b.extend_from_slice(&w.to_le_bytes());
+        put(u64::from_le_bytes(*STATE_MAGIC));
+        for w in [cells, bins, self.plan.block_len, self.samples, self.started] {
+            put(w as u64);
+        }
+        put(u64::from(self.last_time.is_some()));
+        put(self.last_time.unwrap_or(0.0).to_bits());
+        put(self.open.len() as u64);
+        for o in &self.open {
+            put(o.start_sample as u64);
+            put(o.start_time.to_bits());
+            for t in &o.sums {
+                for v in t {
+                    put(v.re.to_bits());
+                    put(v.im.to_bits());
+                }
+            }
+            for t in &o.mean {
+                for v in t {
+                    put(v.to_bits());
+                }
+            }
+        }
+        put(self.finished.len() as u64);
+        for f in &self.finished {
+            put(f.start_time.to_bits());
+            for bin in &f.spectra {
+                for t in bin {
+                    for v in t {
+                        put(v.re.to_bits());
+                        put(v.im.to_bits());
+                    }
+                }
+            }
+        }
+        b
+    }
+
+    /// Continue from [`LighthillAccumulator::save_state`]'s bytes, written by an accumulator
+    /// with the same region and plan; the state is replaced only when the bytes are whole.
+    pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), LighthillError> {
+        let mut r = StateReader { bytes, at: 0 };
+        if r.word()? != u64::from_le_bytes(*STATE_MAGIC) {
+            return Err(state_error("not a railnoise Lighthill accumulator state"));
+        }
+        let cells = self.region.len();
+        let bins = self.plan.bins.len();
+        let shape = [r.word()?, r.word()?, r.word()?];
+        if shape != [cells as u64, bins as u64, self.plan.block_len as u64] {
+            return Err(state_error(&format!(
+                "made for {} cells, {} bins, {}-sample blocks; this accumulator has {cells}, \
+                 {bins}, {}",
+                shape[0], shape[1], shape[2], self.plan.block_len
+            )));
+        }
+        let samples = r.count(usize::MAX >> 1)?;
+        let started = r.count(self.plan.max_blocks)?;
+        let has_time = r.word()? != 0;
+        let t = r.real()?;
+        let last_time = has_time.then_some(t);
+        let n_open = r.count(self.plan.max_open_blocks())?;
+        let mut open = Vec::with_capacity(n_open);
+        for _ in 0..n_open {
+            let start_sample = r.count(samples)?;
+            let start_time = r.real()?;
+            let sums = r.tensors_c(cells * bins)?;
+            let mean = (0..cells)
+                .map(|_| {
+                    let mut m = [0.0; 6];
+                    for v in m.iter_mut() {
+                        *v = r.real()?;
+                    }
+                    Ok(m)
+                })
+                .collect::<Result<Vec<_>, LighthillError>>()?;
+            open.push(OpenBlock {
+                start_sample,
+                start_time,
+                sums,
+                mean,
+            });
+        }
+        let n_fin = r.count(self.plan.max_blocks)?;
+        let mut finished = Vec::with_capacity(n_fin);
+        for _ in 0..n_fin {
+            let start_time = r.real()?;
+            let spectra = (0..bins)
+                .map(|_| r.tensors_c(cells))
+                .collect::<Result<Vec<_>, _>>()?;
+            finished.push(BlockSpectrum {
+                start_time,
+                spectra,
+            });
+        }
+        if r.at != bytes.len() {
+            return Err(state_error("trailing bytes"));
+        }
+        self.samples = samples;
+        self.started = started;
+        self.last_time = last_time;
+        self.open = open;
+        self.finished = finished;
+        Ok(())
     }
 }
 

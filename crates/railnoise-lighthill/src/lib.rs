@@ -60,9 +60,15 @@
 //! `max_blocks` (the memory is estimated and checked against a limit up front:
 //! [`LighthillError::Memory`]).
 //!
+//! **Checkpoints**: [`LighthillAccumulator::save_state`] gives the running sums, block means
+//! and finished blocks as bytes; [`LighthillAccumulator::restore_state`] continues from them
+//! exactly (the main crate's aero stage writes them at every LES checkpoint).
+//!
 //! ## Space: region and taper ([`SourceRegion`])
 //!
-//! The LES cells whose centres lie in a box, with a Tukey window per axis: 1 inside, a cos²
+//! The LES cells whose centres lie in a box (optionally grouped into region cells of k³ LES
+//! cells, T_ij their mean: [`SourceRegion::from_box_coarse`]), with a Tukey window per axis
+//! (one fraction per axis): 1 inside, a cos²
 //! ramp sin²(πd/(2α)) over the fraction α of the length at each end, 0 at the outermost
 //! centres. The taper multiplies T̂ (it is time-independent, so it commutes with the DFT).
 //! A truncated source radiates its cut (the dropped face term ∮N T̂_ij n_j): the taper makes
@@ -127,8 +133,10 @@
 //!   this crate's message (the flow crate's trait fixes the error type).
 //! * No reader for external (OpenFOAM, VTK) velocity series yet; no wall model, so the
 //!   LES's resolved cut-off (railnoise-flow's `WheelRailCase::resolution`) bounds the bins.
-//! * The seed's aero stage (LES → accumulator → BandSolver in `railnoise run`) is not
-//!   wired in yet.
+//! * The accumulator keeps every finished block in memory (region cells × bins × blocks ×
+//!   96 bytes); [`SourceRegion::from_box_coarse`] box-filters T_ij over k³ LES cells to
+//!   shrink it by k³ (the acoustic mesh's P2 gradients filter those scales anyway). The seed's
+//!   aero stage (`railnoise run --model fe --aero`, the main crate's `aero` module) uses k = 2.
 
 mod accumulator;
 pub mod domain;

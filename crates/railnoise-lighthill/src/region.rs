@@ -7,13 +7,19 @@ use crate::error::{check_range, LighthillError};
 
 /// A box of cells of an LES grid where the Lighthill tensor is recorded, with a
 /// Tukey (cos²) taper per axis that brings the source smoothly to zero at the box faces.
+///
+/// A region cell is `coarsen`³ LES cells (1: the LES cells themselves); T_ij of a region
+/// cell is the mean of ρ0 u_i u_j over its LES cells (a box filter of the tensor, not the
+/// product of filtered velocities).
 #[derive(Debug, Clone, Serialize)]
 pub struct SourceRegion {
-    /// First cell of the box per axis (0-based interior index of the LES grid).
+    /// First LES cell of the box per axis (0-based interior index of the LES grid).
     pub lo: [usize; 3],
-    /// Cells of the box per axis.
+    /// Region cells of the box per axis.
     pub n: [usize; 3],
-    /// Cell-centre coordinates per axis, m.
+    /// LES cells per region cell and axis (1: no coarsening).
+    pub coarsen: usize,
+    /// Region-cell centre coordinates per axis, m.
     pub centres: [Vec<f64>; 3],
     /// The LES grid's cells per axis (to index its snapshots).
     pub grid_n: [usize; 3],
@@ -50,7 +56,22 @@ impl SourceRegion {
         max: [f64; 3],
         taper: f64,
     ) -> Result<SourceRegion, LighthillError> {
-        check_range("source_region.taper", taper, 0.0, 0.5)?;
+        SourceRegion::from_box_coarse(grid, min, max, [taper; 3], 1)
+    }
+
+    /// [`SourceRegion::from_box`] with a taper fraction per axis and region cells of
+    /// `coarsen`³ LES cells (the LES cells left over at the box's upper faces are dropped).
+    pub fn from_box_coarse(
+        grid: &Grid,
+        min: [f64; 3],
+        max: [f64; 3],
+        taper: [f64; 3],
+        coarsen: usize,
+    ) -> Result<SourceRegion, LighthillError> {
+        for t in taper {
+            check_range("source_region.taper", t, 0.0, 0.5)?;
+        }
+        check_range("source_region.coarsen", coarsen as f64, 1.0, 8.0)?;
         let gn = [grid.nx, grid.ny, grid.nz];
         let centre = |d: usize, i: usize| match d {
             0 => grid.xc(i + 1),
@@ -78,23 +99,44 @@ impl SourceRegion {
                 });
             };
             lo[d] = a;
-            n[d] = b - a + 1;
-            centres[d] = (a..=b).map(|i| centre(d, i)).collect();
+            n[d] = (b - a + 1) / coarsen;
+            if n[d] == 0 {
+                return Err(LighthillError::Inconsistent {
+                    field: "source_region.coarsen".into(),
+                    message: format!(
+                        "{} LES cells along axis {d} in [{}, {}], fewer than one region cell \
+                         of {coarsen}",
+                        b - a + 1,
+                        min[d],
+                        max[d]
+                    ),
+                });
+            }
+            centres[d] = (0..n[d])
+                .map(|i| {
+                    (0..coarsen)
+                        .map(|k| centre(d, a + i * coarsen + k))
+                        .sum::<f64>()
+                        / coarsen as f64
+                })
+                .collect();
             support[d] = if n[d] == 1 {
+                let e = a + coarsen;
                 let (f0, f1) = match d {
-                    0 => (grid.xf(a), grid.xf(a + 1)),
-                    1 => (grid.yf(a), grid.yf(a + 1)),
-                    _ => (grid.zf(a), grid.zf(a + 1)),
+                    0 => (grid.xf(a), grid.xf(e)),
+                    1 => (grid.yf(a), grid.yf(e)),
+                    _ => (grid.zf(a), grid.zf(e)),
                 };
                 [f0, f1]
             } else {
                 [centres[d][0], centres[d][n[d] - 1]]
             };
         }
-        let taper3 = std::array::from_fn(|d| if n[d] >= 3 { taper } else { 0.0 });
+        let taper3 = std::array::from_fn(|d| if n[d] >= 3 { taper[d] } else { 0.0 });
         let mut r = SourceRegion {
             lo,
             n,
+            coarsen,
             centres,
             grid_n: gn,
             support,
@@ -147,10 +189,12 @@ impl SourceRegion {
         a + self.n[0] * (b + self.n[1] * c)
     }
 
-    /// Index in the LES snapshot arrays of region cell (a, b, c).
+    /// Index in the LES snapshot arrays of the first LES cell of region cell (a, b, c).
     #[inline]
     pub fn grid_index(&self, a: usize, b: usize, c: usize) -> usize {
-        (self.lo[0] + a) + self.grid_n[0] * ((self.lo[1] + b) + self.grid_n[1] * (self.lo[2] + c))
+        let k = self.coarsen;
+        (self.lo[0] + k * a)
+            + self.grid_n[0] * ((self.lo[1] + k * b) + self.grid_n[1] * (self.lo[2] + k * c))
     }
 
     /// Centre of region cell (a, b, c), m.

@@ -123,3 +123,74 @@ fn errors_name_the_option() {
         Err(LighthillError::Inconsistent { .. })
     ));
 }
+
+/// A field that varies in space and time, sampled at every cell centre.
+fn swirl(grid: &Grid, t: f64) -> Vec<[f64; 3]> {
+    let mut v = Vec::with_capacity(grid.cells());
+    for k in 1..=grid.nz {
+        for j in 1..=grid.ny {
+            for i in 1..=grid.nx {
+                let x = grid.cell_centre(i, j, k);
+                let s = (40.0 * t + 3.0 * x[0] - x[1]).sin();
+                v.push([1.0 + s * x[2], 0.5 * s + x[0], (20.0 * t).cos() * x[1]]);
+            }
+        }
+    }
+    v
+}
+
+#[test]
+fn coarse_region_cells_carry_the_mean_of_their_les_cells_and_the_state_restores_exactly() {
+    let grid = Grid::uniform([6, 4, 4], [0.0; 3], [1.2, 0.8, 0.8]).unwrap();
+    let plan = WelchPlan::new(16, 0.5, 1e-3, vec![1, 2, 3], 3).unwrap();
+    let fine = SourceRegion::from_box(&grid, [0.0; 3], [1.2, 0.8, 0.8], 0.0).unwrap();
+    let coarse =
+        SourceRegion::from_box_coarse(&grid, [0.0; 3], [1.2, 0.8, 0.8], [0.0; 3], 2).unwrap();
+    assert_eq!(coarse.n, [3, 2, 2]);
+    assert_relative_eq!(coarse.centres[0][1], 0.6, max_relative = 1e-12);
+    let mut af = LighthillAccumulator::new(plan.clone(), fine.clone(), 0, 1 << 24).unwrap();
+    let mut ac = LighthillAccumulator::new(plan.clone(), coarse.clone(), 0, 1 << 24).unwrap();
+    // the same run in two halves, through save_state/restore_state
+    let mut ah = LighthillAccumulator::new(plan.clone(), coarse.clone(), 0, 1 << 24).unwrap();
+    let n = plan.samples_for(3);
+    for s in 0..n {
+        let t = s as f64 * 1e-3;
+        let v = swirl(&grid, t);
+        af.record(t, &v, 1.2).unwrap();
+        ac.record(t, &v, 1.2).unwrap();
+        ah.record(t, &v, 1.2).unwrap();
+        if s == n / 2 {
+            let bytes = ah.save_state();
+            ah = LighthillAccumulator::new(plan.clone(), coarse.clone(), 0, 1 << 24).unwrap();
+            ah.restore_state(&bytes).unwrap();
+        }
+    }
+    assert_eq!(ac.blocks().len(), 3);
+    for ((bf, bc), bh) in af.blocks().iter().zip(ac.blocks()).zip(ah.blocks()) {
+        for b in 0..3 {
+            assert_eq!(bc.spectra[b], bh.spectra[b], "restored state differs");
+            for (a, c, d) in [(1, 0, 1), (2, 1, 0)] {
+                let q = coarse.index(a, c, d);
+                for comp in 0..6 {
+                    let mut mean = c64::new(0.0, 0.0);
+                    for (dx, dy, dz) in (0..8).map(|m| (m & 1, (m >> 1) & 1, m >> 2)) {
+                        mean += bf.spectra[b][fine.index(2 * a + dx, 2 * c + dy, 2 * d + dz)][comp]
+                            / 8.0;
+                    }
+                    let got = bc.spectra[b][q][comp];
+                    assert!(
+                        (got - mean).norm() <= 1e-12 * mean.norm().max(1e-3),
+                        "{got} {mean}"
+                    );
+                }
+            }
+        }
+    }
+    // a state from another region is refused
+    let other = LighthillAccumulator::new(plan, fine, 0, 1 << 24).unwrap();
+    let e = other.save_state();
+    assert!(matches!(
+        ac.restore_state(&e),
+        Err(LighthillError::Inconsistent { .. })
+    ));
+}

@@ -16,7 +16,7 @@
 //! the rolling and aero stages, which know nothing of how the band is meshed or factorised.
 
 use railnoise_core::{c64, Receiver};
-use railnoise_fem::AcousticSource;
+use railnoise_fem::{AcousticSource, FeSpace};
 
 use crate::pipeline::PipelineError;
 
@@ -44,4 +44,22 @@ pub trait BandSolver {
         band_hz: f64,
         rhs: &[BandRhs<'_>],
     ) -> Result<Vec<ReceiverPressures>, PipelineError>;
+
+    /// The FE space the solves use (volume sources such as the Lighthill source are mapped
+    /// onto it).
+    fn fe_space(&self) -> &FeSpace;
+
+    /// Whether the box `lo..hi` lies inside the domain (solids inside it are allowed: they
+    /// are holes in the mesh). Default: inside the bounding box of the space's nodes.
+    fn encloses(&self, lo: [f64; 3], hi: [f64; 3]) -> bool {
+        let mut a = [f64::INFINITY; 3];
+        let mut b = [f64::NEG_INFINITY; 3];
+        for p in self.fe_space().nodes() {
+            for d in 0..3 {
+                a[d] = a[d].min(p[d]);
+                b[d] = b[d].max(p[d]);
+            }
+        }
+        (0..3).all(|d| lo[d] >= a[d] && hi[d] <= b[d])
+    }
 }

@@ -113,6 +113,7 @@
 //!   artifact shows as cached until a run reads it, finds it out and recomputes it.
 //! * The store keeps every artifact it was given; nothing removes old ones yet.
 
+pub mod aero;
 pub mod axle_box;
 pub mod band_solver;
 pub mod fe_chain;

@@ -6,7 +6,7 @@ use std::time::Instant;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use railnoise::Scenario;
-use railnoise_flow::{Frame, ProbeWriter, RunOptions, VtrWriter, WheelRailCase};
+use railnoise_flow::{ProbeWriter, RunOptions, VtrWriter, WheelRailCase};
 
 use super::{CliError, CliResult};
 
@@ -111,28 +111,7 @@ fn discard_run(out: &std::path::Path) -> Result<(), CliError> {
 
 /// The flow case of a scenario.
 pub fn case_of(s: &Scenario) -> WheelRailCase {
-    let l = &s.les;
-    let g = &l.grid;
-    WheelRailCase {
-        speed: l.inlet_speed_kmh / 3.6,
-        spacing: g.spacing,
-        z_stretch: g.z_stretch,
-        upstream: g.upstream,
-        downstream: g.downstream,
-        half_width: g.half_width,
-        height: g.height,
-        slab_depth: g.slab_depth,
-        rail_y: WheelRailCase::seed().rail_y,
-        frame: match g.frame {
-            railnoise::scenario::GridFrame::Train => Frame::Train,
-            railnoise::scenario::GridFrame::Seed => Frame::Seed,
-        },
-        smagorinsky: l.smagorinsky,
-        van_driest: g.van_driest,
-        dt: l.dt,
-        viscosity: s.air.kinematic_viscosity(),
-        density: s.air.density,
-    }
+    s.les_case()
 }
 
 pub fn run(a: FlowArgs) -> CliResult {

@@ -6,6 +6,7 @@ mod flow;
 mod mesh;
 mod receptance_periodic;
 mod run;
+mod run_aero;
 mod run_fe;
 mod scenario;
 mod spectrum;

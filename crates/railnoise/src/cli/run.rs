@@ -38,6 +38,10 @@ pub struct RunArgs {
     /// milliseconds) or fe (the seed's FE chain, minutes; options below).
     #[arg(long, value_enum)]
     model: Option<ModelChoice>,
+    /// Also compute the aerodynamic noise (LES → Lighthill sources in the FE air, summed with
+    /// the rolling noise by energy; sets the scenario's `aero.enabled`; needs --model fe).
+    #[arg(long)]
+    aero: bool,
     #[command(flatten)]
     fe: super::run_fe::FeArgs,
 }
@@ -52,6 +56,12 @@ pub fn run(a: RunArgs) -> CliResult {
     let (mut scenario, base) = super::load_scenario(a.scenario.as_deref())?;
     if let Some(m) = a.model {
         scenario.model = m;
+    }
+    if a.aero {
+        scenario.aero.enabled = true;
+    }
+    if scenario.aero.enabled && scenario.model != ModelChoice::Fe {
+        return Err(railnoise::aero::AeroError::NeedsFeModel.into());
     }
     if scenario.model == ModelChoice::Fe && !a.dry_run {
         return super::run_fe::run(&scenario, &base, &a.out, a.json, &a.fe, start);

@@ -82,11 +82,19 @@ pub fn run(
         bar.set_position(todo_total - p.to_compute as u64);
         bar.set_message(format!("band {}/{}: {}", p.done, p.total, p.message));
     };
-    let r = run_fe(scenario, base, Some(out), &a.options(), &progress)?;
+    // the rolling chain's artifact keys do not depend on the aero settings
+    let mut rolling_s = scenario.clone();
+    rolling_s.aero = Default::default();
+    let r = run_fe(&rolling_s, base, Some(out), &a.options(), &progress)?;
     bar.finish_and_clear();
     // the analytic path on the same scenario, for the side-by-side report
     let analytic = run_rolling(scenario, base, &mut Writer::new(None)?)?;
     let files = report::write_all(out, &r, Some(&analytic), &scenario.title)?;
+    let aero_line = if scenario.aero.enabled {
+        Some(super::run_aero::run(scenario, out, &a.options(), &r)?)
+    } else {
+        None
+    };
     if json {
         let text = std::fs::read_to_string(out.join("summary.json"))?;
         println!("{text}");
@@ -117,6 +125,9 @@ pub fn run(
             out.display(),
             start.elapsed().as_secs_f64()
         );
+        if let Some(l) = aero_line {
+            println!("{l}");
+        }
     }
     Ok(())
 }

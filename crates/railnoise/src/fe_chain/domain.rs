@@ -484,6 +484,8 @@ pub struct AirDomain {
     pub build_s: f64,
     /// Timing of the last band.
     pub last: SolveStats,
+    /// The true geometry (the arc, the length) the mesh approximates.
+    pub geometry: AirGeometry,
     solver: SparseLu<c64>,
     receivers: Vec<Receiver>,
 }
@@ -522,6 +524,7 @@ impl AirDomain {
             h_near,
             build_s: t0.elapsed().as_secs_f64(),
             last: SolveStats::default(),
+            geometry: g.clone(),
             solver,
             receivers,
         })
@@ -595,6 +598,29 @@ impl BandSolver for AirDomain {
             out.push(p);
         }
         Ok(out)
+    }
+
+    fn fe_space(&self) -> &FeSpace {
+        self.model.space()
+    }
+
+    /// Inside the half model: |x| ≤ length/2, y ≥ 0, z ≥ ground and within the arc's
+    /// radius (the domain is convex in x and in (y, z), so the corners decide).
+    fn encloses(&self, lo: [f64; 3], hi: [f64; 3]) -> bool {
+        let g = &self.geometry;
+        let half = g.length / 2.0;
+        let tol = 1e-9 * g.radius;
+        (0..8).all(|c| {
+            let p = [
+                if c & 1 == 0 { lo[0] } else { hi[0] },
+                if c & 2 == 0 { lo[1] } else { hi[1] },
+                if c & 4 == 0 { lo[2] } else { hi[2] },
+            ];
+            p[0].abs() <= half + tol
+                && p[1] >= -tol
+                && p[2] >= g.ground_z - tol
+                && p[1].hypot(p[2] - g.ground_z) <= g.radius + tol
+        })
     }
 }
 

@@ -365,8 +365,60 @@ pub struct FeProgress<'a> {
     pub message: &'a str,
 }
 
+/// The air mesh of level 0, its geometry and the refinement level of each band, as
+/// [`run_fe`] chooses them (the aero stage solves in the same domains); `work` is where a
+/// `.geo` is meshed.
+pub fn band_levels(
+    s: &Scenario,
+    o: &FeOptions,
+    work: Option<&Path>,
+) -> Result<(railnoise_mesh::Mesh, AirGeometry, Vec<usize>), FeChainError> {
+    let (mesh0, g, forced) = level0(o, work)?;
+    let bands = s.bands.band_set().map_err(PipelineError::from)?;
+    let c = s.air.speed_of_sound;
+    let ie_order = s.acoustic_domain.infinite_element_order as usize;
+    let (h0, _) = domain::edge_sizes(&mesh0, 0.5)?;
+    let size0 = p2_size(&mesh0)?;
+    let (mut levels, _) = plan_levels(
+        &bands,
+        c,
+        h0,
+        size0,
+        ie_order,
+        s.acoustic_domain.elements_per_wavelength,
+        o.max_dofs,
+    );
+    match &o.air {
+        AirSource::Fixture { level: Some(l) } => {
+            if *l > 3 {
+                return Err(FeChainError::Option {
+                    option: "--level".into(),
+                    value: l.to_string(),
+                    allowed: "0 to 3".into(),
+                });
+            }
+            levels.iter_mut().for_each(|x| *x = *l);
+        }
+        AirSource::Fixture { level: None } => {}
+        _ => levels.iter_mut().for_each(|x| *x = 0),
+    }
+    if forced {
+        for (b, &l) in bands.iter().zip(&levels) {
+            let epw = c / (b.upper_hz * h0 / 2f64.powi(l as i32));
+            if epw < accuracy::MIN_ELEMENTS_PER_WAVELENGTH {
+                return Err(FeChainError::BandAboveResolution {
+                    band_hz: b.nominal_hz,
+                    elements_per_wavelength: epw,
+                    minimum: accuracy::MIN_ELEMENTS_PER_WAVELENGTH,
+                });
+            }
+        }
+    }
+    Ok((mesh0, g, levels))
+}
+
 /// FNV-1a, 64 bit: a stable content hash for the artifact keys (no crate for ten lines).
-fn fnv1a(bytes: &[u8]) -> u64 {
+pub fn fnv1a(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in bytes {
         h ^= u64::from(*b);
@@ -650,44 +702,7 @@ pub fn run_fe(
         to_compute: bands.len(),
         message: "air mesh",
     });
-    let (mesh0, g, forced) = level0(o, out)?;
-    let (h0, _) = domain::edge_sizes(&mesh0, 0.5)?;
-    let size0 = p2_size(&mesh0)?;
-    let (mut levels, est) = plan_levels(
-        &bands,
-        c,
-        h0,
-        size0,
-        ie_order,
-        s.acoustic_domain.elements_per_wavelength,
-        o.max_dofs,
-    );
-    match &o.air {
-        AirSource::Fixture { level: Some(l) } => {
-            if *l > 3 {
-                return Err(FeChainError::Option {
-                    option: "--level".into(),
-                    value: l.to_string(),
-                    allowed: "0 to 3".into(),
-                });
-            }
-            levels.iter_mut().for_each(|x| *x = *l);
-        }
-        AirSource::Fixture { level: None } => {}
-        _ => levels.iter_mut().for_each(|x| *x = 0),
-    }
-    if forced {
-        for (b, &l) in bands.iter().zip(&levels) {
-            let epw = c / (b.upper_hz * h0 / 2f64.powi(l as i32));
-            if epw < accuracy::MIN_ELEMENTS_PER_WAVELENGTH {
-                return Err(FeChainError::BandAboveResolution {
-                    band_hz: b.nominal_hz,
-                    elements_per_wavelength: epw,
-                    minimum: accuracy::MIN_ELEMENTS_PER_WAVELENGTH,
-                });
-            }
-        }
-    }
+    let (mesh0, g, levels) = band_levels(s, o, out)?;
     let mesh_hash = fnv1a(&serde_json::to_vec(&mesh0.nodes).unwrap_or_default());
     let keys: Vec<String> = bands
         .iter()
@@ -875,7 +890,6 @@ pub fn run_fe(
         });
     }
     let bands_out: Vec<BandResult> = results.into_iter().flatten().collect();
-    let _ = est;
     assemble(
         s, &bands, &receivers, bands_out, g.radius, ie_order, computed, start,
     )

@@ -77,3 +77,32 @@ impl LesGrid {
         )
     }
 }
+
+impl crate::Scenario {
+    /// The wheel–rail LES of this scenario (`[les]`, `[les.grid]`, the air), as
+    /// `railnoise flow` runs it.
+    pub fn les_case(&self) -> railnoise_flow::WheelRailCase {
+        let l = &self.les;
+        let g = &l.grid;
+        railnoise_flow::WheelRailCase {
+            speed: l.inlet_speed_kmh / 3.6,
+            spacing: g.spacing,
+            z_stretch: g.z_stretch,
+            upstream: g.upstream,
+            downstream: g.downstream,
+            half_width: g.half_width,
+            height: g.height,
+            slab_depth: g.slab_depth,
+            rail_y: railnoise_flow::WheelRailCase::seed().rail_y,
+            frame: match g.frame {
+                GridFrame::Train => railnoise_flow::Frame::Train,
+                GridFrame::Seed => railnoise_flow::Frame::Seed,
+            },
+            smagorinsky: l.smagorinsky,
+            van_driest: g.van_driest,
+            dt: l.dt,
+            viscosity: self.air.kinematic_viscosity(),
+            density: self.air.density,
+        }
+    }
+}

@@ -7,6 +7,7 @@
 //!
 //! Each stage adds its own section in its own file of this module.
 
+mod aero;
 mod choices;
 mod les;
 mod rolling;
@@ -15,6 +16,7 @@ mod validate;
 
 use serde::{Deserialize, Serialize};
 
+pub use aero::Aero;
 pub use choices::{
     CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice, ContactModel, GridFrame,
     ModelChoice, RailProfile, TrackModelChoice,
@@ -60,6 +62,9 @@ pub struct Scenario {
     /// Which rolling-noise chain `railnoise run` runs (`--model` overrides it).
     #[serde(default)]
     pub model: ModelChoice,
+    /// The aerodynamic-noise stage of `railnoise run` (`--aero` sets `enabled`).
+    #[serde(default, skip_serializing_if = "Aero::is_default")]
+    pub aero: Aero,
 }
 
 /// The dotted key (`contact.model`) of the `key = value` line at byte `at`, from the last

@@ -284,6 +284,7 @@ impl crate::Scenario {
             receivers: railnoise_core::ReceiverSet::seed(),
             rolling: super::Rolling::seed(),
             model: super::ModelChoice::default(),
+            aero: super::Aero::default(),
         }
     }
 }

@@ -173,6 +173,7 @@ impl Scenario {
         range("les.recorded_steps", l.recorded_steps as f64, 2.0, 1e8)?;
         positive("les.top_frequency", l.top_frequency, 1e5)?;
         l.grid.validate()?;
+        self.aero.validate()?;
 
         positive("bands.from_hz", self.bands.from_hz, 1e5)?;
         range("bands.to_hz", self.bands.to_hz, self.bands.from_hz, 1e5)?;

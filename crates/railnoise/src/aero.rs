@@ -1,0 +1,1057 @@
+//! The aerodynamic-noise stage of `railnoise run --aero` (seed §3.2, eq. 5–7), in the same
+//! acoustic domain as the rolling noise.
+//!
+//! ## The chain
+//!
+//! 1. **LES** of the wheel–rail box ([`railnoise_flow::WheelRailCase`] from `[les]`, as
+//!    `railnoise flow` runs it, with the inlet at the train speed `operation.speed_kmh`):
+//!    `les.startup_steps` start-up steps (500, the seed's), then `aero.recorded_steps`.
+//! 2. **Lighthill accumulator** ([`railnoise_lighthill::LighthillAccumulator`]): a sample
+//!    every `aero.sample_every` steps after the start-up; T_ij = ρ0 u_i u_j box-filtered
+//!    over `aero.coarsen`³ LES cells, Hann blocks of `aero.block_len` samples with
+//!    `aero.overlap`, a streaming DFT at the bins inside the bands and below the cut-off,
+//!    Tukey taper (`aero.taper` along x and y, `aero.taper_z` along z) over the **source
+//!    region**: the LES box minus `aero.margin_cells` at each face, clipped to
+//!    `aero.region_x|y|z`. The region must lie inside the acoustic domain (checked against
+//!    every band's domain, [`BandSolver::encloses`]: [`AeroError::SourceOutsideDomain`]).
+//!    The LES box itself may reach beyond it: with its outlet 0.14 m behind the wheel (a box
+//!    inside the 1.3 m long FE air) the LES blows up within 0.02–0.04 s (measured at 5 and
+//!    10 cm cells), so the box keeps `[les.grid]`'s 1.6 m downstream and only the part
+//!    inside the air radiates.
+//! 3. **Per band**, in the band's acoustic domain (a [`BandSolver`]; for `--model fe` the FE
+//!    chain's [`AirDomain`] at the band's refinement level): a
+//!    [`railnoise_lighthill::SourceMapping`] onto its FE space (once per domain), then every
+//!    bin of the band and every Welch block as one right-hand side of one factorisation at
+//!    the band centre.
+//! 4. **Levels**: the aero band mean square at receiver r is
+//!    p²_aero = (1/B) Σ_blocks Σ_bins |p̂|²/2, with p̂ the pressure of the *power-amplitude*
+//!    spectrum T̂ = 2X/√(NΣw²) of the accumulator (so Σ_bins |T̂|²/2 is the band's mean square:
+//!    the convention of `railnoise verify vortex-pair`, `verify::mean_square`). The rolling
+//!    phasors of the FE chain are rms, |p|² is their mean square: the two add as energies,
+//!    p²_total = p²_rolling + p²_aero (uncorrelated sources), and the rolling share at a
+//!    receiver is Σ_bands A·p²_rolling / Σ_bands A·p²_total (A the A-weighting gain).
+//!
+//! The half model's symmetry plane y = 0 mirrors the LES's wheel into the axle's other
+//! wheel (coherent, as for rolling noise) and the rigid ends at |x| = 0.65 m image the source
+//! every 1.3 m along the track, as for rolling noise.
+//!
+//! ## Resolved frequencies
+//!
+//! * **Grid cut-off** f_max = U/(4Δx) ([`railnoise_flow::Resolution::cutoff_frequency_4`]):
+//!   the shortest eddy the second-order LES carries with moderate dissipation spans about
+//!   4 cells, convected at the inflow speed U (an upper bound: in the wheel's wake the
+//!   convection speed is lower, so the true cut-off is lower). 2 cm cells at 350 km/h:
+//!   1215 Hz. Bins above it are not kept.
+//! * **Record**: bin spacing Δf = 1/(N·sample_every·Δt) = 19.5 Hz by default; a band
+//!   narrower than 2Δf holds at most one or two bins (a Hann-windowed tone leaks into its
+//!   neighbours) and is flagged. The default record resolves the bands from 125 Hz.
+//! * Each band gets a status ([`BandStatus`]): `resolved`, `below_record` (narrower than
+//!   2Δf), `partly_above_cutoff` (upper edge above f_max: only the bins below it count) or
+//!   `above_cutoff` (no bin: no aero level; the energy sum there is rolling noise alone). The
+//!   status goes into `aero_bands.csv`, `summary.json` and the report.
+//!
+//! ## Checkpoints and resume
+//!
+//! In `OUT/aero/`: the LES checkpoint (`les_checkpoint.bin`, the flow crate's, keyed by the
+//! LES and record inputs), the accumulator's state at each checkpoint
+//! (`accumulator_<step>.bin`: its running sums and finished blocks, the last two kept so the
+//! one matching the checkpoint survives a kill between the two writes), and each finished
+//! band (`bands/<band>.json`, keyed by everything that made it). A rerun loads the finished
+//! bands, continues the LES from its checkpoint without losing a block, and skips the LES
+//! when every band is on disk.
+//!
+//! ## Current limitations
+//!
+//! * The aero pass factorises each band's operator once more (the rolling pass has already
+//!   factorised the same matrix): shared factorisations would save one LU per band.
+//! * The default record (1536 steps, 5 blocks of 256 samples) is far shorter than the
+//!   seed's 10 000 steps: the band levels have the scatter of a 5-block Welch average
+//!   (about ±2 dB for one bin), and nothing below 125 Hz is resolved.
+//! * The source region is limited by the 2.0 m, 2-span air: |x| ≤ 0.6 m, y ≤ 1.05 m,
+//!   z ≤ 0.95 m, so the wheel's wake is cut 0.6 m downstream (the taper keeps the cut
+//!   quiet) and the flow above the wheel top is left out. The seed's 4.25 m air holds the
+//!   whole box.
+//! * The 2 cm grid resolves eddies up to about 1.2 kHz (f_max above); no wall model.
+//! * Volume quadrupoles only: the surface (Curle) dipole of the wheel and rail is not a
+//!   separate source (the immersed solids are holes in the acoustic mesh).
+//! * `--model analytic` has no acoustic FE domain: `--aero` with it is an error.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use railnoise_core::{Band, BandSet, Receiver};
+use railnoise_flow::{FlowError, FlowObserver, RunOptions, Snapshot, WheelRailCase};
+use railnoise_lighthill::{
+    LighthillAccumulator, LighthillError, SourceMapping, SourceRegion, WelchPlan,
+};
+use railnoise_post::Weighting;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::band_solver::{BandRhs, BandSolver};
+use crate::fe_chain::domain::{refine, AirDomain, AirGeometry};
+use crate::fe_chain::{fnv1a, write_atomic, FeChainError, FeOptions};
+use crate::pipeline::PipelineError;
+use crate::Scenario;
+
+pub mod report;
+
+/// Errors of the aero stage.
+#[derive(Debug, Error)]
+pub enum AeroError {
+    /// The source region is not inside the acoustic domain.
+    #[error(
+        "the Lighthill source region x ∈ [{:.3}, {:.3}], y ∈ [{:.3}, {:.3}], z ∈ [{:.3}, {:.3}] m \
+         is not inside the acoustic domain of the {band_hz} Hz band (the seed computes rolling \
+         and aero noise in one domain); narrow aero.region_x, aero.region_y or aero.region_z",
+        lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]
+    )]
+    SourceOutsideDomain {
+        /// Lower corner of the source region's support, m.
+        lo: [f64; 3],
+        /// Upper corner, m.
+        hi: [f64; 3],
+        /// The band whose domain was checked, Hz.
+        band_hz: f64,
+    },
+    /// The aero stage needs the FE acoustic domain.
+    #[error(
+        "--aero (aero.enabled) needs the acoustic FE domain: run with --model fe (the analytic \
+         rolling model has no acoustic mesh to put the Lighthill sources in)"
+    )]
+    NeedsFeModel,
+    /// No DFT bin falls in any band below the cut-off.
+    #[error(
+        "no DFT bin of the record (spacing {bin_spacing_hz:.3} Hz) lies in a band below the \
+         LES cut-off {cutoff_hz:.0} Hz; raise aero.block_len or lower les.grid.spacing"
+    )]
+    NoBins {
+        /// Bin spacing, Hz.
+        bin_spacing_hz: f64,
+        /// The grid's cut-off, Hz.
+        cutoff_hz: f64,
+    },
+    /// The record is shorter than one Welch block.
+    #[error(
+        "aero.recorded_steps = {recorded} is shorter than one block (aero.block_len {block} × \
+         aero.sample_every {every} = {need} steps)"
+    )]
+    RecordTooShort {
+        /// Recorded steps.
+        recorded: u64,
+        /// Block length, samples.
+        block: u64,
+        /// Steps per sample.
+        every: u64,
+        /// Steps needed.
+        need: u64,
+    },
+    /// The scenario is invalid.
+    #[error(transparent)]
+    Scenario(#[from] crate::ScenarioError),
+    /// The flow solver failed.
+    #[error("aero LES")]
+    Flow(#[from] FlowError),
+    /// The Lighthill stage failed.
+    #[error("Lighthill source")]
+    Lighthill(#[from] LighthillError),
+    /// The acoustic domain failed.
+    #[error("aero acoustics")]
+    Pipeline(#[from] Box<PipelineError>),
+    /// The FE chain's domain failed.
+    #[error("aero acoustic domain")]
+    FeChain(#[from] Box<FeChainError>),
+    /// Reading or writing a file failed.
+    #[error("{file}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A run stopped on purpose (`RAILNOISE_AERO_STOP_AFTER_STEPS` / `_BANDS`, for tests of
+    /// the resume).
+    #[error("aero stage stopped on purpose ({what})")]
+    Stopped {
+        /// Where it stopped.
+        what: String,
+    },
+}
+
+impl From<PipelineError> for AeroError {
+    fn from(e: PipelineError) -> Self {
+        AeroError::Pipeline(Box::new(e))
+    }
+}
+
+impl From<FeChainError> for AeroError {
+    fn from(e: FeChainError) -> Self {
+        AeroError::FeChain(Box::new(e))
+    }
+}
+
+fn io(file: &Path) -> impl FnOnce(std::io::Error) -> AeroError + '_ {
+    move |source| AeroError::Io {
+        file: file.display().to_string(),
+        source,
+    }
+}
+
+/// How a band is covered by the LES and the record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BandStatus {
+    /// Below the grid cut-off and at least two bin spacings wide.
+    Resolved,
+    /// Narrower than two bin spacings of the record.
+    BelowRecord,
+    /// The band's upper edge is above the grid cut-off (only the bins below it count).
+    PartlyAboveCutoff,
+    /// No bin below the cut-off: no aero level.
+    AboveCutoff,
+}
+
+impl BandStatus {
+    /// The name in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            BandStatus::Resolved => "resolved",
+            BandStatus::BelowRecord => "below_record",
+            BandStatus::PartlyAboveCutoff => "partly_above_cutoff",
+            BandStatus::AboveCutoff => "above_cutoff",
+        }
+    }
+}
+
+/// Everything the aero stage is made of, derived from the scenario (no work done yet).
+#[derive(Debug, Clone)]
+pub struct AeroSetup {
+    /// The LES.
+    pub case: WheelRailCase,
+    /// The source region on the LES grid.
+    pub region: SourceRegion,
+    /// The Welch plan.
+    pub plan: WelchPlan,
+    /// The grid's cut-off U/(4Δx), Hz.
+    pub cutoff_hz: f64,
+    /// First recorded step (`les.startup_steps`).
+    pub start_step: u64,
+    /// Total LES steps.
+    pub total_steps: u64,
+    /// Steps per sample.
+    pub sample_every: u64,
+    /// LES box, lower and upper corners, m.
+    pub les_box: ([f64; 3], [f64; 3]),
+    /// The bands.
+    pub bands: BandSet,
+    /// Per band: its status and the indices (into `plan.bins`) of its bins.
+    pub band_bins: Vec<(BandStatus, Vec<usize>)>,
+    /// LES cells.
+    pub les_cells: usize,
+    /// Steps between checkpoints (a multiple of `sample_every`; 0: none).
+    pub checkpoint_every: u64,
+}
+
+impl AeroSetup {
+    /// The setup of scenario `s`.
+    pub fn new(s: &Scenario) -> Result<AeroSetup, AeroError> {
+        s.validate()?;
+        let a = &s.aero;
+        let mut case = s.les_case();
+        case.speed = s.operation.speed_m_per_s();
+        let grid = case.grid()?;
+        let res = case.resolution()?;
+        let cutoff_hz = res.cutoff_frequency_4;
+        let every = a.sample_every as u64;
+        let sample_dt = every as f64 * case.dt;
+        let block = a.block_len as usize;
+        let recorded = a.recorded_steps as u64;
+        let need = block as u64 * every;
+        if recorded < need {
+            return Err(AeroError::RecordTooShort {
+                recorded,
+                block: block as u64,
+                every,
+                need,
+            });
+        }
+        let hop = ((block as f64 * (1.0 - a.overlap)).round() as u64).max(1);
+        let samples = recorded / every;
+        let blocks = ((samples - block as u64) / hop + 1) as usize;
+        let bands = s.bands.band_set().map_err(crate::ScenarioError::from)?;
+        let df = 1.0 / (block as f64 * sample_dt);
+        let plan = WelchPlan::for_bands(&bands, cutoff_hz, block, a.overlap, sample_dt, blocks)
+            .map_err(|e| match e {
+                LighthillError::Inconsistent { .. } => AeroError::NoBins {
+                    bin_spacing_hz: df,
+                    cutoff_hz,
+                },
+                e => e.into(),
+            })?;
+        // the region: the LES box minus the margin, clipped to aero.region_*, in region cells
+        // of coarsen³ LES cells
+        let m = a.margin_cells as f64;
+        let lo = [grid.xf(0), grid.yf(0), grid.zf(0)];
+        let hi = [grid.xf(grid.nx), grid.yf(grid.ny), grid.zf(grid.nz)];
+        let h = grid.min_spacing();
+        let eps = 1e-9 * h;
+        let want = [a.region_x, a.region_y, a.region_z];
+        let min = [0, 1, 2].map(|d| (lo[d] + m * h + eps).max(want[d][0]));
+        let max = [0, 1, 2].map(|d| (hi[d] - m * h - eps).min(want[d][1]));
+        let region = SourceRegion::from_box_coarse(
+            &grid,
+            min,
+            max,
+            [a.taper, a.taper, a.taper_z],
+            a.coarsen as usize,
+        )?;
+        let band_bins = bands
+            .iter()
+            .map(|b| {
+                let idx: Vec<usize> = plan
+                    .bins
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &k)| b.contains(plan.frequency(k)))
+                    .map(|(i, _)| i)
+                    .collect();
+                let status = if idx.is_empty() {
+                    if b.lower_hz >= cutoff_hz {
+                        BandStatus::AboveCutoff
+                    } else {
+                        BandStatus::BelowRecord
+                    }
+                } else if b.upper_hz > cutoff_hz {
+                    BandStatus::PartlyAboveCutoff
+                } else if b.width_hz() < 2.0 * df {
+                    BandStatus::BelowRecord
+                } else {
+                    BandStatus::Resolved
+                };
+                (status, idx)
+            })
+            .collect();
+        let start_step = s.les.startup_steps as u64;
+        // a multiple of the sample interval, so a resumed run samples the same steps
+        let checkpoint_every = (s.les.grid.checkpoint_every as u64).div_ceil(every) * every;
+        Ok(AeroSetup {
+            checkpoint_every,
+            les_cells: grid.cells(),
+            case,
+            region,
+            plan,
+            cutoff_hz,
+            start_step,
+            total_steps: start_step + recorded,
+            sample_every: every,
+            les_box: (lo, hi),
+            bands,
+            band_bins,
+        })
+    }
+
+    /// Bin spacing, Hz.
+    pub fn bin_spacing_hz(&self) -> f64 {
+        self.plan.resolution_hz()
+    }
+
+    /// The lowest band with status `resolved`, nominal Hz.
+    pub fn lowest_resolved_hz(&self) -> Option<f64> {
+        self.bands
+            .iter()
+            .zip(&self.band_bins)
+            .find(|(_, (s, _))| *s == BandStatus::Resolved)
+            .map(|(b, _)| b.nominal_hz)
+    }
+
+    /// The identity of the LES and the record (the checkpoint key).
+    fn les_key(&self) -> String {
+        serde_json::json!({
+            "program": format!("railnoise {}", env!("CARGO_PKG_VERSION")),
+            "case": self.case,
+            "region": self.region,
+            "plan": self.plan,
+            "start_step": self.start_step,
+            "sample_every": self.sample_every,
+        })
+        .to_string()
+    }
+}
+
+/// The acoustic domain of each band.
+pub trait BandDomains {
+    /// The domain of band `band` (index into the scenario's band set), built if needed.
+    fn domain(&mut self, band: usize) -> Result<&mut dyn BandSolver, AeroError>;
+    /// The identity of band `band`'s domain: equal keys share one source mapping, and the key
+    /// goes into the band's artifact key.
+    fn key(&self, band: usize) -> String;
+}
+
+/// The FE chain's air domains (`--model fe`), at the refinement levels it chooses per band.
+pub struct FeDomains {
+    mesh0: railnoise_mesh::Mesh,
+    geometry: AirGeometry,
+    levels: Vec<usize>,
+    mesh_hash: u64,
+    scenario: Scenario,
+    receivers: Vec<Receiver>,
+    current: Option<AirDomain>,
+}
+
+impl FeDomains {
+    /// The domains of `s` with the FE options `o` (`work`: where a `.geo` is meshed).
+    pub fn new(s: &Scenario, o: &FeOptions, work: Option<&Path>) -> Result<FeDomains, AeroError> {
+        let (mesh0, geometry, levels) = crate::fe_chain::band_levels(s, o, work)?;
+        let mesh_hash = fnv1a(&serde_json::to_vec(&mesh0.nodes).unwrap_or_default());
+        Ok(FeDomains {
+            mesh0,
+            geometry,
+            levels,
+            mesh_hash,
+            scenario: s.clone(),
+            receivers: s
+                .receivers
+                .iter()
+                .flat_map(|set| set.receivers.iter().cloned())
+                .collect(),
+            current: None,
+        })
+    }
+}
+
+impl BandDomains for FeDomains {
+    fn domain(&mut self, band: usize) -> Result<&mut dyn BandSolver, AeroError> {
+        let level = self.levels.get(band).copied().unwrap_or(0);
+        if self.current.as_ref().is_none_or(|d| d.level != level) {
+            drop(self.current.take());
+            let mut mesh = self.mesh0.clone();
+            for _ in 0..level {
+                mesh = refine(&mesh, &self.geometry)?.0;
+            }
+            self.current = Some(AirDomain::new(
+                level,
+                mesh,
+                &self.geometry,
+                self.scenario.air,
+                self.scenario.acoustic_domain.infinite_element_order as usize,
+                self.receivers.clone(),
+            )?);
+        }
+        match self.current.as_mut() {
+            Some(d) => Ok(d),
+            None => Err(FeChainError::AirMesh {
+                message: "air domain not built".into(),
+            }
+            .into()),
+        }
+    }
+
+    fn key(&self, band: usize) -> String {
+        format!(
+            "fe-air|{:016x}|level {}|ie {}",
+            self.mesh_hash,
+            self.levels.get(band).copied().unwrap_or(0),
+            self.scenario.acoustic_domain.infinite_element_order
+        )
+    }
+}
+
+/// One band of the aero stage (the resume artifact).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AeroBand {
+    /// The key of everything that made it.
+    pub key: String,
+    /// Nominal centre, Hz.
+    pub band_hz: f64,
+    /// Status.
+    pub status: BandStatus,
+    /// Frequencies of the band's bins, Hz.
+    pub bins_hz: Vec<f64>,
+    /// Welch blocks.
+    pub blocks: usize,
+    /// Mean square aero pressure per receiver, Pa² (0 where no bin).
+    pub mean_square: Vec<f64>,
+    /// Acoustic cells carrying source and quadrature points in the region (0 if no bin).
+    pub mapped_cells: usize,
+    /// Quadrature points.
+    pub mapped_points: usize,
+    /// Seconds: building the source mapping, when this band built it.
+    pub mapping_s: f64,
+    /// Seconds: the band's right-hand sides (divergence, mapping onto the mesh).
+    pub sources_s: f64,
+    /// Seconds: factorisation, solves and receiver evaluation.
+    pub solve_s: f64,
+}
+
+/// What the aero stage produced.
+#[derive(Debug, Clone, Serialize)]
+pub struct AeroResults {
+    /// Per band.
+    pub bands: Vec<AeroBand>,
+    /// The grid cut-off U/(4Δx), Hz.
+    pub cutoff_hz: f64,
+    /// Bin spacing, Hz.
+    pub bin_spacing_hz: f64,
+    /// The lowest resolved band, Hz.
+    pub lowest_resolved_hz: Option<f64>,
+    /// Welch blocks.
+    pub blocks: usize,
+    /// Samples per block.
+    pub block_len: usize,
+    /// Steps per sample.
+    pub sample_every: u64,
+    /// LES steps in all (start-up + recorded).
+    pub les_steps: u64,
+    /// LES cells.
+    pub les_cells: usize,
+    /// LES cells per direction.
+    pub les_dims: [usize; 3],
+    /// Source-region cells.
+    pub region_cells: usize,
+    /// LES steps computed in this run.
+    pub les_steps_run: u64,
+    /// Seconds of LES (and accumulation) in this run.
+    pub les_s: f64,
+    /// LES cell-steps per second in this run (0 if none ran).
+    pub cell_steps_per_s: f64,
+    /// Bands computed in this run.
+    pub computed_bands: usize,
+    /// Seconds of this run.
+    pub elapsed_s: f64,
+}
+
+/// Progress of the aero stage.
+pub struct AeroProgress<'a> {
+    /// Units done (LES steps, then bands).
+    pub done: u64,
+    /// Units in all.
+    pub total: u64,
+    /// What is happening.
+    pub message: &'a str,
+}
+
+/// Options of a run (the stop points simulate a kill, for tests of the resume).
+#[derive(Debug, Clone, Default)]
+pub struct AeroOptions {
+    /// Stop the LES after this step (checkpoint and accumulator state written).
+    pub stop_after_steps: Option<u64>,
+    /// Stop after this many bands computed.
+    pub stop_after_bands: Option<usize>,
+}
+
+impl AeroOptions {
+    /// From `RAILNOISE_AERO_STOP_AFTER_STEPS` and `RAILNOISE_AERO_STOP_AFTER_BANDS`.
+    pub fn from_env() -> AeroOptions {
+        let get = |k: &str| std::env::var(k).ok().and_then(|v| v.parse().ok());
+        AeroOptions {
+            stop_after_steps: get("RAILNOISE_AERO_STOP_AFTER_STEPS"),
+            stop_after_bands: get("RAILNOISE_AERO_STOP_AFTER_BANDS").map(|v: u64| v as usize),
+        }
+    }
+}
+
+/// Bump when the stage's numbers change for the same inputs.
+const AERO_VERSION: u32 = 1;
+
+/// The accumulator as a flow observer that persists its state at every checkpoint.
+struct Recorder {
+    acc: LighthillAccumulator,
+    dir: Option<PathBuf>,
+    key: String,
+    step: u64,
+    last_flushed: Option<u64>,
+}
+
+const STATE_PREFIX: &str = "accumulator_";
+
+impl Recorder {
+    fn state_path(dir: &Path, step: u64) -> PathBuf {
+        dir.join(format!("{STATE_PREFIX}{step:09}.bin"))
+    }
+
+    fn state_files(dir: &Path) -> Result<Vec<(u64, PathBuf)>, FlowError> {
+        let mut out = vec![];
+        let rd = std::fs::read_dir(dir).map_err(|e| flow_io(dir, e))?;
+        for e in rd {
+            let e = e.map_err(|e| flow_io(dir, e))?;
+            let name = e.file_name().to_string_lossy().into_owned();
+            if let Some(step) = name
+                .strip_prefix(STATE_PREFIX)
+                .and_then(|r| r.strip_suffix(".bin"))
+                .and_then(|r| r.parse().ok())
+            {
+                out.push((step, e.path()));
+            }
+        }
+        Ok(out)
+    }
+}
+
+fn flow_io(p: &Path, e: impl std::fmt::Display) -> FlowError {
+    FlowError::Io {
+        path: p.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+impl FlowObserver for Recorder {
+    fn start(&mut self, step: u64, _every: u64) -> Result<(), FlowError> {
+        self.step = step;
+        let Some(dir) = &self.dir else {
+            return Ok(());
+        };
+        if step == 0 {
+            for (_, p) in Recorder::state_files(dir)? {
+                std::fs::remove_file(&p).map_err(|e| flow_io(&p, e))?;
+            }
+            return Ok(());
+        }
+        let p = Recorder::state_path(dir, step);
+        let bytes = std::fs::read(&p).map_err(|e| flow_io(&p, e))?;
+        let klen = bytes
+            .get(..8)
+            .and_then(|b| b.try_into().ok())
+            .map(u64::from_le_bytes)
+            .unwrap_or(u64::MAX);
+        let body = usize::try_from(klen)
+            .ok()
+            .and_then(|k| k.checked_add(8))
+            .filter(|&e| e <= bytes.len())
+            .ok_or_else(|| FlowError::Checkpoint {
+                path: p.display().to_string(),
+                message: "truncated accumulator state".into(),
+            })?;
+        if bytes[8..body] != *self.key.as_bytes() {
+            return Err(FlowError::CheckpointMismatch {
+                path: p.display().to_string(),
+                stored: String::from_utf8_lossy(&bytes[8..body]).into_owned(),
+                expected: self.key.clone(),
+            });
+        }
+        self.acc
+            .restore_state(&bytes[body..])
+            .map_err(|e| FlowError::Checkpoint {
+                path: p.display().to_string(),
+                message: e.to_string(),
+            })?;
+        self.last_flushed = Some(step);
+        Ok(())
+    }
+
+    fn observe(&mut self, s: &Snapshot<'_>) -> Result<(), FlowError> {
+        self.step = s.step;
+        self.acc.observe(s)
+    }
+
+    fn flush(&mut self) -> Result<(), FlowError> {
+        let Some(dir) = &self.dir else {
+            return Ok(());
+        };
+        let p = Recorder::state_path(dir, self.step);
+        let state = self.acc.save_state();
+        let mut bytes = Vec::with_capacity(8 + self.key.len() + state.len());
+        bytes.extend_from_slice(&(self.key.len() as u64).to_le_bytes());
+        bytes.extend_from_slice(self.key.as_bytes());
+        bytes.extend_from_slice(&state);
+        let tmp = p.with_extension("bin.tmp");
+        std::fs::write(&tmp, &bytes).map_err(|e| flow_io(&tmp, e))?;
+        std::fs::rename(&tmp, &p).map_err(|e| flow_io(&p, e))?;
+        // keep this state and the one before (the checkpoint may still be the previous one)
+        for (s, f) in Recorder::state_files(dir)? {
+            if s != self.step && Some(s) != self.last_flushed {
+                std::fs::remove_file(&f).map_err(|e| flow_io(&f, e))?;
+            }
+        }
+        self.last_flushed = Some(self.step);
+        Ok(())
+    }
+}
+
+fn band_key(s: &Scenario, setup: &AeroSetup, domain_key: &str, band: &Band) -> String {
+    let text = format!(
+        "v{AERO_VERSION}|{}|{}|{domain_key}|{}",
+        serde_json::to_string(s).unwrap_or_default(),
+        setup.les_key(),
+        band.nominal_hz
+    );
+    format!("{:016x}", fnv1a(text.as_bytes()))
+}
+
+fn load_band(path: &Path, key: &str) -> Option<AeroBand> {
+    let text = std::fs::read_to_string(path).ok()?;
+    match serde_json::from_str::<AeroBand>(&text) {
+        Ok(b) if b.key == key => Some(b),
+        Ok(_) => None,
+        Err(e) => {
+            tracing::warn!("{}: unreadable ({e}); recomputing the band", path.display());
+            None
+        }
+    }
+}
+
+/// Run the LES and the accumulator (resuming from `dir` when given); the finished blocks.
+fn run_les(
+    setup: &AeroSetup,
+    dir: Option<&Path>,
+    o: &AeroOptions,
+    memory_limit_bytes: u64,
+    progress: &dyn Fn(AeroProgress<'_>),
+    total_units: u64,
+) -> Result<(LighthillAccumulator, u64, f64), AeroError> {
+    let acc = LighthillAccumulator::new(
+        setup.plan.clone(),
+        setup.region.clone(),
+        setup.start_step,
+        memory_limit_bytes,
+    )?;
+    let key = setup.les_key();
+    let checkpoint = dir.map(|d| d.join("les_checkpoint.bin"));
+    if let Some(d) = dir {
+        // a checkpoint of other inputs is stale: start again
+        let kf = d.join("les_key.json");
+        let old = std::fs::read_to_string(&kf).ok();
+        if old.as_deref() != Some(key.as_str()) {
+            if let Some(cp) = &checkpoint {
+                if cp.exists() {
+                    tracing::warn!(
+                        "{}: made from other inputs; the LES starts again",
+                        cp.display()
+                    );
+                    std::fs::remove_file(cp).map_err(io(cp))?;
+                }
+            }
+            std::fs::write(&kf, &key).map_err(io(&kf))?;
+        }
+    }
+    let mut rec = Recorder {
+        acc,
+        dir: dir.map(Path::to_path_buf),
+        key: key.clone(),
+        step: 0,
+        last_flushed: None,
+    };
+    let steps = o
+        .stop_after_steps
+        .map_or(setup.total_steps, |s| s.min(setup.total_steps));
+    let opts = RunOptions {
+        steps,
+        snapshot_every: setup.sample_every,
+        checkpoint_every: if dir.is_some() {
+            setup.checkpoint_every
+        } else {
+            0
+        },
+        checkpoint,
+        checkpoint_key: key,
+    };
+    let mut solver = setup.case.build()?;
+    let t0 = Instant::now();
+    let mut first: Option<u64> = None;
+    let mut last = 0u64;
+    railnoise_flow::run(&mut solver, &opts, &mut [&mut rec], |r| {
+        if first.is_none() {
+            first = Some(r.step - 1);
+        }
+        last = r.step;
+        if r.step % 10 == 0 {
+            progress(AeroProgress {
+                done: r.step,
+                total: total_units,
+                message: "aero LES",
+            });
+        }
+    })?;
+    let les_s = t0.elapsed().as_secs_f64();
+    let run_steps = first.map_or(0, |f| last - f);
+    if steps < setup.total_steps {
+        return Err(AeroError::Stopped {
+            what: format!("LES at step {steps}"),
+        });
+    }
+    Ok((rec.acc, run_steps, les_s))
+}
+
+/// Run the aero stage of scenario `s` in `domains`; with `dir`, every checkpoint and finished
+/// band goes there and a rerun resumes.
+pub fn run_aero(
+    s: &Scenario,
+    domains: &mut dyn BandDomains,
+    dir: Option<&Path>,
+    o: &AeroOptions,
+    progress: &dyn Fn(AeroProgress<'_>),
+) -> Result<AeroResults, AeroError> {
+    let start = Instant::now();
+    let setup = AeroSetup::new(s)?;
+    let band_dir = dir.map(|d| d.join("bands"));
+    if let Some(d) = &band_dir {
+        std::fs::create_dir_all(d).map_err(io(d))?;
+    }
+    let bands: Vec<Band> = setup.bands.iter().collect();
+    let keys: Vec<String> = bands
+        .iter()
+        .enumerate()
+        .map(|(i, b)| band_key(s, &setup, &domains.key(i), b))
+        .collect();
+    let mut rows: Vec<Option<AeroBand>> = bands
+        .iter()
+        .zip(&keys)
+        .map(|(b, k)| {
+            band_dir
+                .as_ref()
+                .and_then(|d| load_band(&d.join(format!("{}.json", b.label())), k))
+        })
+        .collect();
+    let need: Vec<usize> = (0..bands.len()).filter(|&i| rows[i].is_none()).collect();
+    let total_units = setup.total_steps + bands.len() as u64;
+    let sup = setup.region.support;
+    let (lo, hi) = (sup.map(|a| a[0]), sup.map(|a| a[1]));
+    // one domain: check the box before the LES runs
+    if let Some(&i) = need.iter().find(|&&i| !setup.band_bins[i].1.is_empty()) {
+        progress(AeroProgress {
+            done: 0,
+            total: total_units,
+            message: "aero: acoustic domain",
+        });
+        let d = domains.domain(i)?;
+        if !d.encloses(lo, hi) {
+            return Err(AeroError::SourceOutsideDomain {
+                lo,
+                hi,
+                band_hz: bands[i].nominal_hz,
+            });
+        }
+    }
+    let mut acc: Option<LighthillAccumulator> = None;
+    let (mut les_steps_run, mut les_s) = (0u64, 0.0);
+    let memory_limit = (s.aero.memory_limit_mb * 1e6) as u64;
+    let mut mapping: Option<(String, Arc<SourceMapping>)> = None;
+    let mut computed = 0usize;
+    for (i, b) in bands.iter().enumerate() {
+        if rows[i].is_some() {
+            continue;
+        }
+        let (status, idx) = &setup.band_bins[i];
+        if o.stop_after_bands.is_some_and(|n| computed >= n) {
+            return Err(AeroError::Stopped {
+                what: format!("after {computed} bands"),
+            });
+        }
+        let mut row = AeroBand {
+            key: keys[i].clone(),
+            band_hz: b.nominal_hz,
+            status: *status,
+            bins_hz: idx
+                .iter()
+                .map(|&k| setup.plan.frequency(setup.plan.bins[k]))
+                .collect(),
+            blocks: 0,
+            mean_square: vec![],
+            mapped_cells: 0,
+            mapped_points: 0,
+            mapping_s: 0.0,
+            sources_s: 0.0,
+            solve_s: 0.0,
+        };
+        if idx.is_empty() {
+            let d = domains.domain(i)?;
+            row.mean_square = vec![0.0; d.receivers().len()];
+        } else {
+            if acc.is_none() {
+                let (a, n, t) = run_les(&setup, dir, o, memory_limit, progress, total_units)?;
+                acc = Some(a);
+                les_steps_run = n;
+                les_s = t;
+            }
+            let blocks = acc.as_ref().map_or(&[][..], |a| a.blocks());
+            progress(AeroProgress {
+                done: setup.total_steps + i as u64,
+                total: total_units,
+                message: "aero: band acoustics",
+            });
+            let dkey = domains.key(i);
+            let d = domains.domain(i)?;
+            if !d.encloses(lo, hi) {
+                return Err(AeroError::SourceOutsideDomain {
+                    lo,
+                    hi,
+                    band_hz: b.nominal_hz,
+                });
+            }
+            let map = match &mapping {
+                Some((k, m)) if *k == dkey => m.clone(),
+                _ => {
+                    let t = Instant::now();
+                    let m = Arc::new(SourceMapping::new(
+                        d.fe_space(),
+                        setup.region.clone(),
+                        None,
+                    )?);
+                    row.mapping_s = t.elapsed().as_secs_f64();
+                    mapping = Some((dkey, m.clone()));
+                    m
+                }
+            };
+            row.mapped_cells = map.n_cells();
+            row.mapped_points = map.n_points();
+            let t = Instant::now();
+            let mut sources = Vec::with_capacity(blocks.len() * idx.len());
+            let mut omegas = Vec::with_capacity(sources.capacity());
+            for blk in blocks {
+                for &k in idx {
+                    let spec = blk
+                        .spectra
+                        .get(k)
+                        .ok_or_else(|| LighthillError::Inconsistent {
+                            field: "accumulator".into(),
+                            message: format!("block without bin {k}"),
+                        })?;
+                    sources.push(map.source(spec)?);
+                    omegas.push(
+                        2.0 * std::f64::consts::PI * setup.plan.frequency(setup.plan.bins[k]),
+                    );
+                }
+            }
+            row.sources_s = t.elapsed().as_secs_f64();
+            let rhs: Vec<BandRhs<'_>> = sources
+                .iter()
+                .zip(&omegas)
+                .map(|(src, &omega)| BandRhs { omega, source: src })
+                .collect();
+            let t = Instant::now();
+            let p = d.solve_band(b.centre_hz, &rhs)?;
+            row.solve_s = t.elapsed().as_secs_f64();
+            let nr = d.receivers().len();
+            let mut ms = vec![0.0; nr];
+            for pr in &p {
+                for (m, v) in ms.iter_mut().zip(pr) {
+                    *m += 0.5 * v.norm_sqr();
+                }
+            }
+            let nb = blocks.len().max(1) as f64;
+            row.mean_square = ms.into_iter().map(|m| m / nb).collect();
+            row.blocks = blocks.len();
+        }
+        if let Some(d) = &band_dir {
+            let path = d.join(format!("{}.json", b.label()));
+            let text = serde_json::to_string_pretty(&row).map_err(|e| AeroError::Io {
+                file: path.display().to_string(),
+                source: std::io::Error::other(e),
+            })?;
+            write_atomic(&path, &text)?;
+        }
+        rows[i] = Some(row);
+        computed += 1;
+        progress(AeroProgress {
+            done: setup.total_steps + i as u64 + 1,
+            total: total_units,
+            message: "aero: band solved",
+        });
+    }
+    let cells_steps = les_steps_run as f64 * setup.les_cells as f64;
+    let g = setup.case.grid()?;
+    Ok(AeroResults {
+        bands: rows.into_iter().flatten().collect(),
+        cutoff_hz: setup.cutoff_hz,
+        bin_spacing_hz: setup.bin_spacing_hz(),
+        lowest_resolved_hz: setup.lowest_resolved_hz(),
+        blocks: setup.plan.max_blocks,
+        block_len: setup.plan.block_len,
+        sample_every: setup.sample_every,
+        les_steps: setup.total_steps,
+        les_cells: setup.les_cells,
+        les_dims: [g.nx, g.ny, g.nz],
+        region_cells: setup.region.len(),
+        les_steps_run,
+        les_s,
+        cell_steps_per_s: if les_s > 0.0 {
+            cells_steps / les_s
+        } else {
+            0.0
+        },
+        computed_bands: computed,
+        elapsed_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Aero and rolling noise at one receiver, summed by energy.
+#[derive(Debug, Clone, Serialize)]
+pub struct AeroReceiver {
+    /// Receiver set.
+    pub set: String,
+    /// Receiver name.
+    pub name: String,
+    /// Distance from the centre line, m.
+    pub y: f64,
+    /// Height above the rail top, m.
+    pub z: f64,
+    /// Aero SPL per band, dB re 20 µPa (`None`: no bin in the band).
+    pub aero_db: Vec<Option<f64>>,
+    /// Aero overall, dB(A).
+    pub aero_dba: f64,
+    /// Rolling overall, dB(A).
+    pub rolling_dba: f64,
+    /// Rolling + aero per band, dB.
+    pub total_db: Vec<f64>,
+    /// Rolling + aero overall, dB(A).
+    pub total_dba: f64,
+    /// A-weighted rolling energy over the total.
+    pub rolling_share: f64,
+}
+
+/// Energy sum of rolling (mean squares per receiver and band, Pa²) and aero.
+pub fn combine(
+    bands_hz: &[f64],
+    receivers: &[(String, Receiver)],
+    rolling_ms: &[Vec<f64>],
+    aero: &AeroResults,
+) -> Vec<AeroReceiver> {
+    let p2 = 4e-10;
+    let db = |e: f64| 10.0 * (e / p2).log10();
+    let gain: Vec<f64> = bands_hz
+        .iter()
+        .map(|&b| Weighting::A.power_gain(b))
+        .collect();
+    receivers
+        .iter()
+        .enumerate()
+        .map(|(j, (set, r))| {
+            let roll = rolling_ms.get(j).cloned().unwrap_or_default();
+            let aer: Vec<Option<f64>> = bands_hz
+                .iter()
+                .map(|&b| {
+                    aero.bands
+                        .iter()
+                        .find(|x| x.band_hz == b && !x.bins_hz.is_empty())
+                        .and_then(|x| x.mean_square.get(j).copied())
+                })
+                .collect();
+            let (mut ea, mut er) = (0.0, 0.0);
+            let mut total = Vec::with_capacity(bands_hz.len());
+            for (k, g) in gain.iter().enumerate() {
+                let a = aer[k].unwrap_or(0.0);
+                let rr = roll.get(k).copied().unwrap_or(0.0);
+                ea += g * a;
+                er += g * rr;
+                total.push(db(a + rr));
+            }
+            AeroReceiver {
+                set: set.clone(),
+                name: r.name.clone(),
+                y: r.y,
+                z: r.z,
+                aero_db: aer.iter().map(|a| a.map(db)).collect(),
+                aero_dba: db(ea),
+                rolling_dba: db(er),
+                total_db: total,
+                total_dba: db(ea + er),
+                rolling_share: if ea + er > 0.0 {
+                    er / (ea + er)
+                } else {
+                    f64::NAN
+                },
+            }
+        })
+        .collect()
+}

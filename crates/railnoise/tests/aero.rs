@@ -1,0 +1,305 @@
+//! The aero stage (`railnoise::aero`): a tiny wheel–rail LES (10 cm cells, 276 steps)
+//! through the accumulator into a small damped box `BandSolver`: band statuses from the
+//! cut-off and the record, the energy sum and the shares, the exact ρ² scaling of the
+//! Lighthill tensor, the source-region check, and kill/resume giving identical levels.
+
+#[allow(dead_code)]
+mod common;
+
+use railnoise::aero::{combine, run_aero, AeroError, AeroOptions, BandDomains, BandStatus};
+use railnoise::band_solver::{BandRhs, BandSolver, ReceiverPressures};
+use railnoise::fe_chain::FeChainError;
+use railnoise::pipeline::PipelineError;
+use railnoise::Scenario;
+use railnoise_core::{c64, Air, BandFraction, Receiver};
+use railnoise_fem::{FeSpace, LinearSolver, Par, SparseLu, SparseMatrix};
+use railnoise_helmholtz::model::{fe_space_from_mesh, AcousticModel, ModelSpec, Solution};
+use railnoise_mesh::generate::{box_mesh, Axis};
+use railnoise_mesh::CellType;
+
+/// A rigid box of air with volume absorption (a closed, damped domain: a valid band solver
+/// for the chain's bookkeeping, not a radiation problem).
+struct BoxDomain {
+    model: AcousticModel,
+    solver: SparseLu<c64>,
+    receivers: Vec<Receiver>,
+}
+
+fn fe(e: impl Into<FeChainError>) -> PipelineError {
+    PipelineError::from(Box::new(e.into()))
+}
+
+impl BoxDomain {
+    fn new(x: [f64; 2], y: [f64; 2], z: [f64; 2]) -> BoxDomain {
+        let ax = |a: [f64; 2], n| Axis::uniform(a[0], a[1], n).unwrap();
+        let mesh = box_mesh(&ax(x, 4), &ax(y, 3), &ax(z, 4), CellType::Hex27, "air").unwrap();
+        let space = fe_space_from_mesh(&mesh).unwrap();
+        let spec = ModelSpec {
+            air: Air::default(),
+            absorption_np_per_m: 0.5,
+            admittance: vec![],
+            infinite: None,
+        };
+        let model = AcousticModel::new(space, spec).unwrap();
+        let solver = model.analysed_solver(Par::Seq).unwrap();
+        let receivers = vec![
+            Receiver {
+                name: "R1".into(),
+                x: 0.0,
+                y: 1.15,
+                z: 0.5,
+            },
+            Receiver {
+                name: "R2".into(),
+                x: 0.5,
+                y: 0.35,
+                z: 0.0,
+            },
+            Receiver {
+                name: "R3".into(),
+                x: -0.3,
+                y: 1.15,
+                z: 1.0,
+            },
+        ];
+        BoxDomain {
+            model,
+            solver,
+            receivers,
+        }
+    }
+}
+
+impl BandSolver for BoxDomain {
+    fn receivers(&self) -> &[Receiver] {
+        &self.receivers
+    }
+
+    fn solve_band(
+        &mut self,
+        band_hz: f64,
+        rhs: &[BandRhs<'_>],
+    ) -> Result<Vec<ReceiverPressures>, PipelineError> {
+        let h = self.model.harmonic(band_hz).map_err(fe)?;
+        let mut a = SparseMatrix::<c64>::zeros(self.model.pattern().clone());
+        self.model.fill_system(&h, &mut a).map_err(fe)?;
+        self.solver.factorise(&a).map_err(fe)?;
+        let mut out = vec![];
+        for r in rhs {
+            let mut v = vec![c64::new(0.0, 0.0); self.model.n_dofs()];
+            r.source
+                .add_to_rhs(r.omega, self.model.space(), &mut v)
+                .map_err(fe)?;
+            self.solver.solve_in_place(&mut v).map_err(fe)?;
+            let sol = Solution {
+                p: v,
+                medium: h,
+                solve_s: 0.0,
+            };
+            let p = self
+                .receivers
+                .iter()
+                .map(|x| self.model.evaluate(&sol, [x.x, x.y, x.z]).map_err(fe))
+                .collect::<Result<Vec<_>, _>>()?;
+            out.push(p);
+        }
+        Ok(out)
+    }
+
+    fn fe_space(&self) -> &FeSpace {
+        self.model.space()
+    }
+}
+
+struct One(BoxDomain);
+
+impl BandDomains for One {
+    fn domain(&mut self, _band: usize) -> Result<&mut dyn BandSolver, AeroError> {
+        Ok(&mut self.0)
+    }
+    fn key(&self, _band: usize) -> String {
+        "test box".into()
+    }
+}
+
+fn domains() -> One {
+    One(BoxDomain::new([-0.8, 0.8], [0.3, 1.2], [-0.3, 1.1]))
+}
+
+/// 10 cm LES cells (cut-off U/(4Δx) = 243 Hz), Δt = 0.25 ms, 20 start-up steps, 256 recorded
+/// (3 blocks of 128 samples: bins every 31.25 Hz), octave bands 63–500 Hz.
+fn tiny() -> Scenario {
+    let mut s = Scenario::seed();
+    s.les.grid.spacing = 0.1;
+    s.les.grid.half_width = 0.3;
+    s.les.grid.height = 0.95;
+    s.les.dt = 2.5e-4;
+    s.les.startup_steps = 20;
+    s.les.grid.checkpoint_every = 100;
+    s.aero.enabled = true;
+    s.aero.recorded_steps = 256;
+    s.aero.sample_every = 1;
+    s.aero.block_len = 128;
+    s.aero.coarsen = 1;
+    s.bands.from_hz = 63.0;
+    s.bands.to_hz = 500.0;
+    s.bands.fraction = BandFraction::Octave;
+    s
+}
+
+fn quiet(_: railnoise::aero::AeroProgress<'_>) {}
+
+fn mean_squares(r: &railnoise::aero::AeroResults) -> Vec<Vec<f64>> {
+    r.bands.iter().map(|b| b.mean_square.clone()).collect()
+}
+
+#[test]
+fn tiny_les_gives_flagged_bands_an_energy_sum_and_shares_and_scales_with_density_squared() {
+    let s = tiny();
+    let r = run_aero(&s, &mut domains(), None, &AeroOptions::default(), &quiet).unwrap();
+    // derived: f_max = (350/3.6)/(4·0.1) = 243.06 Hz, Δf = 1/(128·2.5e-4) = 31.25 Hz
+    assert!(
+        (r.cutoff_hz - 350.0 / 3.6 / 0.4).abs() < 1e-9,
+        "{}",
+        r.cutoff_hz
+    );
+    assert!((r.bin_spacing_hz - 31.25).abs() < 1e-12);
+    assert_eq!(r.blocks, 3);
+    let status: Vec<BandStatus> = r.bands.iter().map(|b| b.status).collect();
+    assert_eq!(
+        status,
+        [
+            BandStatus::BelowRecord,       // 63: 44–88 Hz, narrower than 2Δf, bin 2
+            BandStatus::Resolved,          // 125: 88–177 Hz, bins 3–5
+            BandStatus::PartlyAboveCutoff, // 250: 177–354 Hz, bins 6–7 below 243 Hz
+            BandStatus::AboveCutoff,       // 500: no bin
+        ]
+    );
+    let bins: Vec<usize> = r.bands.iter().map(|b| b.bins_hz.len()).collect();
+    assert_eq!(bins, [1, 3, 2, 0]);
+    for b in &r.bands[..3] {
+        assert!(
+            b.mean_square.iter().all(|m| m.is_finite() && *m > 0.0),
+            "{b:?}"
+        );
+    }
+    assert!(r.bands[3].mean_square.iter().all(|m| *m == 0.0));
+    // energy sum with a rolling spectrum, and the shares
+    let bands_hz = [63.0, 125.0, 250.0, 500.0];
+    let rec: Vec<(String, Receiver)> = domains()
+        .0
+        .receivers
+        .iter()
+        .map(|x| ("box".to_string(), x.clone()))
+        .collect();
+    let rolling = vec![vec![1e-4, 2e-4, 3e-4, 4e-4]; rec.len()];
+    let c = combine(&bands_hz, &rec, &rolling, &r);
+    for (j, x) in c.iter().enumerate() {
+        assert!(x.aero_db[3].is_none());
+        for k in 0..4 {
+            let a = r.bands[k].mean_square[j];
+            let want = 10.0 * ((a + rolling[j][k]) / 4e-10).log10();
+            assert!((x.total_db[k] - want).abs() < 1e-9);
+        }
+        let ea = 10f64.powf(x.aero_dba / 10.0);
+        let er = 10f64.powf(x.rolling_dba / 10.0);
+        assert!((x.rolling_share - er / (ea + er)).abs() < 1e-12);
+        assert!((10.0 * (ea + er).log10() - x.total_dba).abs() < 1e-9);
+        assert!(x.rolling_share > 0.0 && x.rolling_share < 1.0);
+    }
+    // T_ij = ρ0 u_i u_j: twice the density at the same kinematic viscosity gives the same
+    // LES and four times the aero mean square
+    let mut s2 = s.clone();
+    s2.air.density *= 2.0;
+    s2.air.dynamic_viscosity *= 2.0;
+    let r2 = run_aero(&s2, &mut domains(), None, &AeroOptions::default(), &quiet).unwrap();
+    for (a, b) in mean_squares(&r).iter().zip(&mean_squares(&r2)) {
+        for (x, y) in a.iter().zip(b) {
+            if *x > 0.0 {
+                assert!((y / x - 4.0).abs() < 1e-9, "{y} / {x}");
+            }
+        }
+    }
+}
+
+#[test]
+fn source_region_outside_the_acoustic_domain_is_an_error() {
+    let mut s = tiny();
+    // the region's last LES centre is then x = 0.85 m; the domain ends at 0.8 m
+    s.aero.region_x = [-0.6, 0.9];
+    let e = run_aero(&s, &mut domains(), None, &AeroOptions::default(), &quiet).unwrap_err();
+    match &e {
+        AeroError::SourceOutsideDomain { hi, .. } => {
+            assert!((hi[0] - 0.85).abs() < 1e-9, "{e}")
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(e.to_string().contains("aero.region_x"), "{e}");
+}
+
+#[test]
+fn killed_aero_stage_resumes_to_identical_levels() {
+    let s = tiny();
+    let base = std::env::temp_dir().join(format!("railnoise-aero-resume-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let (a, b) = (base.join("a"), base.join("b"));
+    let whole = run_aero(
+        &s,
+        &mut domains(),
+        Some(&a),
+        &AeroOptions::default(),
+        &quiet,
+    )
+    .unwrap();
+    assert_eq!(whole.les_steps_run, 276);
+    // killed in the LES (after the checkpoint at 100 and a final one at 150) …
+    let stop = AeroOptions {
+        stop_after_steps: Some(150),
+        ..Default::default()
+    };
+    let e = run_aero(&s, &mut domains(), Some(&b), &stop, &quiet).unwrap_err();
+    assert!(matches!(e, AeroError::Stopped { .. }), "{e:?}");
+    // … and in the acoustics, after one band
+    let stop = AeroOptions {
+        stop_after_bands: Some(1),
+        ..Default::default()
+    };
+    let e = run_aero(&s, &mut domains(), Some(&b), &stop, &quiet).unwrap_err();
+    assert!(matches!(e, AeroError::Stopped { .. }), "{e:?}");
+    let resumed = run_aero(
+        &s,
+        &mut domains(),
+        Some(&b),
+        &AeroOptions::default(),
+        &quiet,
+    )
+    .unwrap();
+    // the LES finished in the second run; the third restores the accumulator at step 276
+    assert_eq!(resumed.les_steps_run, 0);
+    assert_eq!(resumed.computed_bands, 3, "one band came from disk");
+    assert_eq!(mean_squares(&whole), mean_squares(&resumed));
+    // every band on disk: no LES at all
+    let again = run_aero(
+        &s,
+        &mut domains(),
+        Some(&b),
+        &AeroOptions::default(),
+        &quiet,
+    )
+    .unwrap();
+    assert_eq!((again.les_steps_run, again.computed_bands), (0, 0));
+    assert_eq!(mean_squares(&whole), mean_squares(&again));
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn aero_with_the_analytic_model_is_an_error() {
+    let out = common::railnoise()
+        .args(["run", "--aero", "--model", "analytic", "--out"])
+        .arg(std::env::temp_dir().join("railnoise-aero-analytic"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--model fe"), "{err}");
+}
