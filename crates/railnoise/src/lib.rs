@@ -134,6 +134,7 @@
 //!   one node needs a distributed solver, issue #15 part 3), and the MPI test runs the
 //!   analytic path (its stages are all rank 0's).
 
+pub mod aero;
 pub mod axle_box;
 pub mod band_solver;
 pub mod fe_chain;

@@ -7,6 +7,7 @@ mod lighthill;
 mod mesh;
 mod receptance_periodic;
 mod run;
+mod run_aero;
 mod run_fe;
 mod scenario;
 mod slurm;

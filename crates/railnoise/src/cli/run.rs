@@ -55,6 +55,10 @@ pub struct RunArgs {
     /// or `auto`: the Slurm array task's shard (see below).
     #[arg(long, value_name = "I/N|auto")]
     shard: Option<String>,
+    /// Also compute the aerodynamic noise (LES → Lighthill sources in the FE air, summed with
+    /// the rolling noise by energy; sets the scenario's `aero.enabled`; needs --model fe).
+    #[arg(long)]
+    aero: bool,
     #[command(flatten)]
     fe: super::run_fe::FeArgs,
 }
@@ -103,12 +107,23 @@ fn run_as(a: &RunArgs, shard: Option<Shard>, quiet: bool) -> CliResult {
     if let Some(m) = a.model {
         scenario.model = m;
     }
+    if a.aero {
+        scenario.aero.enabled = true;
+    }
+    if scenario.aero.enabled && scenario.model != ModelChoice::Fe {
+        return Err(railnoise::aero::AeroError::NeedsFeModel.into());
+    }
     let fe = scenario.model == ModelChoice::Fe;
     if fe && a.dry_run {
         return dry_run_fe(&scenario, &base, a, shard);
     }
     if fe {
         return match shard {
+            Some(_) if scenario.aero.enabled => Err(
+                "--shard computes the rolling-noise bands only: run the aero stage (--aero, \
+                 [aero] enabled) without --shard"
+                    .into(),
+            ),
             Some(sh) => {
                 super::run_fe::run_shard(&scenario, &base, &a.out, a.json, &a.fe, sh, quiet)
             }

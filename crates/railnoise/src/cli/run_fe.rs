@@ -162,11 +162,19 @@ pub fn run(
     let scenario = with_track(scenario, a, &mut owned)?;
     let bar = progress_bar();
     let progress = |p: FeProgress<'_>| show(&bar, p);
-    let r = run_fe(scenario, base, Some(out), &a.options(), &progress)?;
+    // the rolling chain's artifact keys do not depend on the aero settings
+    let mut rolling_s = scenario.clone();
+    rolling_s.aero = Default::default();
+    let r = run_fe(&rolling_s, base, Some(out), &a.options(), &progress)?;
     bar.finish_and_clear();
     // the analytic path on the same scenario, for the side-by-side report
     let analytic = run_rolling(scenario, base, &mut Writer::new(None)?)?;
     let files = report::write_all(out, &r, Some(&analytic), &scenario.title)?;
+    let aero_line = if scenario.aero.enabled {
+        Some(super::run_aero::run(scenario, out, &a.options(), &r)?)
+    } else {
+        None
+    };
     if json {
         let text = std::fs::read_to_string(out.join("summary.json"))?;
         println!("{text}");
@@ -197,6 +205,9 @@ pub fn run(
             out.display(),
             start.elapsed().as_secs_f64()
         );
+        if let Some(l) = aero_line {
+            println!("{l}");
+        }
     }
     Ok(())
 }

@@ -413,6 +413,78 @@ pub struct FeProgress<'a> {
 /// The version of the `acoustic_band` artifacts: bump when the chain's numbers change for
 /// the same inputs (every stored band is then recomputed).
 pub const CHAIN_VERSION: u32 = 2;
+/// The air mesh of level 0, its geometry and the refinement level of each band, as
+/// [`run_fe`] chooses them (the aero stage solves in the same domains); `work` is where a
+/// `.geo` is meshed.
+pub fn band_levels(
+    s: &Scenario,
+    o: &FeOptions,
+    work: Option<&Path>,
+) -> Result<(railnoise_mesh::Mesh, AirGeometry, Vec<usize>), FeChainError> {
+    let (mesh0, g, levels, _) = air_levels(s, o, work)?;
+    Ok((mesh0, g, levels))
+}
+
+/// [`band_levels`] and the estimated P2 DOFs of each level.
+fn air_levels(
+    s: &Scenario,
+    o: &FeOptions,
+    work: Option<&Path>,
+) -> Result<(railnoise_mesh::Mesh, AirGeometry, Vec<usize>, Vec<usize>), FeChainError> {
+    let bands = s.bands.band_set().map_err(PipelineError::from)?;
+    let c = s.air.speed_of_sound;
+    let ie_order = s.acoustic_domain.infinite_element_order as usize;
+    let (mesh0, g, forced) = level0(o, work)?;
+    let (h0, _) = domain::edge_sizes(&mesh0, 0.5)?;
+    let size0 = p2_size(&mesh0)?;
+    let (mut levels, est) = plan_levels(
+        &bands,
+        c,
+        h0,
+        size0,
+        ie_order,
+        s.acoustic_domain.elements_per_wavelength,
+        o.max_dofs,
+    );
+    match &o.air {
+        AirSource::Fixture { level: Some(l) } => {
+            if *l > 3 {
+                return Err(FeChainError::Option {
+                    option: "--level".into(),
+                    value: l.to_string(),
+                    allowed: "0 to 3".into(),
+                });
+            }
+            levels.iter_mut().for_each(|x| *x = *l);
+        }
+        AirSource::Fixture { level: None } => {}
+        _ => levels.iter_mut().for_each(|x| *x = 0),
+    }
+    if forced {
+        for (b, &l) in bands.iter().zip(&levels) {
+            let epw = c / (b.upper_hz * h0 / 2f64.powi(l as i32));
+            if epw < accuracy::MIN_ELEMENTS_PER_WAVELENGTH {
+                return Err(FeChainError::BandAboveResolution {
+                    band_hz: b.nominal_hz,
+                    elements_per_wavelength: epw,
+                    minimum: accuracy::MIN_ELEMENTS_PER_WAVELENGTH,
+                });
+            }
+        }
+    }
+    Ok((mesh0, g, levels, est))
+}
+
+/// FNV-1a, 64 bit: the content hash of the aero stage's band files (the rolling bands are
+/// keyed by SHA-256 in the artifact store).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
 
 /// The store stage of one band.
 pub const BAND_STAGE: &str = "acoustic_band";
@@ -646,6 +718,8 @@ fn band_keys(
     if let Some(m) = scenario.as_object_mut() {
         m.remove("title");
         m.remove("bands");
+        // the rolling bands do not read the aero stage's settings
+        m.remove("aero");
     }
     let mesh = content_hash(mesh0)?;
     let air = match o.air {
@@ -755,46 +829,7 @@ fn plan_bands(
         });
     }
     let bands = s.bands.band_set().map_err(PipelineError::from)?;
-    let c = s.air.speed_of_sound;
-    let ie_order = s.acoustic_domain.infinite_element_order as usize;
-    let (mesh0, g, forced) = level0(o, out)?;
-    let (h0, _) = domain::edge_sizes(&mesh0, 0.5)?;
-    let size0 = p2_size(&mesh0)?;
-    let (mut levels, est) = plan_levels(
-        &bands,
-        c,
-        h0,
-        size0,
-        ie_order,
-        s.acoustic_domain.elements_per_wavelength,
-        o.max_dofs,
-    );
-    match &o.air {
-        AirSource::Fixture { level: Some(l) } => {
-            if *l > 3 {
-                return Err(FeChainError::Option {
-                    option: "--level".into(),
-                    value: l.to_string(),
-                    allowed: "0 to 3".into(),
-                });
-            }
-            levels.iter_mut().for_each(|x| *x = *l);
-        }
-        AirSource::Fixture { level: None } => {}
-        _ => levels.iter_mut().for_each(|x| *x = 0),
-    }
-    if forced {
-        for (b, &l) in bands.iter().zip(&levels) {
-            let epw = c / (b.upper_hz * h0 / 2f64.powi(l as i32));
-            if epw < accuracy::MIN_ELEMENTS_PER_WAVELENGTH {
-                return Err(FeChainError::BandAboveResolution {
-                    band_hz: b.nominal_hz,
-                    elements_per_wavelength: epw,
-                    minimum: accuracy::MIN_ELEMENTS_PER_WAVELENGTH,
-                });
-            }
-        }
-    }
+    let (mesh0, g, levels, est) = air_levels(s, o, out)?;
     let rf = effective_roughness_bands(s, base_dir, s.operation.speed_m_per_s(), &bands)?;
     let r_ms = rf.spectrum.energies();
     let keys = band_keys(s, o, &mesh0, &bands, &levels, &r_ms)?;

@@ -7,6 +7,7 @@
 //!
 //! Each stage adds its own section in its own file of this module.
 
+mod aero;
 mod choices;
 mod les;
 mod rolling;
@@ -16,6 +17,7 @@ mod validate;
 
 use serde::{Deserialize, Serialize};
 
+pub use aero::Aero;
 pub use choices::{
     AcousticSolverChoice, CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice,
     ContactModel, ContactPosition, FeTrackModel, GridFrame, ModelChoice, RailProfile,
@@ -67,6 +69,9 @@ pub struct Scenario {
     /// model).
     #[serde(default)]
     pub track: Track,
+    /// The aerodynamic-noise stage of `railnoise run` (`--aero` sets `enabled`).
+    #[serde(default, skip_serializing_if = "Aero::is_default")]
+    pub aero: Aero,
 }
 
 /// The dotted key (`contact.model`) of the `key = value` line at byte `at`, from the last

@@ -290,6 +290,7 @@ impl crate::Scenario {
             rolling: super::Rolling::seed(),
             model: super::ModelChoice::default(),
             track: super::Track::default(),
+            aero: super::Aero::default(),
         }
     }
 }
