@@ -289,8 +289,9 @@ fn fe_bands_are_balanced_by_expected_cost_not_by_count() {
 }
 
 /// Three FE shards (one band each, level 0, coarse structures), a lost shard rerun alone and
-/// the merge, against an unsharded run. About 4 FE structure builds: minutes in the dev
-/// profile, so gated.
+/// the merge, against an unsharded run. Five runs build the FE wheel and track: about 45 min
+/// of wall time on the loaded 2-core machine (each shard ≈ 8.7 min, the unsharded run ≈ 16
+/// min), so gated.
 #[test]
 fn three_fe_shards_and_a_merge_equal_an_unsharded_run() {
     if std::env::var("RAILNOISE_SLOW_TESTS").is_err() {
