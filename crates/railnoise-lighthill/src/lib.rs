@@ -109,7 +109,11 @@
 //!   binary and compressed files are refused with what to set (`writeFormat ascii`,
 //!   `writeCompression off`); malformed files name the file, the line and what was
 //!   expected ([`LighthillError::Parse`]).
-//! * [`VtuSeries`]: a `.pvd` collection of `.vtu` files (as `foamToVTK` writes them), the
+//! * [`VtuSeries`]: a `.pvd` collection of `.vtu` files, or ParaView's JSON `.series` of
+//!   `.vtu` or `.vtm` multiblock files (OpenFOAM v1912's `foamToVTK` writes
+//!   `VTK/case.vtm.series`; the `internal` block is read; checked on the fixture's full run:
+//!   the same bins as its time directories to 3.8 % in mean square, the vertex averages of
+//!   the O-grid's cells not being their centroids), the
 //!   array `U` as cell data (at the cells' vertex averages) or point data; ASCII, inline
 //!   base64 and appended raw or base64 data, Int/UInt/Float of 8–64 bits, either byte
 //!   order; compressed data and multi-piece files are refused.

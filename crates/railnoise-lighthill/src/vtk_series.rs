@@ -1,4 +1,5 @@
-//! A VTK series: a `.pvd` collection of `.vtu` files (VTK XML unstructured grids) with a
+//! A VTK series: a `.pvd` collection (or ParaView's JSON `.series`, of `.vtu` or `.vtm`
+//! multiblock files, as OpenFOAM v1912's `foamToVTK` writes) of `.vtu` files (VTK XML unstructured grids) with a
 //! velocity array `U` as cell or point data; ASCII, inline base64 (`binary`) or appended
 //! (raw or base64) data, uncompressed. One file in memory at a time.
 
@@ -70,9 +71,35 @@ impl VtuSeries {
         association: Association,
     ) -> Result<VtuSeries, LighthillError> {
         let text = std::fs::read_to_string(pvd).map_err(|e| io(pvd, e))?;
-        let doc = roxmltree::Document::parse(&text).map_err(|e| xml_err(pvd, e))?;
         let base = pvd.parent().unwrap_or(Path::new("."));
         let mut files = vec![];
+        let json = pvd.extension().is_some_and(|e| e == "series");
+        if json {
+            // ParaView's JSON series (OpenFOAM v1912's foamToVTK writes `case.vtm.series`)
+            let v: serde_json::Value =
+                serde_json::from_str(&text).map_err(|e| LighthillError::Parse {
+                    path: pvd.display().to_string(),
+                    line: e.line(),
+                    expected: "a JSON file series {\"files\": [{\"name\", \"time\"}]}".into(),
+                    found: e.to_string(),
+                })?;
+            let list = v["files"]
+                .as_array()
+                .ok_or_else(|| parse_err(pvd, None, "a `files` array", "none"))?;
+            for f in list {
+                let (Some(name), Some(t)) = (f["name"].as_str(), f["time"].as_f64()) else {
+                    return Err(parse_err(
+                        pvd,
+                        None,
+                        "entries {\"name\": .., \"time\": ..}",
+                        &f.to_string(),
+                    ));
+                };
+                files.push((t, resolve_multiblock(&base.join(name))?));
+            }
+        }
+        let doc = roxmltree::Document::parse(if json { "<none/>" } else { &text })
+            .map_err(|e| xml_err(pvd, e))?;
         for d in doc.descendants().filter(|n| n.has_tag_name("DataSet")) {
             let t = d
                 .attribute("timestep")
@@ -96,7 +123,7 @@ impl VtuSeries {
                     hint: "reconstruct the case (`reconstructPar`) before `foamToVTK`".into(),
                 });
             }
-            files.push((t, base.join(f)));
+            files.push((t, resolve_multiblock(&base.join(f))?));
         }
         if files.is_empty() {
             return Err(parse_err(
@@ -179,6 +206,35 @@ impl VelocitySeries for VtuSeries {
         out.extend(a.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
         Ok(())
     }
+}
+
+/// A `.vtm` multiblock file's `internal` data set (foamToVTK's volume mesh; else its first
+/// `.vtu`); any other file is itself.
+fn resolve_multiblock(path: &Path) -> Result<PathBuf, LighthillError> {
+    if path.extension().is_none_or(|e| e != "vtm") {
+        return Ok(path.to_path_buf());
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
+    let doc = roxmltree::Document::parse(&text).map_err(|e| xml_err(path, e))?;
+    let sets: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("DataSet"))
+        .filter(|n| n.attribute("file").is_some_and(|f| f.ends_with(".vtu")))
+        .collect();
+    let pick = sets
+        .iter()
+        .find(|n| n.attribute("name") == Some("internal"))
+        .or(sets.first())
+        .and_then(|n| n.attribute("file"))
+        .ok_or_else(|| {
+            parse_err(
+                path,
+                Some(doc.root_element()),
+                "a DataSet with a .vtu file",
+                "none",
+            )
+        })?;
+    Ok(path.parent().unwrap_or(Path::new(".")).join(pick))
 }
 
 /// One `.vtu` file: its XML head and, when present, the appended data block.

@@ -402,6 +402,48 @@ fn vtu_series_in_every_encoding_reproduces_the_direct_spectra() {
 }
 
 #[test]
+fn json_series_of_multiblock_files_reads_their_internal_vtu() {
+    // foamToVTK (v1912) writes `case.vtm.series` → `case_N.vtm` → `case_N/internal.vtu`
+    let g = grid();
+    let want = direct(&g);
+    let d = tmp("series");
+    let mut list = vec![];
+    for m in 0..plan().samples_for(3) {
+        let t = T0 + m as f64 * DT;
+        std::fs::create_dir_all(d.join(format!("case_{m}/boundary"))).unwrap();
+        write_vtu(
+            &d.join(format!("case_{m}/internal.vtu")),
+            &g,
+            t,
+            Enc::Base64,
+        );
+        let vtm = format!(
+            "<?xml version='1.0'?>\n<VTKFile type='vtkMultiBlockDataSet' version='1.0'>\n\
+             <vtkMultiBlockDataSet>\n<DataSet name='internal' file='case_{m}/internal.vtu' />\n\
+             <Block name='boundary'><DataSet name='inlet' file='case_{m}/boundary/inlet.vtp' />\
+             </Block>\n</vtkMultiBlockDataSet>\n</VTKFile>\n"
+        );
+        std::fs::write(d.join(format!("case_{m}.vtm")), vtm).unwrap();
+        list.push(format!("{{ \"name\" : \"case_{m}.vtm\", \"time\" : {t} }}"));
+    }
+    let series = format!(
+        "{{\n  \"file-series-version\" : \"1.0\",\n  \"files\" : [\n{}\n  ]\n}}\n",
+        list.join(",\n")
+    );
+    std::fs::write(d.join("case.vtm.series"), series).unwrap();
+    let s = VtuSeries::open(&d.join("case.vtm.series"), "U", Association::Cell).unwrap();
+    let mut acc = accumulator(&g);
+    feed(&s, &Frame::default(), &g, 1e-9, 0, RHO, &mut acc).unwrap();
+    let (diff, max) = difference(acc.blocks(), want.blocks());
+    assert!(diff <= 1e-12 * max, "{diff} vs {max}");
+    std::fs::write(d.join("bad.series"), "{\"files\": 3}").unwrap();
+    assert!(matches!(
+        VtuSeries::open(&d.join("bad.series"), "U", Association::Cell),
+        Err(LighthillError::Parse { .. })
+    ));
+}
+
+#[test]
 fn uneven_time_steps_are_refused_with_the_directory_names() {
     let g = grid();
     let d = foam_case("uneven", &centres(&g), 5);

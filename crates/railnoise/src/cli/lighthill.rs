@@ -29,7 +29,7 @@ pub struct LighthillArgs {
     /// OpenFOAM case folder (time directories with an ASCII `U`).
     #[arg(long, value_name = "CASE_DIR")]
     openfoam: Option<PathBuf>,
-    /// VTK series: a .pvd collection of .vtu files.
+    /// VTK series: a .pvd collection of .vtu files, or a JSON .series (foamToVTK's VTK/case.vtm.series).
     #[arg(long, value_name = "SERIES.pvd")]
     vtu: Option<PathBuf>,
     /// Cell-centre file of the OpenFOAM case [default: 0/C, constant/C or <first time>/C].
