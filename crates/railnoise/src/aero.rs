@@ -44,7 +44,8 @@
 //!   1215 Hz. Bins above it are not kept.
 //! * **Record**: bin spacing Δf = 1/(N·sample_every·Δt) = 19.5 Hz by default; a band
 //!   narrower than 2Δf holds at most one or two bins (a Hann-windowed tone leaks into its
-//!   neighbours) and is flagged. The default record resolves the bands from 125 Hz.
+//!   neighbours) and is flagged. The default record resolves the bands from 200 Hz (100 Hz
+//!   holds one bin, 125 and 160 Hz two: flagged `below_record`).
 //! * Each band gets a status ([`BandStatus`]): `resolved`, `below_record` (narrower than
 //!   2Δf), `partly_above_cutoff` (upper edge above f_max: only the bins below it count) or
 //!   `above_cutoff` (no bin: no aero level; the energy sum there is rolling noise alone). The
@@ -66,7 +67,7 @@
 //!   factorised the same matrix): shared factorisations would save one LU per band.
 //! * The default record (1536 steps, 5 blocks of 256 samples) is far shorter than the
 //!   seed's 10 000 steps: the band levels have the scatter of a 5-block Welch average
-//!   (about ±2 dB for one bin), and nothing below 125 Hz is resolved.
+//!   (about ±2 dB for one bin), and nothing below 200 Hz is resolved.
 //! * The source region is limited by the 2.0 m, 2-span air: |x| ≤ 0.6 m, y ≤ 1.05 m,
 //!   z ≤ 0.95 m, so the wheel's wake is cut 0.6 m downstream (the taper keeps the cut
 //!   quiet) and the flow above the wheel top is left out. The seed's 4.25 m air holds the
@@ -471,7 +472,7 @@ pub struct AeroBand {
     pub bins_hz: Vec<f64>,
     /// Welch blocks.
     pub blocks: usize,
-    /// Mean square aero pressure per receiver, Pa² (0 where no bin).
+    /// Mean square aero pressure per receiver, Pa² (empty when the band has no bin).
     pub mean_square: Vec<f64>,
     /// Acoustic cells carrying source and quadrature points in the region (0 if no bin).
     pub mapped_cells: usize,
@@ -479,9 +480,10 @@ pub struct AeroBand {
     pub mapped_points: usize,
     /// Seconds: building the source mapping, when this band built it.
     pub mapping_s: f64,
-    /// Seconds: the band's right-hand sides (divergence, mapping onto the mesh).
+    /// Seconds: the band's sources (∂_jT̂_ij on the region per bin and block; their mapping
+    /// onto the mesh runs inside the solve).
     pub sources_s: f64,
-    /// Seconds: factorisation, solves and receiver evaluation.
+    /// Seconds: factorisation, right-hand sides on the mesh, solves and receiver evaluation.
     pub solve_s: f64,
 }
 
@@ -854,10 +856,7 @@ pub fn run_aero(
             sources_s: 0.0,
             solve_s: 0.0,
         };
-        if idx.is_empty() {
-            let d = domains.domain(i)?;
-            row.mean_square = vec![0.0; d.receivers().len()];
-        } else {
+        if !idx.is_empty() {
             if acc.is_none() {
                 let (a, n, t) = run_les(&setup, dir, o, memory_limit, progress, total_units)?;
                 acc = Some(a);

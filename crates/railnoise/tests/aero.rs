@@ -183,7 +183,7 @@ fn tiny_les_gives_flagged_bands_an_energy_sum_and_shares_and_scales_with_density
             "{b:?}"
         );
     }
-    assert!(r.bands[3].mean_square.iter().all(|m| *m == 0.0));
+    assert!(r.bands[3].mean_square.is_empty());
     // energy sum with a rolling spectrum, and the shares
     let bands_hz = [63.0, 125.0, 250.0, 500.0];
     let rec: Vec<(String, Receiver)> = domains()
@@ -197,7 +197,7 @@ fn tiny_les_gives_flagged_bands_an_energy_sum_and_shares_and_scales_with_density
     for (j, x) in c.iter().enumerate() {
         assert!(x.aero_db[3].is_none());
         for k in 0..4 {
-            let a = r.bands[k].mean_square[j];
+            let a = r.bands[k].mean_square.get(j).copied().unwrap_or(0.0);
             let want = 10.0 * ((a + rolling[j][k]) / 4e-10).log10();
             assert!((x.total_db[k] - want).abs() < 1e-9);
         }
@@ -302,4 +302,62 @@ fn aero_with_the_analytic_model_is_an_error() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--model fe"), "{err}");
+}
+
+/// `railnoise run --model fe --aero --json` end to end on the FE air (level 0, IE order 2,
+/// 100–200 Hz, the tiny LES): the summary's aero keys, and a rerun that loads every band.
+/// Several minutes of CPU in the dev profile (the FE wheel and track): run with
+/// RAILNOISE_SLOW_TESTS=1.
+#[test]
+fn run_fe_aero_json_has_aero_levels_and_rolling_shares() {
+    if std::env::var("RAILNOISE_SLOW_TESTS").is_err() {
+        eprintln!("skipped: set RAILNOISE_SLOW_TESTS=1");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("railnoise-aero-cli-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut s = tiny();
+    s.bands.from_hz = 100.0;
+    s.bands.to_hz = 200.0;
+    s.bands.fraction = BandFraction::Third;
+    s.acoustic_domain.infinite_element_order = 2;
+    let p = dir.join("s.toml");
+    std::fs::write(&p, toml::to_string(&s).unwrap()).unwrap();
+    let args = |out: &std::path::Path| {
+        let mut v: Vec<String> = [
+            "run",
+            "--model",
+            "fe",
+            "--aero",
+            "--level",
+            "0",
+            "--wheel-h",
+            "0.08",
+            "--rail-h",
+            "0.2",
+            "--no-vtu",
+            "--json",
+        ]
+        .iter()
+        .map(|x| x.to_string())
+        .collect();
+        v.push(p.display().to_string());
+        v.push("--out".into());
+        v.push(out.display().to_string());
+        v
+    };
+    let out = dir.join("out");
+    let a = args(&out);
+    let j = common::json(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let n_bands = j["acoustic_bands"].as_array().unwrap().len();
+    assert_eq!(j["aero"]["status"].as_array().unwrap().len(), n_bands);
+    for r in j["receivers"].as_array().unwrap() {
+        assert_eq!(r["aero"].as_array().unwrap().len(), n_bands);
+        let share = r["rolling_share"].as_f64().unwrap();
+        assert!(share > 0.0 && share <= 1.0, "{r}");
+    }
+    let again = common::json(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(again["receivers"], j["receivers"]);
+    let _ = std::fs::remove_dir_all(&dir);
 }
