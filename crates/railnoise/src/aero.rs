@@ -61,7 +61,31 @@
 //! bands, continues the LES from its checkpoint without losing a block, and skips the LES
 //! when every band is on disk.
 //!
+//! ## The seed case, measured (untuned)
+//!
+//! `railnoise run --model fe --aero --no-vtu` on the seed scenario (dev profile, a machine
+//! shared by other jobs at load 19 on 2 cores): aero stage 1737 s (LES 769 s, 7.3e5
+//! cell-steps/s on 277 200 cells with the wheel, rail and axle immersed; source mapping
+//! 3.3 s once; band solves 955 s). Beside the seed:
+//!
+//! | quantity | seed | ours |
+//! |---|---|---|
+//! | aero dominates | below 300 Hz | 100–800 Hz and 1250 Hz at most of V1–V9 |
+//! | aero share of the energy, V1–V9 | 13–21 % | 39–86 % |
+//! | V1–V9 aero maximum | 109.74 dB(A) at axle height | 121.57 dB(A) at 0.35 m |
+//! | aero at 0.2 m / 1.2 m | 105.96 / 102.33 dB(A) | 120.59 / 117.80 dB(A) |
+//! | V1–V9 aero spread | 7.4 dB(A) | 3.8 dB(A) |
+//! | aero directivity maximum, 2.5 m arc | 70–90° | 90° |
+//!
+//! Ours is about 12 dB above the seed's: the 5-block record starts 0.05 s after an impulsive
+//! start (about two flow-throughs of the box: the start-up transient is still in it), the
+//! 2 cm LES has no wall model, and the source region is cut at |x| = 0.6 m through the wake.
+//!
 //! ## Current limitations
+//!
+//! * The default run took 29 min for the aero stage on the loaded machine (dev profile),
+//!   above the 20 min target; the record is already 5 blocks (halving it to 3 blocks would
+//!   save about 40 % of the LES and of the right-hand sides, at a ±3 dB scatter per band).
 //!
 //! * The aero pass factorises each band's operator once more (the rolling pass has already
 //!   factorised the same matrix): shared factorisations would save one LU per band.
