@@ -102,6 +102,60 @@
 //! closed form is Müller & Obermeier's rotating quadrupole
 //! p̂ = −iρΓ⁴/(64π³r₀⁴c²) H₂⁽²⁾(kr) e^{−2iθ} ([`exact::corotating_pair`]).
 //!
+//! ## External LES ([`external`], [`openfoam`], [`vtk_series`])
+//!
+//! For flows larger than one machine, the velocity time series of another solver (OpenFOAM
+//! on MPI, say) feeds the same chain. Two readers implement [`VelocitySeries`] (sample
+//! positions, times, one step read at a time, so memory holds one step):
+//!
+//! * [`OpenFoamCase`]: the time directories with a `U` file, sorted numerically; the cell
+//!   centres from `postProcess -func writeCellCentres` (`0/C`, `constant/C` or the first
+//!   time's `C`; `constant/polyMesh` is not read). ASCII `volVectorField`s with
+//!   `internalField uniform (a b c)`, `nonuniform List<vector> N (...)` or `N{(a b c)}`;
+//!   binary and compressed files are refused with what to set (`writeFormat ascii`,
+//!   `writeCompression off`); malformed files name the file, the line and what was
+//!   expected ([`LighthillError::Parse`]).
+//! * [`VtuSeries`]: a `.pvd` collection of `.vtu` files (as `foamToVTK` writes them), the
+//!   array `U` as cell data (at the cells' vertex averages) or point data; ASCII, inline
+//!   base64 and appended raw or base64 data, Int/UInt/Float of 8–64 bits, either byte
+//!   order; compressed data and multi-piece files are refused.
+//!
+//! Both require **equally spaced times** (each step within 10⁻⁶ of the first; the error
+//! names the two directories or files where the spacing changes); [`feed`] re-bases the
+//! times to t₀ + mΔt with the mean step, so six-digit directory names do not reach the DFT.
+//! A [`Frame`] permutes the series' axes into the project's (`yxz`: the series' x–z plane
+//! becomes the acoustic slab's y–z plane).
+//!
+//! **Resampling: nearest sample** ([`NearestResampler`]). Each cell centre of the
+//! accumulator's structured LES grid takes the velocity of the nearest sample, found once
+//! with the mesh crate's `PointCloudLocator` (an R-tree: O(N log N) to build, O(M log N)
+//! for the M grid centres), then one gather per step. Why not inverse-distance or a
+//! feed at scattered points: the accumulator's derivatives ∂_jT̂_ij and the trilinear
+//! mapping are built on the structured grid, and nearest-sample keeps the finite-volume
+//! solution's own cell values (no smoothing of the velocity, whose square is the source).
+//! Its error for a smooth field is |Δu| ≤ |∇u|·d, d the distance to the nearest sample
+//! (≤ half a sample cell's diagonal; 0 where the grid's centres are the samples), so
+//! |ΔT_ij| ≤ ρ(2|u||Δu| + |Δu|²) and per bin |ΔT̂| ≤ (power scale)·(N/2)·max|ΔT| (tested;
+//! the largest d is reported). Choose the source grid at or below the LES's spacing; a
+//! centre farther than `max_gap` from every sample (outside the LES, inside a body) is
+//! an error.
+//!
+//! **The chain for a 2-D series** ([`external_slab::slab_spectra`], `railnoise
+//! lighthill`): the series → a source grid of one cell across x over a box in the y–z
+//! plane → accumulator → mapping → the [`domain::disk_slab`] around the box (cylindrical
+//! infinite elements) → one LU per DFT bin, every Welch block a right-hand side → Welch
+//! mean square per bin and per band at receivers.
+//!
+//! **OpenFOAM against our LES** (`tests/external.rs`, the Re = 100 cylinder wake of
+//! `fixtures/openfoam/cylinder_re100`, OpenFOAM v1912 `pimpleFoam` on 6 144 cells, St 0.164
+//! from its lift; our LES with `run_cylinder`'s set-up at 8 cells per D): the wake box
+//! x ∈ [0.6, 8.4] D, z ∈ [−1.9, 1.9] D on a 0.1 D source grid, 64 samples every 0.75 D/U
+//! from t = 100.5, 3 Welch blocks of 32 (bins of 1/24 ≈ 0.042 in St), taper 0.25, c₀ = 10U
+//! (M = 0.1), receivers at 40 D. Untuned: both peak in the bin **St = 1/6**; the peak bin's
+//! receiver-mean level differs by **0.82 dB** (−71.98 vs −71.16 dB re 1 Pa²) and the sum
+//! over the 15 bins by **0.55 dB**. (This is Lighthill's volume term of the wake only;
+//! the cylinder's surface dipole, which dominates its real sound, is not in this chain.)
+//!
 //! ## Cost
 //!
 //! * Accumulation: per sample, cells × bins × 6 complex multiply-adds per open block
@@ -114,6 +168,16 @@
 //!   quadrupole's 34k points, ≈ 1.3 s for the vortex slab (its outer cells take 16³ points).
 //!   It grows linearly with the LES cells in the region and the number of bins × blocks;
 //!   the factorisation (once per band) is the acoustic chain's.
+//!
+//! * External series (measured in `tests/external.rs` on the shared 2-core machine, dev
+//!   profile): reading the fixture's ASCII `U` costs 1.4 ms per step of 1 622 cells; a
+//!   synthetic 200 000-cell case (4.5 MB per `U`, `railnoise lighthill` on `/tmp`) 95 ms per
+//!   step, **≈ 0.5 µs per cell**, linear in the cells (one pass, one step in memory). The
+//!   locator (built once): 17 ms for 2 964 source-grid cells over 1 622 samples, 2.0 s for
+//!   157 500 over 200 000 (O(N log N + M log N)). The resampling gather per step: 0.4 ms
+//!   and 6.6 ms (linear in the source-grid cells). Both are small beside the accumulation
+//!   (cells × bins per sample) and the solves (one LU per bin: ≈ 1.2 s each for the
+//!   8 715-DOF slab).
 //!
 //! ## Current limitations
 //!
@@ -131,7 +195,11 @@
 //!   the interpolation is trilinear and the derivatives second order.
 //! * Errors inside `FlowObserver::observe` are reported as `FlowError::Inconsistent` with
 //!   this crate's message (the flow crate's trait fixes the error type).
-//! * No reader for external (OpenFOAM, VTK) velocity series yet; no wall model, so the
+//! * External series: the standalone chain ([`external_slab`], `railnoise lighthill`)
+//!   is 2-D (the y–z slab); a 3-D external LES feeds [`feed`] and the accumulator, but its
+//!   acoustic domain is the main job's. ASCII OpenFOAM fields only (no binary, no compressed, no
+//!   decomposed `processor*` directories: reconstruct first); VTU without compression;
+//!   nearest-sample resampling is first order in the sample spacing. No wall model, so the
 //!   LES's resolved cut-off (railnoise-flow's `WheelRailCase::resolution`) bounds the bins.
 //! * The accumulator keeps every finished block in memory (region cells × bins × blocks ×
 //!   96 bytes); [`SourceRegion::from_box_coarse`] box-filters T_ij over k³ LES cells to
@@ -142,13 +210,25 @@ mod accumulator;
 pub mod domain;
 mod error;
 pub mod exact;
+pub mod external;
+pub mod external_slab;
 mod mapping;
+pub mod openfoam;
 mod region;
 pub mod verify;
+pub mod vtk_series;
 mod welch;
 
 pub use accumulator::{BlockSpectrum, LighthillAccumulator, Tensor6};
 pub use error::LighthillError;
+pub use external::{feed, FeedReport, Frame, NearestResampler, VelocitySeries};
 pub use mapping::{divergence, LighthillSource, SourceMapping};
+pub use openfoam::OpenFoamCase;
 pub use region::{tukey, SourceRegion};
+pub use vtk_series::{Association, VtuSeries};
 pub use welch::WelchPlan;
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -771,6 +771,8 @@ fn run_les(
         },
         checkpoint,
         checkpoint_key: key,
+        // SIGINT/SIGTERM: stop after the step, with the checkpoint and the accumulator flushed
+        interrupt: Some(crate::interrupt::flag()),
     };
     let mut solver = setup.case.build()?;
     let t0 = Instant::now();

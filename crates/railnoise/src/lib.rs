@@ -68,14 +68,27 @@
 //! of the P2 + infinite-element system and three right-hand sides (rail, wheel, slab;
 //! [`fe_chain::domain::AirDomain`] implements [`band_solver::BandSolver`]) → complex receiver
 //! pressures per component and their complex sum. The air is body-fitted to wheel, rail and
-//! slab: the committed Gmsh fixture `fixtures/mesh/fe_chain_air.msh` (script beside it; Gmsh
+//! slab: the committed Gmsh fixture `crates/railnoise/data/mesh/fe_chain_air.msh` (script beside it; Gmsh
 //! is not needed to run), refined in Rust per band (tets split in eight, wheel and arc
 //! midpoints projected onto the true surfaces, curved P2 with a fold check). Per band the
 //! level reaching the scenario's elements per wavelength within `--max-dofs` is used; the
 //! achieved elements per wavelength, the expected error from the measured sphere table
 //! ([`fe_chain::accuracy`]) and a resolved flag are written per band; unresolved bands are
-//! flagged in `report.md` and `--json`. Each finished band is written atomically to
-//! `bands/<band>.json` (key: FNV-1a of the scenario, options and mesh) and a rerun resumes.
+//! flagged in `report.md` and `--json`. Each finished band is stored at once in the artifact
+//! store (`OUT/store`, stage `acoustic_band`, keyed by everything the band reads) and a rerun
+//! resumes; `run --model fe --dry-run` lists the bands and which are cached.
+//!
+//! ## Band shards and Slurm
+//!
+//! [`shard`]: `railnoise run --shard I/N` (0-based) computes only shard I's bands into the
+//! store and writes no tables; a later plain `run` on the same store assembles and computes
+//! what is missing. The FE bands are dealt out by expected cost (greedy longest-processing-time
+//! on `N_dofs²` of each band's level), the analytic stages all go to shard 0. The shards open
+//! the store with a shared lock ([`store::ArtifactStore::open_shared`]), the merge exclusively.
+//! `--shard auto` reads the Slurm array task; `railnoise slurm` writes the array job, the
+//! dependent merge job and a driver that submits both. With the off-by-default `mpi` feature
+//! (rsmpi), `mpirun -np N railnoise run` makes rank r shard r/N, and rank 0 assembles once
+//! every rank has finished.
 //!
 //! ## Current limitations
 //!
@@ -112,16 +125,26 @@
 //! * `ArtifactStore::contains` (and so `--dry-run`) does not verify a file: a corrupted
 //!   artifact shows as cached until a run reads it, finds it out and recomputes it.
 //! * The store keeps every artifact it was given; nothing removes old ones yet.
+//! * Shards: each shard that computes an FE band builds the FE wheel and track itself (minutes;
+//!   they are not stored), and each level it needs; the cost model counts only the acoustic
+//!   factorisation. The store's lock is `flock`: on a cluster file system that does not
+//!   support it (Lustre mounted without `flock`) opening the store fails with
+//!   `StoreError::Locked`. Old `OUT/bands/<band>.json` files of earlier versions are not read.
+//!   MPI ranks share nothing but the store (no band is split over ranks; a band too large for
+//!   one node needs a distributed solver, issue #15 part 3), and the MPI test runs the
+//!   analytic path (its stages are all rank 0's).
 
 pub mod aero;
 pub mod axle_box;
 pub mod band_solver;
 pub mod fe_chain;
+pub mod interrupt;
 pub mod output;
 pub mod pipeline;
 pub mod plots;
 pub mod radiation_2p5d;
 pub mod scenario;
+pub mod shard;
 pub mod stages;
 pub mod store;
 pub mod structures;
@@ -132,3 +155,8 @@ mod error;
 
 pub use error::ScenarioError;
 pub use scenario::Scenario;
+
+/// The README's code sample, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -153,6 +153,7 @@ pub fn run(a: FlowArgs) -> CliResult {
         checkpoint_every: g.checkpoint_every as u64,
         checkpoint: Some(checkpoint.clone()),
         checkpoint_key: key,
+        interrupt: Some(railnoise::interrupt::flag()),
     };
     let bar = ProgressBar::new(total);
     bar.set_style(
@@ -203,6 +204,15 @@ pub fn run(a: FlowArgs) -> CliResult {
                 a.out.display()
             )
             .into());
+        }
+        Err(railnoise_flow::FlowError::Interrupted { step }) => {
+            return Err(railnoise::interrupt::Interrupted {
+                at: format!(
+                    "after step {step} of {total}; {} holds it",
+                    checkpoint.display()
+                ),
+            }
+            .into())
         }
         other => other?,
     };

@@ -3,12 +3,14 @@
 mod axle_box;
 mod bands;
 mod flow;
+mod lighthill;
 mod mesh;
 mod receptance_periodic;
 mod run;
 mod run_aero;
 mod run_fe;
 mod scenario;
+mod slurm;
 mod spectrum;
 mod structure;
 mod surface;
@@ -72,6 +74,8 @@ enum Command {
     Modes(structure::ModesArgs),
     /// The main job: run a scenario (the seed when omitted) and write tables, plots and a report.
     Run(run::RunArgs),
+    /// Write the sbatch scripts of a sharded run: an array job of band shards, then a merge.
+    Slurm(slurm::SlurmArgs),
     /// Evaluate one analytic track model: receptance, mobility and decay rate.
     Track(track::TrackArgs),
     /// Meshes: CHN60 section properties, the seed track and air, Gmsh file summaries.
@@ -79,6 +83,8 @@ enum Command {
     Mesh(mesh::MeshCmd),
     /// The wheel–rail LES (seed §3.2.1): probes, VTK snapshots, checkpoint/resume, progress with ETA.
     Flow(flow::FlowArgs),
+    /// Lighthill sources of an external 2-D LES (OpenFOAM time directories or a VTU series): band spectra at receivers.
+    Lighthill(lighthill::LighthillArgs),
     /// Axle-box vibration of the seed's validation case (225 km/h): spectrum and overall level.
     AxleBox(axle_box::AxleBoxArgs),
     /// Surface vibration of the FE wheel or track for a contact-force spectrum (tables, VTU).
@@ -94,15 +100,25 @@ pub fn main() -> std::process::ExitCode {
     if let Some(bytes) = cli.max_memory {
         railnoise_core::memory::set_memory_limit(bytes);
     }
+    // The long runs stop at a safe point on SIGINT/SIGTERM (railnoise::interrupt): the FE
+    // chain between bands, the LES after a step. `receptance --store` keeps the default
+    // (immediate exit): it writes each row as it finishes, so a kill loses nothing stored.
+    if matches!(cli.command, Command::Run(_) | Command::Flow(_)) {
+        if let Err(e) = railnoise::interrupt::install() {
+            tracing::warn!("SIGINT/SIGTERM handler not installed: {e}");
+        }
+    }
     let result = match cli.command {
         Command::Scenario(cmd) => scenario::run(cmd),
         Command::Bands(args) => bands::run(args),
         Command::Spectrum(args) => spectrum::run(args),
         Command::Verify(cmd) => verify::run(cmd),
         Command::Flow(args) => flow::run(args),
+        Command::Lighthill(args) => lighthill::run(args),
         Command::Receptance(args) => structure::receptance(args),
         Command::Modes(args) => structure::modes(args),
         Command::Run(args) => run::run(args),
+        Command::Slurm(args) => slurm::run(args),
         Command::Track(args) => track::run(args),
         Command::Mesh(cmd) => mesh::run(cmd),
         Command::AxleBox(args) => axle_box::run(args),
@@ -111,10 +127,16 @@ pub fn main() -> std::process::ExitCode {
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("railnoise: error: {}", error_chain(e.as_ref()));
-            std::process::ExitCode::FAILURE
-        }
+        Err(e) => match railnoise::interrupt::find(e.as_ref()) {
+            Some(i) => {
+                eprintln!("railnoise: {i}");
+                std::process::ExitCode::from(railnoise::interrupt::EXIT_CODE)
+            }
+            None => {
+                eprintln!("railnoise: error: {}", error_chain(e.as_ref()));
+                std::process::ExitCode::FAILURE
+            }
+        },
     }
 }
 

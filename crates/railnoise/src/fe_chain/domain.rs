@@ -1,6 +1,6 @@
 //! The acoustic domain of the FE chain: the committed coarse Gmsh fixture of the air around
-//! wheel, rail and slab track (`fixtures/mesh/fe_chain_air.msh`, made by
-//! `fixtures/mesh/fe_chain_air.py`), refined in Rust per band (each tetrahedron split in
+//! wheel, rail and slab track (`crates/railnoise/data/mesh/fe_chain_air.msh`, made by
+//! `crates/railnoise/data/mesh/fe_chain_air.py`), refined in Rust per band (each tetrahedron split in
 //! eight, new boundary nodes projected onto the true wheel surface and the arc), made
 //! quadratic (P2, mid-edge nodes on the wheel and the arc projected too), closed by
 //! Astley–Leis infinite elements on the arc, and solved per band with one factorisation for
@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use std::time::Instant;
 
 use railnoise_core::{c64, Air, Receiver};
-use railnoise_fem::{FeSpace, LinearSolver, Par, SparseLu, SparseMatrix};
+use railnoise_fem::{FeSpace, LinearSolver, Par, SolverBackend, SparseMatrix};
 use railnoise_helmholtz::infinite::Envelope;
 use railnoise_helmholtz::model::{AcousticModel, InfiniteBoundary, ModelSpec, Solution};
 use railnoise_mesh::profile::wheel_dims;
@@ -21,7 +21,7 @@ use crate::band_solver::{BandRhs, BandSolver, ReceiverPressures};
 use crate::pipeline::PipelineError;
 
 /// The coarse air fixture (MSH 4.1 binary), level 0 of the per-band refinement.
-pub const FIXTURE: &[u8] = include_bytes!("../../../../fixtures/mesh/fe_chain_air.msh");
+pub const FIXTURE: &[u8] = include_bytes!("../../data/mesh/fe_chain_air.msh");
 
 /// Face sets of the air domain.
 pub const WHEEL_SET: &str = "wheel_surface_air";
@@ -486,7 +486,7 @@ pub struct AirDomain {
     pub last: SolveStats,
     /// The true geometry (the arc, the length) the mesh approximates.
     pub geometry: AirGeometry,
-    solver: SparseLu<c64>,
+    solver: Box<dyn LinearSolver<c64>>,
     receivers: Vec<Receiver>,
 }
 
@@ -500,6 +500,28 @@ impl AirDomain {
         air: Air,
         ie_order: usize,
         receivers: Vec<Receiver>,
+    ) -> Result<Self, FeChainError> {
+        Self::with_backend(
+            level,
+            mesh,
+            g,
+            air,
+            ie_order,
+            receivers,
+            &SolverBackend::FaerLu,
+        )
+    }
+
+    /// [`AirDomain::new`] with the sparse direct solver `backend` (the scenario's
+    /// `acoustic_domain.solver`).
+    pub fn with_backend(
+        level: usize,
+        mesh: Mesh,
+        g: &AirGeometry,
+        air: Air,
+        ie_order: usize,
+        receivers: Vec<Receiver>,
+        backend: &SolverBackend,
     ) -> Result<Self, FeChainError> {
         let t0 = Instant::now();
         let (h_max, h_near) = edge_sizes(&mesh, 0.5)?;
@@ -515,7 +537,7 @@ impl AirDomain {
             }),
         };
         let model = AcousticModel::new(space, spec)?;
-        let solver = model.analysed_solver(Par::rayon(0))?;
+        let solver = model.analysed_solver_with(Par::rayon(0), backend)?;
         Ok(AirDomain {
             level,
             mesh,

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 /// The rolling-noise chain of `railnoise run`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum ModelChoice {
     /// The analytic (TWINS-style) screening path: milliseconds.
     #[default]
@@ -22,6 +23,7 @@ pub enum ModelChoice {
 /// `rolling.track_model`: the analytic track of the rolling path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum TrackModelChoice {
     /// Euler–Bernoulli rail on a continuous two-layer support.
     EulerBernoulliContinuous,
@@ -42,9 +44,47 @@ impl TrackModelChoice {
     }
 }
 
+/// `track.model`: the FE chain's track.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
+)]
+pub enum FeTrackModel {
+    /// The finite model of `slab_track.spans` fastener spans with symmetric ends (the seed's 8).
+    #[default]
+    #[serde(rename = "fe-8-span")]
+    #[value(name = "fe-8-span")]
+    Fe8Span,
+    /// The infinite periodic track from one fastener span (Floquet–Bloch cell).
+    #[serde(rename = "periodic")]
+    #[value(name = "periodic")]
+    Periodic,
+}
+
+impl FeTrackModel {
+    /// The TOML name.
+    pub fn name(self) -> &'static str {
+        match self {
+            FeTrackModel::Fe8Span => "fe-8-span",
+            FeTrackModel::Periodic => "periodic",
+        }
+    }
+}
+
+/// `track.contact`: where the wheel–rail contact sits in the fastener span.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactPosition {
+    /// Mid-way between two fasteners.
+    #[default]
+    MidSpan,
+    /// Directly above a fastener.
+    Support,
+}
+
 /// `les.grid.frame`: the frame of the wheel–rail LES.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum GridFrame {
     /// Wheel, rail and slab at rest in a uniform inflow, as the paper.
     Seed,
@@ -52,9 +92,19 @@ pub enum GridFrame {
     Train,
 }
 
+impl From<GridFrame> for railnoise_flow::Frame {
+    fn from(f: GridFrame) -> Self {
+        match f {
+            GridFrame::Seed => railnoise_flow::Frame::Seed,
+            GridFrame::Train => railnoise_flow::Frame::Train,
+        }
+    }
+}
+
 /// `contact.model`: the contact receptance a_c.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum ContactModel {
     /// The constant `contact.receptance` (the seed's 1e-9 m/N).
     Fixed,
@@ -65,6 +115,7 @@ pub enum ContactModel {
 /// `rail.profile`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum RailProfile {
     /// The Chinese 60 kg/m rail of the seed.
     Chn60,
@@ -148,6 +199,7 @@ table_name!(
 /// `rolling.contact_filter`: "analytic", "none", or a CNOSSOS-EU A3 table name.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
+#[non_exhaustive]
 pub enum ContactFilterChoice {
     /// The correlated filter of the Hertz patch (Remington's, from the contact's semi-axis).
     Analytic,
@@ -188,6 +240,51 @@ impl From<ContactFilterChoice> for String {
             ContactFilterChoice::Analytic => "analytic".into(),
             ContactFilterChoice::None => "none".into(),
             ContactFilterChoice::Cnossos(t) => t.into(),
+        }
+    }
+}
+
+/// `acoustic_domain.solver`: the sparse direct solver of the acoustic FE systems.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AcousticSolverChoice {
+    /// faer's sparse LU, in RAM (pure Rust): the default.
+    #[default]
+    Faer,
+    /// MUMPS's LU in RAM (a build with `--features mumps`), one system per process.
+    Mumps,
+    /// MUMPS's LU with the factors on disk (`MUMPS_OOC_TMPDIR`, else `/tmp`).
+    MumpsOutOfCore,
+}
+
+impl AcousticSolverChoice {
+    /// The TOML name.
+    pub fn name(self) -> &'static str {
+        match self {
+            AcousticSolverChoice::Faer => "faer",
+            AcousticSolverChoice::Mumps => "mumps",
+            AcousticSolverChoice::MumpsOutOfCore => "mumps-out-of-core",
+        }
+    }
+
+    /// True for the default (the key is then left out of a written scenario, so the
+    /// scenario's text and its stage hashes do not change).
+    pub fn is_default(&self) -> bool {
+        *self == AcousticSolverChoice::Faer
+    }
+
+    /// The fem backend. MUMPS factorises each system on its own process
+    /// (`MumpsRanks::This`): MPI ranks of a run split the bands between them.
+    pub fn backend(self) -> railnoise_fem::SolverBackend {
+        use railnoise_fem::{MumpsRanks, SolverBackend};
+        match self {
+            AcousticSolverChoice::Faer => SolverBackend::FaerLu,
+            AcousticSolverChoice::Mumps | AcousticSolverChoice::MumpsOutOfCore => {
+                SolverBackend::Mumps {
+                    out_of_core: self == AcousticSolverChoice::MumpsOutOfCore,
+                    ranks: MumpsRanks::This,
+                }
+            }
         }
     }
 }

@@ -12,18 +12,21 @@ mod choices;
 mod les;
 mod rolling;
 mod seed;
+mod track;
 mod validate;
 
 use serde::{Deserialize, Serialize};
 
 pub use aero::Aero;
 pub use choices::{
-    CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice, ContactModel, GridFrame,
-    ModelChoice, RailProfile, TrackModelChoice,
+    AcousticSolverChoice, CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice,
+    ContactModel, ContactPosition, FeTrackModel, GridFrame, ModelChoice, RailProfile,
+    TrackModelChoice,
 };
 pub use les::LesGrid;
 pub use rolling::{PassBySettings, Rolling, RoughnessTable};
 pub use seed::*;
+pub use track::Track;
 
 use crate::ScenarioError;
 
@@ -62,6 +65,10 @@ pub struct Scenario {
     /// Which rolling-noise chain `railnoise run` runs (`--model` overrides it).
     #[serde(default)]
     pub model: ModelChoice,
+    /// The FE chain's track model and contact position (`[track]`; `--track` overrides the
+    /// model).
+    #[serde(default)]
+    pub track: Track,
     /// The aerodynamic-noise stage of `railnoise run` (`--aero` sets `enabled`).
     #[serde(default, skip_serializing_if = "Aero::is_default")]
     pub aero: Aero,

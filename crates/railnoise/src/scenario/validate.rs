@@ -138,6 +138,7 @@ impl Scenario {
         layer("slab_track.slab", &s.slab)?;
         layer("slab_track.mortar", &s.mortar)?;
         layer("slab_track.base_plate", &s.base_plate)?;
+        self.track.check()?;
 
         self.rolling.check(self)?;
         positive("contact.receptance", self.contact.receptance, 1e-3)?;
@@ -165,6 +166,16 @@ impl Scenario {
             2.0,
             100.0,
         )?;
+        if !a.solver.backend().available() {
+            return Err(ScenarioError::UnknownChoice {
+                key: "acoustic_domain.solver".into(),
+                value: a.solver.name().into(),
+                allowed: "faer (this railnoise was built without the `mumps` feature: install \
+                          Debian's libmumps-dev and libopenmpi-dev, then build with \
+                          `cargo build --release --features mumps`)"
+                    .into(),
+            });
+        }
 
         let l = &self.les;
         positive("les.inlet_speed_kmh", l.inlet_speed_kmh, 600.0)?;
