@@ -120,6 +120,7 @@ pub mod output;
 pub mod pipeline;
 pub mod plots;
 pub mod radiation_2p5d;
+pub mod radiation_axisym;
 pub mod scenario;
 pub mod stages;
 pub mod store;

@@ -5,47 +5,63 @@
 //!
 //! Per band (one frequency):
 //!
-//! 1. the track's harmonic displacement for the contact force
-//!    ([`SeedStructure::harmonic_displacement`]) gives the normal velocity
-//!    v_n of every face of `rail_surface` and `track_surface`;
-//! 2. each 3-D face whose normal lies in the cross-section (|n_x| < ½; the
-//!    rail's end caps are left out) becomes a line load at the projection of
-//!    its centroid on the nearest wall edge of the same component in the
-//!    2-D section: v̂_n(κ) = Σ_faces v_n A e^{iκx_c} (midpoint rule along x; the
-//!    total flux Σ v_n A is conserved exactly);
-//! 3. per κ of a [`WavenumberRule`] (propagating points ∝ k(L/2 + s_max),
-//!    evanescent tail to the decay cut or the Nyquist wavenumber π/Δx of the
-//!    faces' sampling along x, whichever is lower), one LU of the 2-D system and four
-//!    right-hand sides (rail and slab at ±κ); the receivers' p̂ from the FE
-//!    field or the radial IE expansion;
+//! 1. the track's harmonic displacement for the contact force (computed once per band and
+//!    shared: [`track_pressure_from`]) gives, per face of `rail_surface` and
+//!    `track_surface` that spans x, its normal velocity as a function of x — Lagrange
+//!    interpolation through the face's node layers along x ([`FaceProfile`]), so the
+//!    transform v̂_n(κ) = ∫ v_n w e^{iκx} dx is that of the FE field itself (Gauss–Legendre
+//!    on each face). The centroid (midpoint) rule used before aliased above κ = π/Δx — with
+//!    the rail's 0.1 m elements above 1.7 kHz; the interpolant has no such cut, so no finer
+//!    structural x-mesh is needed;
+//! 2. each face is placed at the projection of its centroid on the nearest wall edge of the
+//!    same component in the 2-D section (within 3 cm; the rest is counted in
+//!    [`TrackRadiationBand::dropped_fraction`]);
+//! 3. per κ of a [`WavenumberRule`], one LU of the 2-D system (one symbolic analysis for
+//!    all κ, the factorisations parallel over κ with rayon) and four right-hand sides (rail
+//!    and slab at ±κ); the receivers' p̂ from the FE field or the radial IE expansion;
 //! 4. p(x) = (1/2π)Σ_j w_j [p̂(κ_j) e^{−iκ_j x} + p̂(−κ_j) e^{iκ_j x}].
 //!
-//! Geometry: the seed's quarter domain y ≥ 0 over the rigid ground at the
-//! base-plate bottom, the symmetry plane y = 0 (the second rail mirrored, as
-//! in the 3-D chain), the rail (CHN60) and the slab-track block as walls, 2-D
-//! infinite elements on the arc of radius `radius` about (0, ground).
-//! **The wheel is ignored** in this model (no wheel, no baffle above the
-//! rail): it is an x-invariant section, so the wheel's scattering and
-//! shielding of the rail's sound are not in it — the 3-D chain has them.
-//! Receivers with y < 0 are mirrored to |y|.
+//! **κ count and the evanescent cut.** Propagating points: `kappa_per_radian` ×
+//! k(L/2 + s_max) (the integrand's phase: the source's extent along x and the receivers'
+//! distance), at least `min_kappa`; evanescent points on [k, κ_max]: `kappa_per_radian` ×
+//! (κ_max − k)(L/2 + |x|_max). The tail is cut at κ_max where the slowest decay,
+//! e^{−√(κ²−k²) s_min} (s_min: nearest receiver to the rail surface), has fallen by
+//! [`railnoise_helmholtz::two_half_d::EVANESCENT_DECADES`] decades.
 //!
-//! Cost (measured, dev profile, the 2 cores shared at load ≈ 19): 315 Hz, 8 P2/λ,
-//! 2 296 DOFs per 2-D problem; 1250 Hz: 13 918 DOFs, 72 κ, 42 s for the band.
-//! The DOFs grow as f² and the κ count as f (the phase k(L/2 + s) of the
-//! integrand), so the band cost grows as f³ or faster: 5 kHz would need
-//! ≈ 2·10⁵ DOFs and ≈ 300 κ — far from the 5-minute target for all
-//! 18 bands. A stationary-phase far-field evaluation (one κ per receiver
-//! direction) or a smaller envelope would be the next step.
+//! ## The two sections ([`SectionShape`])
 //!
-//! Convergence in κ (seed track, 315 Hz, 1 N, V1–V9 at 1 m, `RAILNOISE_SLOW_TESTS=1 cargo
-//! test -p railnoise --test radiation_2p5d`): the rail's levels with 31 and 60 κ agree to
-//! 0.16 dB; the slab's do not (0.6 dB at V1: its 0.3 m faces along x and the finite slab's
-//! ends), but it lies ≥ 34 dB below the rail there.
+//! * [`SectionShape::Compact`] (the default): the half disc of radius 0.5 m about the rail's
+//!   foot centre on the slab top ([`compact_section`]); the infinite elements carry the
+//!   field to every receiver beyond it, over the slab-top plane taken as an infinite rigid
+//!   baffle (the slab's edges 0.52 m from the rail and the 0.53 m step down to the ground
+//!   are not in it); the second rail is the mirror image, p(y) + p(−y) (the rails do not
+//!   scatter each other's sound). Only the slab top inside the disc radiates (the slab's
+//!   share is 0.1 % in the seed). DOFs ∝ area·f²: at 8 P2/λ about 0.39 m² of air.
+//! * [`SectionShape::Quarter`]: the quarter disc y ≥ 0 about (0, ground) with the whole
+//!   slab-track block, the symmetry plane y = 0 and the ground at the base-plate bottom
+//!   ([`track_section`]); radius ≥ 1.58 m, so ≥ 6.5× the compact section's DOFs.
 //!
-//! Not done here: the wheel (the axisymmetric model of
-//! [`railnoise_helmholtz::axisymmetric`] exists and is verified, but the FE
-//! wheel's surface velocity is not yet decomposed into circumferential
-//! orders), and the hook into `railnoise run`.
+//! Premise of the compact section, checked on the exact point-over-plane case (1 kHz,
+//! receivers at 7.5 m and 30 m and one at 1.4 m, 540 κ; `cargo test -p railnoise --test
+//! radiation_2p5d small_envelope`): relative error 1.5·10⁻³ with a 0.3 m half disc (863
+//! DOFs), 8.4·10⁻⁴ at 0.5 m (2 125 DOFs), 1.2·10⁻³ at 1.0 m (7 214 DOFs) — the infinite
+//! elements take the field to 30 m as accurately from the small disc as from the large one.
+//!
+//! **The wheel is not in this model** (no wheel, no baffle above the rail): the wheel's
+//! scattering and shielding of the rail's sound are missing (the 3-D chain has them); the
+//! wheel's own radiation is [`crate::radiation_axisym`]'s. Receivers with y < 0 are
+//! mirrored to |y|; receivers below the slab top are outside the compact model.
+//!
+//! Convergence in κ (quarter section, seed track, 315 Hz, 1 N, V1–V9 at 1 m,
+//! `RAILNOISE_SLOW_TESTS=1 cargo test -p railnoise --test radiation_2p5d`): the rail's
+//! levels with 31 and 60 κ agree to 0.16 dB.
+//!
+//! # Current limitations
+//!
+//! * The compact section's infinite slab-top baffle: the slab edges, the ground 0.53 m
+//!   lower and the slab faces outside the disc are missing.
+//! * The rail's end caps (the finite 8-span model's ends) do not radiate.
+//! * No wheel in the track's section (see above).
 
 use std::time::Instant;
 
@@ -70,10 +86,27 @@ pub enum Radiation2p5dError {
     /// The acoustic model failed (mesh, options, solve).
     #[error(transparent)]
     Helmholtz(#[from] HelmholtzError),
+    /// The structure's FE space (its face sets) failed.
+    #[error(transparent)]
+    Fem(#[from] railnoise_fem::FemError),
 }
 
 /// Rail foot width and height of the CHN60 section, m (the box that tells rail faces from slab faces).
 const RAIL_BOX: [f64; 2] = [0.150, 0.176];
+
+/// The 2-D air section of the 2.5D track model.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SectionShape {
+    /// The quarter disc y ≥ 0 about (0, ground) with the whole slab-track block, the symmetry
+    /// plane y = 0 and the ground at the base-plate bottom ([`track_section`]); `radius` must
+    /// clear the base plate (> 1.575 m for the seed).
+    Quarter,
+    /// The half disc about the rail over the slab top ([`compact_section`]): the infinite
+    /// elements carry the field beyond it over the slab-top plane taken as an infinite rigid
+    /// baffle; the second rail is the mirror image (p(y) + p(−y)).
+    Compact,
+}
 
 /// Options of the 2.5D track radiation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -82,13 +115,17 @@ pub struct TrackRadiationOptions {
     pub elements_per_wavelength: f64,
     /// Element size on the rail, m (its profile's detail; capped by the wavelength size).
     pub h_rail: f64,
-    /// Envelope radius about (0, ground), m.
+    /// The section's shape.
+    pub section: SectionShape,
+    /// Envelope radius, m: about (0, ground) for [`SectionShape::Quarter`], about the rail's
+    /// foot centre on the slab top for [`SectionShape::Compact`].
     pub radius: f64,
     /// Radial order of the infinite elements.
     pub ie_order: usize,
-    /// Propagating κ points per radian of k(L/2 + s_max) (at least `min_kappa`).
+    /// κ points per radian of the integrand's phase: k(L/2 + s_max) on the propagating part,
+    /// (κ_max − k)(L/2 + |x|_max) on the evanescent part.
     pub kappa_per_radian: f64,
-    /// Smallest number of propagating κ points.
+    /// Smallest number of propagating κ points (half as many evanescent at least).
     pub min_kappa: usize,
 }
 
@@ -97,10 +134,22 @@ impl Default for TrackRadiationOptions {
         TrackRadiationOptions {
             elements_per_wavelength: 8.0,
             h_rail: 0.01,
-            radius: 1.8,
+            section: SectionShape::Compact,
+            radius: 0.5,
             ie_order: 6,
-            kappa_per_radian: 1.0,
+            kappa_per_radian: 0.6,
             min_kappa: 24,
+        }
+    }
+}
+
+impl TrackRadiationOptions {
+    /// The quarter-disc model of radius 1.8 m (the whole slab-track block in the section).
+    pub fn quarter() -> Self {
+        TrackRadiationOptions {
+            section: SectionShape::Quarter,
+            radius: 1.8,
+            ..Default::default()
         }
     }
 }
@@ -116,8 +165,13 @@ pub struct TrackRadiationBand {
     pub n_kappa: usize,
     /// Element size in the air, m.
     pub element_size: f64,
+    /// Propagating κ points (below k).
+    pub n_propagating: usize,
     /// Components ("rail", "slab") and their pressures, one per receiver.
     pub components: Vec<(String, Vec<c64>)>,
+    /// Per component: the fraction of the structure's ∫|v_n|² dS (side faces, end caps
+    /// excluded) that found no wall edge of the section (slab faces outside the compact disc).
+    pub dropped_fraction: Vec<f64>,
     /// Seconds for the band (structure response excluded).
     pub solve_s: f64,
 }
@@ -214,6 +268,58 @@ pub fn track_section(
     Ok(mesh)
 }
 
+/// The compact 2-D air section: the half disc of radius `radius` about the rail's foot
+/// centre on the slab top, (rail_y, slab_top), over the slab-top line, minus the rail;
+/// face sets `arc`, `rail`, `slab` (the slab top inside the disc) and `walls`.
+pub fn compact_section(
+    track: &TrackSpec,
+    radius: f64,
+    h: f64,
+    h_rail: f64,
+) -> Result<Mesh, HelmholtzError> {
+    track.validate()?;
+    let zt = track.slab_top();
+    let ry = track.rail_y;
+    let lo = RAIL_BOX[1] + track.fastener_height + 0.05;
+    let hi = (track.slab[0] / 2.0 - ry).min(ry);
+    if !(radius >= lo && radius <= hi) {
+        return Err(HelmholtzError::OutOfRange {
+            field: "compact section radius".into(),
+            value: radius,
+            allowed: format!(
+                "[{lo:.3}, {hi:.3}] m (clear of the rail by 5 cm, inside the slab top and y ≥ 0)"
+            ),
+        });
+    }
+    let centre = [ry, zt];
+    let outer = arc_points(centre, radius, 0.0, std::f64::consts::PI, h);
+    let rail: Vec<[f64; 2]> = chn60_profile().iter().map(|p| [p[0] + ry, p[1]]).collect();
+    let mut mesh = plane_mesh_graded(&outer, &[rail], h, h_rail.min(h), centre, radius, &[])?;
+    let faces = railnoise_mesh::boundary_faces(&mesh);
+    let on_arc = |p: [f64; 3]| {
+        ((p[0] - ry).hypot(p[1] - zt) - radius).abs() < h * h / (2.0 * radius) + 1e-6 * radius
+    };
+    let in_rail = |p: [f64; 3]| {
+        (p[0] - ry).abs() <= RAIL_BOX[0] / 2.0 + 1e-6 && p[1] >= -RAIL_BOX[1] - 1e-6 && p[1] <= 1e-6
+    };
+    let (mut rail_f, mut slab_f) = (Vec::new(), Vec::new());
+    for f in &faces {
+        let c = &f.nodes[..f.face_type.n_corners()];
+        let pts: Vec<[f64; 3]> = c.iter().map(|&n| mesh.nodes[n]).collect();
+        if pts.iter().all(|p| on_arc(*p)) {
+            continue;
+        }
+        if pts.iter().all(|p| (p[1] - zt).abs() <= 1e-9) {
+            slab_f.push(f);
+        } else if pts.iter().all(|p| in_rail(*p)) {
+            rail_f.push(f);
+        }
+    }
+    mesh.add_face_set("rail", railnoise_mesh::surface::face_blocks(rail_f))?;
+    mesh.add_face_set("slab", railnoise_mesh::surface::face_blocks(slab_f))?;
+    Ok(mesh)
+}
+
 /// One wall edge of the section: DOFs, nodes' plane coordinates.
 struct WallEdge {
     dofs: Vec<usize>,
@@ -235,32 +341,176 @@ fn wall_edges(model: &ReducedModel, set: &str) -> Result<Vec<WallEdge>, Helmholt
     Ok(out)
 }
 
-/// Loads of one component: per 3-D face, x of its centroid, iωρ v_n A and the
-/// (DOF, N_i) of its projection on the section wall.
-struct ComponentLoad {
-    x: Vec<f64>,
-    amplitude: Vec<c64>,
-    weights: Vec<Vec<(usize, f64)>>,
+/// Farthest a 3-D face's centroid may lie from the section's wall (the coarse FE rail
+/// profile against the section's CHN60 polygon differs by millimetres), m.
+const PROJECTION_TOLERANCE: f64 = 0.03;
+
+/// The normal velocity of one radiating 3-D face as a function of x: Lagrange
+/// interpolation through the face's node layers along x (2 or 3), times the face's width
+/// in the cross-section (area / length along x), so ∫ v_n(x) w dx over the face is its
+/// volume velocity.
+#[derive(Debug, Clone)]
+pub struct FaceProfile {
+    /// Cross-section position (|y|, z) of the centroid, m.
+    pub yz: [f64; 2],
+    /// Node layers along x, m (ascending).
+    pub x: Vec<f64>,
+    /// v_n at each layer (mean over its nodes), m/s.
+    pub v: Vec<c64>,
+    /// Width in the cross-section, m.
+    pub width: f64,
 }
 
-fn component_load(
-    faces: &[railnoise_structure::FaceVelocity],
-    edges: &[WallEdge],
-    factor: c64,
-) -> ComponentLoad {
-    let mut load = ComponentLoad {
-        x: Vec::new(),
-        amplitude: Vec::new(),
-        weights: Vec::new(),
-    };
-    if edges.is_empty() {
-        return load;
-    }
-    for f in faces {
-        if f.normal[0].abs() >= 0.5 {
-            continue; // end caps
+impl FaceProfile {
+    /// ∫ v_n(x) w e^{iκx} dx over the face (Gauss–Legendre on the interpolant).
+    pub fn transform(&self, kappa: f64, gl: &(Vec<f64>, Vec<f64>)) -> c64 {
+        let (a, b) = (self.x[0], self.x[self.x.len() - 1]);
+        let (c, hw) = (0.5 * (a + b), 0.5 * (b - a));
+        let mut s = c64::new(0.0, 0.0);
+        for (t, w) in gl.0.iter().zip(&gl.1) {
+            let x = c + hw * t;
+            let mut v = c64::new(0.0, 0.0);
+            for (i, (xi, vi)) in self.x.iter().zip(&self.v).enumerate() {
+                let mut l = 1.0;
+                for (j, xj) in self.x.iter().enumerate() {
+                    if i != j {
+                        l *= (x - xj) / (xi - xj);
+                    }
+                }
+                v += *vi * l;
+            }
+            s += v * c64::new(0.0, kappa * x).exp() * w;
         }
-        let q = [f.centroid[1].abs(), f.centroid[2]];
+        s * (hw * self.width)
+    }
+
+    /// Σ v_n A over the face (the transform at κ = 0).
+    pub fn volume_velocity(&self) -> c64 {
+        self.transform(0.0, &railnoise_fem::gauss_legendre(4))
+    }
+}
+
+/// The x-profiles of the faces of `set` that span x (the rail's end caps are left out),
+/// from the full displacement `full`; the cross-section position is (|y|, z).
+pub fn face_profiles(
+    structure: &SeedStructure,
+    set: &str,
+    frequency_hz: f64,
+    full: &[c64],
+) -> Result<Vec<FaceProfile>, Radiation2p5dError> {
+    face_profiles_by(
+        structure,
+        set,
+        frequency_hz,
+        full,
+        |p| p[0],
+        None,
+        |c| [c[1].abs(), c[2]],
+    )
+}
+
+/// Profiles of the faces of `set` along the layer coordinate `coord` (x for the track, the
+/// angle φ about the axle for the wheel: `period` 2π unwraps it across the seam), with the
+/// 2-D position `section(centroid)`. Faces of zero extent in `coord` are left out.
+pub fn face_profiles_by(
+    structure: &SeedStructure,
+    set: &str,
+    frequency_hz: f64,
+    full: &[c64],
+    coord: impl Fn([f64; 3]) -> f64,
+    period: Option<f64>,
+    section: impl Fn([f64; 3]) -> [f64; 2],
+) -> Result<Vec<FaceProfile>, Radiation2p5dError> {
+    let space = &structure.model.space;
+    let faces = structure.face_normal_velocities(set, frequency_hz, full)?;
+    let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * frequency_hz);
+    let mut out = Vec::with_capacity(faces.len());
+    let mut i = 0usize;
+    for fb in space.face_set(set)? {
+        for f in 0..fb.len() {
+            let nodes = fb.nodes(f);
+            // face_normal_velocities skips faces of zero area: match by centroid
+            let nv = fb.element().n_vertices();
+            let mut c = [0.0; 3];
+            for &n in &nodes[..nv] {
+                let p = space.nodes()[n];
+                (0..3).for_each(|d| c[d] += p[d] / nv as f64);
+            }
+            let Some(fv) = faces.get(i) else { break };
+            if (0..3).map(|d| (fv.centroid[d] - c[d]).abs()).sum::<f64>() > 1e-12 {
+                continue; // the zero-area face the list skipped
+            }
+            i += 1;
+            let c0 = coord(fv.centroid);
+            let xs: Vec<f64> = nodes
+                .iter()
+                .map(|&n| {
+                    let x = coord(space.nodes()[n]);
+                    match period {
+                        Some(t) => x - t * ((x - c0) / t).round(),
+                        None => x,
+                    }
+                })
+                .collect();
+            let (x0, x1) = xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, &x| {
+                (m.0.min(x), m.1.max(x))
+            });
+            let len = x1 - x0;
+            if len <= 1e-9 {
+                continue; // end caps
+            }
+            let mut layers: Vec<(f64, c64, usize)> = Vec::new();
+            for (&n, &x) in nodes.iter().zip(&xs) {
+                let mut un = c64::new(0.0, 0.0);
+                for d in 0..3 {
+                    un += full.get(3 * n + d).copied().unwrap_or_default() * fv.normal[d];
+                }
+                match layers.iter_mut().find(|l| (l.0 - x).abs() <= 1e-6 * len) {
+                    Some(l) => {
+                        l.1 += un;
+                        l.2 += 1;
+                    }
+                    None => layers.push((x, un, 1)),
+                }
+            }
+            layers.sort_by(|a, b| a.0.total_cmp(&b.0));
+            if layers.len() > 3 {
+                // not a layered face: constant at its centroid value
+                let u = fv.normal_velocity / iw;
+                layers = vec![(x0, u, 1), (x1, u, 1)];
+            }
+            out.push(FaceProfile {
+                yz: section(fv.centroid),
+                x: layers.iter().map(|l| l.0).collect(),
+                v: layers.iter().map(|l| iw * l.1 / l.2 as f64).collect(),
+                width: fv.area / len,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// Loads of one component: per face its profile and the (DOF, N_i) of its projection on
+/// the section wall.
+struct ComponentLoad {
+    faces: Vec<FaceProfile>,
+    weights: Vec<Vec<(usize, f64)>>,
+    /// Fraction of ∫|v_n|² dS on faces with no wall edge within [`PROJECTION_TOLERANCE`].
+    dropped: f64,
+}
+
+fn component_load(profiles: Vec<FaceProfile>, edges: &[WallEdge]) -> ComponentLoad {
+    let mut load = ComponentLoad {
+        faces: Vec::new(),
+        weights: Vec::new(),
+        dropped: 0.0,
+    };
+    let (mut kept, mut lost) = (0.0, 0.0);
+    for f in profiles {
+        let e2 = f.v.iter().map(|v| v.norm_sqr()).sum::<f64>() / f.v.len() as f64
+            * f.width
+            * (f.x[f.x.len() - 1] - f.x[0]);
+        let q = f.yz;
         // nearest edge (chord of its end nodes), parameter t ∈ [0, 1] along it
         let mut best = (f64::INFINITY, 0usize, 0.0);
         for (e, ed) in edges.iter().enumerate() {
@@ -278,7 +528,11 @@ fn component_load(
                 best = (dist, e, t);
             }
         }
-        let ed = &edges[best.1];
+        let Some(ed) = edges.get(best.1).filter(|_| best.0 <= PROJECTION_TOLERANCE) else {
+            lost += e2;
+            continue;
+        };
+        kept += e2;
         let et = if ed.dofs.len() == 3 {
             railnoise_fem::ElementType::Line3
         } else {
@@ -286,13 +540,15 @@ fn component_load(
         };
         let mut n = [0.0; MAX_NODES];
         et.shape_values([2.0 * best.2 - 1.0, 0.0, 0.0], &mut n[..ed.dofs.len()]);
-        // the structure's v_n is along its outward normal, into the air: against the
-        // acoustic n (out of the fluid), so −iωρ ∮ v_n^{ac} N_i = +iωρ v_n A N_i
-        load.x.push(f.centroid[0]);
-        load.amplitude.push(factor * f.normal_velocity * f.area);
         load.weights
             .push(ed.dofs.iter().zip(&n).map(|(&d, &w)| (d, w)).collect());
+        load.faces.push(f);
     }
+    load.dropped = if kept + lost > 0.0 {
+        lost / (kept + lost)
+    } else {
+        0.0
+    };
     load
 }
 
@@ -309,13 +565,37 @@ pub fn track_pressure(
     o: &TrackRadiationOptions,
 ) -> Result<TrackRadiationBand, Radiation2p5dError> {
     let full = structure.harmonic_displacement(frequency_hz, force)?;
+    track_pressure_from(structure, track, frequency_hz, &full, receivers, o)
+}
+
+/// [`track_pressure`] for the track's full nodal displacement `full` at `frequency_hz`
+/// (computed once per band and shared with other paths).
+pub fn track_pressure_from(
+    structure: &SeedStructure,
+    track: &TrackSpec,
+    frequency_hz: f64,
+    full: &[c64],
+    receivers: &[[f64; 3]],
+    o: &TrackRadiationOptions,
+) -> Result<TrackRadiationBand, Radiation2p5dError> {
     let t0 = Instant::now();
     let air = railnoise_core::Air::default();
     let omega = 2.0 * std::f64::consts::PI * frequency_hz;
     let k = omega / air.speed_of_sound;
     let h = 2.0 * std::f64::consts::PI / k / o.elements_per_wavelength;
+    let compact = o.section == SectionShape::Compact;
     let h = h.min(o.radius / 6.0);
-    let mesh = track_section(track, o.radius, h, o.h_rail)?;
+    let (mesh, pole) = if compact {
+        (
+            compact_section(track, o.radius, h, o.h_rail)?,
+            [track.rail_y, track.slab_top()],
+        )
+    } else {
+        (
+            track_section(track, o.radius, h, o.h_rail)?,
+            [0.0, track.ground()],
+        )
+    };
     let model = ReducedModel::new(
         mesh,
         ReducedSpec {
@@ -323,7 +603,7 @@ pub fn track_pressure(
             reduction: Reduction::TwoHalfD,
             infinite: PlaneInfiniteBoundary {
                 face_set: "arc".into(),
-                pole: [0.0, track.ground()],
+                pole,
                 order: o.ie_order,
             },
         },
@@ -337,67 +617,67 @@ pub fn track_pressure(
         if !structure.radiating.iter().any(|s| s == set3) {
             continue;
         }
-        let faces = structure.face_normal_velocities(set3, frequency_hz, &full)?;
+        let profiles = face_profiles(structure, set3, frequency_hz, full)?;
         let edges = wall_edges(&model, set2)?;
-        loads.push((name.to_string(), component_load(&faces, &edges, factor)));
+        loads.push((name.to_string(), component_load(profiles, &edges)));
     }
-    let recv: Vec<[f64; 2]> = receivers.iter().map(|r| [r[1].abs(), r[2]]).collect();
+    // the receivers in the section; the compact model adds the mirror rail's field p(−y)
+    let mut recv: Vec<[f64; 2]> = receivers.iter().map(|r| [r[1].abs(), r[2]]).collect();
+    if compact {
+        let mirror: Vec<[f64; 2]> = recv.iter().map(|r| [-r[0], r[1]]).collect();
+        recv.extend(mirror);
+    }
+    let rail_c = [track.rail_y, -RAIL_BOX[1] / 2.0];
     let s_max = recv
         .iter()
-        .map(|r| (r[0] - track.rail_y).hypot(r[1]))
+        .map(|r| (r[0] - rail_c[0]).hypot(r[1] - rail_c[1]))
         .fold(0.0, f64::max);
     let s_min = recv
         .iter()
-        .map(|r| ((r[0] - track.rail_y).hypot(r[1]) - RAIL_BOX[1]).max(0.05))
+        .map(|r| ((r[0] - rail_c[0]).hypot(r[1] - rail_c[1]) - RAIL_BOX[1] / 2.0).max(0.05))
         .fold(f64::INFINITY, f64::min);
-    let n_prop = ((o.kappa_per_radian * k * (track.length() / 2.0 + s_max)).ceil() as usize)
-        .max(o.min_kappa);
-    // the faces sample v_n along x at their centroids: above the Nyquist wavenumber π/Δx of
-    // a component's sampling its transform aliases, so that component's load stops there
-    // and the evanescent tail ends at the finest component's
-    let nyquist: Vec<f64> = loads
+    let x_max = receivers.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
+    let half = track.length() / 2.0;
+    let n_prop = ((o.kappa_per_radian * k * (half + s_max)).ceil() as usize).max(o.min_kappa);
+    let kappa_max = WavenumberRule::evanescent_cut(k, s_min)?;
+    let n_evan = ((o.kappa_per_radian * (kappa_max - k) * (half + x_max)).ceil() as usize)
+        .max(o.min_kappa.div_ceil(2));
+    let rule = WavenumberRule::new(k, n_prop, n_evan, kappa_max)?;
+    // Gauss points per face: enough for κ_max·(face length)/2 radians of phase
+    let longest = loads
         .iter()
-        .map(|(_, l)| {
-            let mut xs = l.x.clone();
-            xs.sort_by(f64::total_cmp);
-            xs.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
-            let mut gaps: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
-            gaps.sort_by(f64::total_cmp);
-            std::f64::consts::PI / gaps.get(gaps.len() / 2).copied().unwrap_or(track.length())
-        })
-        .collect();
-    let kappa_max =
-        WavenumberRule::evanescent_cut(k, s_min)?.min(nyquist.iter().copied().fold(0.0, f64::max));
-    let rule = WavenumberRule::new(k, n_prop, n_prop.div_ceil(3), kappa_max)?;
+        .flat_map(|(_, l)| l.faces.iter().map(|f| f.x[f.x.len() - 1] - f.x[0]))
+        .fold(0.0, f64::max);
+    let gl = railnoise_fem::gauss_legendre(
+        ((kappa_max * longest / 2.0).ceil() as usize + 6).clamp(6, 64),
+    );
     let n = model.n_dofs();
     let nc = loads.len();
     let solver0 = model.analysed_solver(Par::Seq)?;
-    // per κ: p̂ at each receiver for each component at +κ and −κ
+    let nrec = recv.len();
+    // per κ: p̂ at each section receiver for each component at +κ and −κ
     let hats: Vec<Vec<[c64; 2]>> = rule
         .kappa
         .par_iter()
         .map_init(
-            || solver0.clone(),
-            |solver, &kappa| -> Result<Vec<[c64; 2]>, HelmholtzError> {
+            || (solver0.clone(), vec![c64::new(0.0, 0.0); n * 2 * nc]),
+            |(solver, rhs), &kappa| -> Result<Vec<[c64; 2]>, HelmholtzError> {
                 let ke = cross_wavenumber(c64::new(k, 0.0), kappa);
-                let mut rhs = vec![c64::new(0.0, 0.0); n * 2 * nc];
+                rhs.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
                 for (c, (_, l)) in loads.iter().enumerate() {
-                    if kappa > nyquist[c] {
-                        continue;
-                    }
                     for sgn in 0..2 {
                         let s = if sgn == 0 { kappa } else { -kappa };
                         let col = &mut rhs[(2 * c + sgn) * n..(2 * c + sgn + 1) * n];
-                        for ((x, a), w) in l.x.iter().zip(&l.amplitude).zip(&l.weights) {
-                            let v = *a * c64::new(0.0, s * x).exp();
+                        for (f, w) in l.faces.iter().zip(&l.weights) {
+                            let v = factor * f.transform(s, &gl);
                             for &(d, nw) in w {
                                 col[d] += v * nw;
                             }
                         }
                     }
                 }
-                model.solve_many(ke, 0, &mut rhs, 2 * nc, solver)?;
-                let mut out = Vec::with_capacity(nc * recv.len());
+                model.solve_many(ke, 0, rhs, 2 * nc, solver)?;
+                let mut out = Vec::with_capacity(nc * nrec);
                 for c in 0..nc {
                     for r in &recv {
                         let p = model.evaluate(&rhs[2 * c * n..(2 * c + 1) * n], ke, *r)?;
@@ -411,21 +691,29 @@ pub fn track_pressure(
         .collect::<Result<_, _>>()?;
     let nr = receivers.len();
     let mut components = Vec::new();
-    for (c, (name, _)) in loads.iter().enumerate() {
+    let mut dropped = Vec::new();
+    for (c, (name, l)) in loads.iter().enumerate() {
         let mut p = Vec::with_capacity(nr);
         for (i, r) in receivers.iter().enumerate() {
-            let plus: Vec<c64> = hats.iter().map(|h| h[c * nr + i][0]).collect();
-            let minus: Vec<c64> = hats.iter().map(|h| h[c * nr + i][1]).collect();
-            p.push(rule.inverse(&plus, &minus, r[0]));
+            let mut sum = c64::new(0.0, 0.0);
+            for j in (i..nrec).step_by(nr) {
+                let plus: Vec<c64> = hats.iter().map(|h| h[c * nrec + j][0]).collect();
+                let minus: Vec<c64> = hats.iter().map(|h| h[c * nrec + j][1]).collect();
+                sum += rule.inverse(&plus, &minus, r[0]);
+            }
+            p.push(sum);
         }
         components.push((name.clone(), p));
+        dropped.push(l.dropped);
     }
     Ok(TrackRadiationBand {
         frequency_hz,
         ndof: n,
         n_kappa: rule.len(),
+        n_propagating: rule.n_propagating,
         element_size: h,
         components,
+        dropped_fraction: dropped,
         solve_s: t0.elapsed().as_secs_f64(),
     })
 }

@@ -3,10 +3,12 @@
 //! convergence of the κ quadrature on that real source.
 
 use railnoise::radiation_2p5d::{
-    seed_track_spec, track_pressure, track_section, TrackRadiationOptions,
+    compact_section, seed_track_spec, track_pressure, track_section, TrackRadiationOptions,
 };
+use railnoise::radiation_axisym::wheel_meridian;
 use railnoise::structures::{seed_track, TrackFoundation};
 use railnoise_core::c64;
+use railnoise_helmholtz::two_half_d::{point_over_plane, PointOverPlaneOptions};
 
 fn slow() -> bool {
     std::env::var("RAILNOISE_SLOW_TESTS").is_ok_and(|v| v == "1")
@@ -48,7 +50,7 @@ fn seed_track_rail_and_slab_at_v1_to_v9() {
         let o = TrackRadiationOptions {
             kappa_per_radian: kpr,
             min_kappa: 8,
-            ..Default::default()
+            ..TrackRadiationOptions::quarter()
         };
         track_pressure(&track, &spec, f, c64::new(1.0, 0.0), &rec, &o).expect("2.5D")
     };
@@ -86,4 +88,175 @@ fn seed_track_rail_and_slab_at_v1_to_v9() {
             i + 1
         );
     }
+}
+
+#[test]
+fn compact_section_has_the_rail_and_the_slab_top() {
+    let spec = seed_track_spec(&railnoise::Scenario::seed());
+    let m = compact_section(&spec, 0.5, 0.05, 0.02).expect("section");
+    let len = |set: &str| m.face_set_measure(set).expect(set);
+    let (rail, slab, arc) = (len("rail"), len("slab"), len("arc"));
+    println!("rail {rail:.4} m, slab {slab:.4} m, arc {arc:.4} m");
+    assert!((0.5..0.8).contains(&rail), "rail perimeter {rail}");
+    // the slab top across the disc, 1.0 m (the rail stands 35 mm above it on its pads)
+    assert!((slab - 1.0).abs() < 1e-6, "slab top {slab}");
+    assert!((arc - 0.5 * std::f64::consts::PI).abs() < 2e-3, "arc {arc}");
+    // outside the slab top (1.275 − 0.7535 = 0.52 m) or touching the rail: refused
+    for r in [0.6, 0.2] {
+        match compact_section(&spec, r, 0.05, 0.02) {
+            Err(railnoise_helmholtz::HelmholtzError::OutOfRange { field, .. }) => {
+                assert!(field.contains("radius"), "{field}")
+            }
+            other => panic!("radius {r}: {:?}", other.map(|m| m.n_nodes())),
+        }
+    }
+}
+
+/// The compact section's premise: a small half disc about the source, with the infinite
+/// elements carrying the field to receivers far outside it (7.5 m and 30 m, as the seed's
+/// lateral line), on the exact point-over-plane case.
+#[test]
+fn small_envelope_reaches_far_receivers() {
+    let mut errs = Vec::new();
+    for radius in [0.3, 0.5] {
+        let o = PointOverPlaneOptions {
+            frequency_hz: 1000.0,
+            source_yz: [0.0, 0.1],
+            radius,
+            n_propagating: 320,
+            n_evanescent: 32,
+            receivers: vec![[0.0, 7.5, 0.2], [0.0, 30.0, 0.2], [1.0, 1.0, 0.5]],
+            ..Default::default()
+        };
+        let r = point_over_plane(&o).expect("point over plane");
+        println!(
+            "radius {radius}: rel_error {:.2e} (κ rule {:.2e}, FE {:.2e}), {} DOFs, {} κ",
+            r.rel_error, r.kappa_rule_error, r.fe_error_kappa, r.ndof, r.n_kappa
+        );
+        errs.push(r.rel_error);
+    }
+    // measured (540 κ): 1.5e-3 at 0.3 m, 8.4e-4 at 0.5 m, 1.2e-3 at 1.0 m (7 214 DOFs): the
+    // far receivers are as accurate from the small disc as from the large one
+    for (e, radius) in errs.iter().zip([0.3, 0.5]) {
+        assert!(*e < 3e-3, "radius {radius}: {e}");
+    }
+}
+
+#[test]
+fn wheel_meridian_closes_the_bore_with_the_axle() {
+    let m = wheel_meridian(0.6, 0.05, 0.01).expect("meridian");
+    let walls = m.face_set_measure("walls").expect("walls");
+    let arc = m.face_set_measure("arc").expect("arc");
+    println!("walls {walls:.4} m, arc {arc:.4} m, {} nodes", m.n_nodes());
+    assert!((arc - 0.6 * std::f64::consts::PI).abs() < 2e-3, "arc {arc}");
+    // the wheel's outline without the bore (0.19 m), the axle stub's ends (2 × 0.1 m) and the
+    // axis below and above the wheel (1.2 − 0.19 m)
+    let p = railnoise_mesh::crh3_wheel_profile();
+    let perimeter: f64 = (0..p.len())
+        .map(|i| {
+            let (a, b) = (p[i], p[(i + 1) % p.len()]);
+            (b[0] - a[0]).hypot(b[1] - a[1])
+        })
+        .sum();
+    let expected = perimeter - 0.19 + 0.2 + (1.2 - 0.19);
+    assert!(
+        (walls - expected).abs() < 1e-6,
+        "walls {walls}, expected {expected}"
+    );
+    assert!(wheel_meridian(0.4, 0.05, 0.01).is_err());
+}
+
+/// Slow (RAILNOISE_SLOW_TESTS=1): the compact section against the quarter disc with the
+/// whole slab-track block (what the infinite slab-top baffle costs), and the κ convergence
+/// of the compact model's default rule, at `RAILNOISE_RAD_F` Hz (default 500), on the seed's
+/// receivers.
+#[test]
+fn compact_against_quarter_section_on_the_seed_track() {
+    if !slow() {
+        return;
+    }
+    let s = railnoise::Scenario::seed();
+    let track = seed_track(&s, None, TrackFoundation::Slab).expect("track");
+    let spec = seed_track_spec(&s);
+    let rec: Vec<[f64; 3]> = s
+        .receivers
+        .iter()
+        .flat_map(|set| set.receivers.iter().map(|r| r.position()))
+        .collect();
+    let f: f64 = std::env::var("RAILNOISE_RAD_F")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(500.0);
+    let u = track
+        .harmonic_displacement(f, c64::new(1.0, 0.0))
+        .expect("response");
+    let run = |o: &TrackRadiationOptions| {
+        railnoise::radiation_2p5d::track_pressure_from(&track, &spec, f, &u, &rec, o).expect("2.5D")
+    };
+    let db = |p: c64| 20.0 * (p.norm() / 2e-5).log10();
+    let compact = run(&TrackRadiationOptions::default());
+    let fine = run(&TrackRadiationOptions {
+        kappa_per_radian: 1.2,
+        ..Default::default()
+    });
+    let quarter = run(&TrackRadiationOptions::quarter());
+    println!(
+        "{f} Hz: compact {} DOFs × {} κ in {:.1} s; 2× κ {} in {:.1} s; quarter {} DOFs × {} κ in {:.1} s; dropped {:?}",
+        compact.ndof, compact.n_kappa, compact.solve_s, fine.n_kappa, fine.solve_s,
+        quarter.ndof, quarter.n_kappa, quarter.solve_s, compact.dropped_fraction
+    );
+    let (mut dk, mut dq) = (0.0f64, Vec::new());
+    for (i, r) in rec.iter().enumerate() {
+        let (a, b, q) = (
+            db(compact.components[0].1[i]),
+            db(fine.components[0].1[i]),
+            db(quarter.components[0].1[i]),
+        );
+        println!("rail at {r:?}: compact {a:.2} dB, 2× κ {b:.2}, quarter {q:.2}");
+        dk = dk.max((a - b).abs());
+        dq.push(a - q);
+    }
+    let mean = dq.iter().sum::<f64>() / dq.len() as f64;
+    let worst = dq.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    println!(
+        "κ: largest change {dk:.3} dB; compact − quarter: mean {mean:.2} dB, largest {worst:.2} dB"
+    );
+    assert!(dk < 0.3, "κ rule not converged: {dk} dB");
+}
+
+/// Slow (RAILNOISE_SLOW_TESTS=1; release advised): the 2.5D + axisymmetric path against the
+/// 3-D chain on the seed structure, per component, in the bands where the 3-D mesh (level 0,
+/// the default) has at least 6 P2 elements per wavelength (100–200 Hz). Untuned numbers are
+/// printed; the assertion is only that both paths give every component in those bands.
+#[test]
+fn reduced_against_3d_chain_in_the_resolved_bands() {
+    if !slow() {
+        return;
+    }
+    let mut s = railnoise::Scenario::seed();
+    s.bands.from_hz = 100.0;
+    s.bands.to_hz = 200.0;
+    let base = std::path::Path::new(".");
+    let r2 = railnoise::fe_chain::radiation::run_reduced(&s, base, &Default::default(), &|_| {})
+        .expect("reduced");
+    let o = railnoise::fe_chain::FeOptions {
+        vtu: false,
+        ..Default::default()
+    };
+    let r3 = railnoise::fe_chain::run_fe(&s, base, None, &o, &|_| {}).expect("3-D");
+    let rows = railnoise::fe_chain::radiation::compare_bands(&r2, &r3, 6.0);
+    for (b, d) in &rows {
+        println!(
+            "{b} Hz: reduced − 3-D: rail {:+.2} dB, wheel {:+.2} dB, slab {:+.2} dB, total {:+.2} dB",
+            d[0], d[1], d[2], d[3]
+        );
+    }
+    for b in &r3.bands {
+        println!(
+            "3-D {} Hz: {:.2} P2/λ",
+            b.band_hz, b.elements_per_wavelength
+        );
+    }
+    assert!(!rows.is_empty(), "no band with 6 P2/λ in the 3-D path");
+    assert!(rows.iter().all(|(_, d)| d.iter().all(|x| x.is_finite())));
 }

@@ -7,6 +7,7 @@ mod mesh;
 mod receptance_periodic;
 mod run;
 mod run_fe;
+mod run_radiation;
 mod scenario;
 mod spectrum;
 mod structure;

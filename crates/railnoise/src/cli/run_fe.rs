@@ -41,6 +41,16 @@ pub struct FeArgs {
     /// FE chain: element size of the FE rail along the track, m (default 0.1).
     #[arg(long)]
     rail_h: Option<f64>,
+    /// FE chain: radiation model (overrides the scenario's `acoustic_domain.radiation`): 3d
+    /// (the air domain with infinite elements; resolves the low bands) or 2.5d (2.5D track
+    /// and axisymmetric wheel at 8 P2 elements per wavelength in every band to 5 kHz).
+    #[arg(long, value_enum)]
+    radiation: Option<railnoise::scenario::RadiationChoice>,
+    /// FE chain, with --radiation 2.5d: also run the 3-D air domain (its tables in
+    /// <out>/3d/) and add the two paths side by side, per component, to report.md in the
+    /// bands where the 3-D mesh has at least 6 P2 elements per wavelength.
+    #[arg(long)]
+    compare_3d: bool,
 }
 
 impl FeArgs {
@@ -82,11 +92,22 @@ pub fn run(
         bar.set_position(todo_total - p.to_compute as u64);
         bar.set_message(format!("band {}/{}: {}", p.done, p.total, p.message));
     };
-    let r = run_fe(scenario, base, Some(out), &a.options(), &progress)?;
+    let radiation = a.radiation.unwrap_or(scenario.acoustic_domain.radiation);
+    let r = match radiation {
+        railnoise::scenario::RadiationChoice::ThreeD => {
+            run_fe(scenario, base, Some(out), &a.options(), &progress)?
+        }
+        railnoise::scenario::RadiationChoice::TwoPointFiveD => {
+            super::run_radiation::run_reduced(scenario, base, a.wheel_h, a.rail_h, &progress)?
+        }
+    };
     bar.finish_and_clear();
     // the analytic path on the same scenario, for the side-by-side report
     let analytic = run_rolling(scenario, base, &mut Writer::new(None)?)?;
     let files = report::write_all(out, &r, Some(&analytic), &scenario.title)?;
+    if a.compare_3d && radiation == railnoise::scenario::RadiationChoice::TwoPointFiveD {
+        super::run_radiation::compare_3d(scenario, base, out, &r, &a.options(), &progress)?;
+    }
     if json {
         let text = std::fs::read_to_string(out.join("summary.json"))?;
         println!("{text}");

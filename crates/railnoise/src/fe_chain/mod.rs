@@ -37,6 +37,7 @@
 
 pub mod accuracy;
 pub mod domain;
+pub mod radiation;
 pub mod report;
 pub mod transfer;
 
@@ -282,6 +283,12 @@ pub struct AcousticBand {
     pub expected_rel_error: f64,
     /// Resolved (expected error ≤ 0.12, about 1 dB).
     pub resolved: bool,
+    /// `--radiation 2.5d`: axial wavenumbers of the track's 2-D problems.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub n_kappa: Option<usize>,
+    /// `--radiation 2.5d`: circumferential orders of the wheel's meridian problems.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub n_orders: Option<usize>,
 }
 
 /// Fractions of the rolling sound energy (A-weighted, summed over bands and receivers).
@@ -335,6 +342,11 @@ pub struct FeResults {
     pub computed_bands: usize,
     /// Seconds of this run.
     pub elapsed_s: f64,
+    /// The radiation model: "3d" (the air domain) or "2.5d" ([`radiation`]).
+    pub radiation: String,
+    /// Per band, with `--radiation 2.5d`: the reduced models' sizes and times.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub reduced: Vec<radiation::ReducedBand>,
 }
 
 impl FeResults {
@@ -348,6 +360,16 @@ impl FeResults {
                 elements_per_wavelength: b.elements_per_wavelength,
                 expected_rel_error: b.expected_rel_error,
                 resolved: b.resolved,
+                n_kappa: self
+                    .reduced
+                    .iter()
+                    .find(|r| r.band_hz == b.band_hz)
+                    .map(|r| r.n_kappa),
+                n_orders: self
+                    .reduced
+                    .iter()
+                    .find(|r| r.band_hz == b.band_hz)
+                    .map(|r| r.n_orders),
             })
             .collect()
     }
@@ -947,5 +969,7 @@ fn assemble(
         ie_order,
         computed_bands: computed,
         elapsed_s: start.elapsed().as_secs_f64(),
+        radiation: "3d".into(),
+        reduced: Vec::new(),
     })
 }

@@ -252,14 +252,18 @@ fn report_md(r: &FeResults, a: Option<&RollingResults>, title: &str) -> String {
         .filter(|b| !b.resolved)
         .map(|b| format!("{}", b.band_hz))
         .collect();
-    let _ = writeln!(
-        m,
-        "Air: quarter cylinder of radius {} m about the track centre line (the seed: 4.25 m), \
-         two fastener spans long with rigid ends, infinite elements of order {} on the arc, P2 \
-         tetrahedra; half model (y = 0 symmetric). Band levels are the levels at each band's \
-         centre frequency.\n",
-        r.radius_m, r.ie_order
-    );
+    if r.radiation == "2.5d" {
+        m.push_str(&super::radiation::report_section(r));
+    } else {
+        let _ = writeln!(
+            m,
+            "Air: quarter cylinder of radius {} m about the track centre line (the seed: 4.25 m), \
+             two fastener spans long with rigid ends, infinite elements of order {} on the arc, P2 \
+             tetrahedra; half model (y = 0 symmetric). Band levels are the levels at each band's \
+             centre frequency.\n",
+            r.radius_m, r.ie_order
+        );
+    }
     if unresolved.is_empty() {
         let _ = writeln!(
             m,

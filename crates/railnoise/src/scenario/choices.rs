@@ -19,6 +19,29 @@ pub enum ModelChoice {
     Fe,
 }
 
+/// `acoustic_domain.radiation` (and `railnoise run --model fe --radiation`): how the FE
+/// chain's surface vibration becomes sound.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+pub enum RadiationChoice {
+    /// The 3-D air domain with infinite elements (resolves the low bands only).
+    #[default]
+    #[serde(rename = "3d")]
+    #[value(name = "3d")]
+    ThreeD,
+    /// 2.5D track (one 2-D problem per axial wavenumber) and axisymmetric wheel (one
+    /// meridian problem per circumferential order): every band to 5 kHz.
+    #[serde(rename = "2.5d")]
+    #[value(name = "2.5d")]
+    TwoPointFiveD,
+}
+
+impl RadiationChoice {
+    /// True for the default (the 3-D domain), which the scenario's TOML leaves out.
+    pub fn is_three_d(&self) -> bool {
+        *self == RadiationChoice::ThreeD
+    }
+}
+
 /// `rolling.track_model`: the analytic track of the rolling path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

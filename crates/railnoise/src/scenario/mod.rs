@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 pub use choices::{
     CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice, ContactModel, GridFrame,
-    ModelChoice, RailProfile, TrackModelChoice,
+    ModelChoice, RadiationChoice, RailProfile, TrackModelChoice,
 };
 pub use les::LesGrid;
 pub use rolling::{PassBySettings, Rolling, RoughnessTable};

@@ -142,6 +142,9 @@ pub struct AcousticDomain {
     pub max_element_size: f64,
     /// Target elements per wavelength at each band's upper edge. Seed: 10.
     pub elements_per_wavelength: f64,
+    /// The FE chain's radiation model: "3d" (default) or "2.5d".
+    #[serde(default, skip_serializing_if = "super::RadiationChoice::is_three_d")]
+    pub radiation: super::RadiationChoice,
 }
 
 /// Large-eddy simulation of the near-field flow.
@@ -266,6 +269,7 @@ impl crate::Scenario {
                 min_element_size: 0.005,
                 max_element_size: 0.05,
                 elements_per_wavelength: 10.0,
+                radiation: Default::default(),
             },
             les: Les {
                 inlet_speed_kmh: 350.0,

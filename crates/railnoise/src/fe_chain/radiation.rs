@@ -1,0 +1,345 @@
+//! `railnoise run --model fe --radiation 2.5d`: the FE chain's structural side (FE
+//! receptances, contact force, the wheel's and the track's harmonic response) with the
+//! radiation of [`crate::radiation_2p5d`] (rail and slab: 2.5D, one 2-D problem per axial
+//! wavenumber κ) and [`crate::radiation_axisym`] (wheel: one meridian problem per
+//! circumferential order n) instead of the 3-D air domain.
+//!
+//! Per band the structure is solved once (two harmonic displacements, shared by the three
+//! components); the tables are the 3-D path's ([`super::report::write_all`]): the same
+//! receivers, components, shares and `acoustic_bands` rows, with the number of κ and n.
+//!
+//! Elements per wavelength: [`TrackRadiationOptions::elements_per_wavelength`] (8) at the
+//! band's upper edge in both reduced models, so every band is meshed to the same resolution
+//! (the scenario's `acoustic_domain.elements_per_wavelength` is the 3-D domain's); DOFs grow
+//! as f² and the κ count as f.
+
+use std::path::Path;
+use std::time::Instant;
+
+use railnoise_core::{c64, Receiver};
+use serde::{Deserialize, Serialize};
+
+use super::{
+    accuracy, assemble, peak_memory_mb, phasor, BandResult, FeChainError, FeProgress, FeResults,
+};
+use crate::pipeline::{effective_roughness_bands, PipelineError};
+use crate::radiation_2p5d::{
+    seed_track_spec, track_pressure_from, Radiation2p5dError, TrackRadiationOptions,
+};
+use crate::radiation_axisym::{wheel_pressure_from, WheelRadiationOptions};
+use crate::structures::{seed_track, seed_wheel, TrackFoundation};
+use crate::Scenario;
+
+/// What the reduced models did in one band (beside [`BandResult`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReducedBand {
+    /// Nominal centre, Hz.
+    pub band_hz: f64,
+    /// Unknowns of the 2-D track section.
+    pub track_dofs: usize,
+    /// Axial wavenumbers (one LU each).
+    pub n_kappa: usize,
+    /// Unknowns of the wheel's meridian.
+    pub wheel_dofs: usize,
+    /// Circumferential orders (one LU each).
+    pub n_orders: usize,
+    /// Surface energy of the wheel's orders left out, fraction.
+    pub wheel_energy_left_out: f64,
+    /// Seconds: track (all κ), wheel (all n).
+    pub track_s: f64,
+    /// Seconds: the wheel.
+    pub wheel_s: f64,
+}
+
+/// Options of the reduced (2.5D + axisymmetric) radiation.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ReducedOptions {
+    /// The track's 2.5D model.
+    pub track: TrackRadiationOptions,
+    /// The wheel's axisymmetric model.
+    pub wheel: WheelRadiationOptions,
+    /// FE element size of the wheel and of the rail along x, m (as [`super::FeOptions`]).
+    pub structure_h: (Option<f64>, Option<f64>),
+}
+
+impl From<Radiation2p5dError> for FeChainError {
+    fn from(e: Radiation2p5dError) -> Self {
+        match e {
+            Radiation2p5dError::Structure(e) => FeChainError::Structure(e),
+            Radiation2p5dError::Helmholtz(e) => FeChainError::Helmholtz(e),
+            Radiation2p5dError::Fem(e) => FeChainError::Fem(e),
+        }
+    }
+}
+
+/// Run the FE chain with the reduced radiation on scenario `s` (`base_dir` resolves
+/// relative roughness files).
+pub fn run_reduced(
+    s: &Scenario,
+    base_dir: &Path,
+    o: &ReducedOptions,
+    progress: &dyn Fn(FeProgress<'_>),
+) -> Result<FeResults, FeChainError> {
+    let start = Instant::now();
+    s.validate().map_err(PipelineError::from)?;
+    let bands = s.bands.band_set().map_err(PipelineError::from)?;
+    let c = s.air.speed_of_sound;
+    let epw = o.track.elements_per_wavelength;
+    let receivers: Vec<(String, Receiver)> = s
+        .receivers
+        .iter()
+        .flat_map(|set| {
+            set.receivers
+                .iter()
+                .map(move |r| (set.name.clone(), r.clone()))
+        })
+        .collect();
+    let points: Vec<[f64; 3]> = receivers.iter().map(|(_, r)| r.position()).collect();
+    let rf = effective_roughness_bands(s, base_dir, s.operation.speed_m_per_s(), &bands)?;
+    let r_ms = rf.spectrum.energies();
+    progress(FeProgress {
+        done: 0,
+        total: bands.len(),
+        to_compute: bands.len(),
+        message: "FE wheel and track",
+    });
+    let wheel = seed_wheel(s, o.structure_h.0)?;
+    let track = seed_track(s, o.structure_h.1, TrackFoundation::Slab)?;
+    let spec = seed_track_spec(s);
+    let mut rows = Vec::with_capacity(bands.len());
+    let mut reduced = Vec::with_capacity(bands.len());
+    for (i, b) in bands.iter().enumerate() {
+        let f = b.centre_hz;
+        progress(FeProgress {
+            done: i,
+            total: bands.len(),
+            to_compute: bands.len() - i,
+            message: "solving",
+        });
+        let t0 = Instant::now();
+        let aw = wheel.point_receptance(&[f], None, || {})?.points[0];
+        let ar = track.point_receptance(&[f], None, || {})?.points[0];
+        let (aw, ar) = (c64::new(aw.re, aw.im), c64::new(ar.re, ar.im));
+        let force = r_ms[i].sqrt() / (aw + ar + c64::new(s.contact.receptance, 0.0)).norm();
+        let uw = wheel.harmonic_displacement(f, c64::new(force, 0.0))?;
+        let ut = track.harmonic_displacement(f, c64::new(-force, 0.0))?;
+        let ms = |st: &railnoise_structure::SeedStructure,
+                  set: &str,
+                  u: &[c64]|
+         -> Result<f64, FeChainError> {
+            let faces = st.face_normal_velocities(set, f, u)?;
+            let a: f64 = faces.iter().map(|x| x.area).sum();
+            Ok(if a > 0.0 {
+                faces
+                    .iter()
+                    .map(|x| x.normal_velocity.norm_sqr() * x.area)
+                    .sum::<f64>()
+                    / a
+            } else {
+                0.0
+            })
+        };
+        let mean_square_velocity = [
+            ms(&wheel, "wheel_surface", &uw)?,
+            ms(&track, "rail_surface", &ut)?,
+            ms(&track, "track_surface", &ut)?,
+        ];
+        let structure_s = t0.elapsed().as_secs_f64();
+        // the section's element size at the band's upper edge
+        let to = TrackRadiationOptions {
+            elements_per_wavelength: epw * b.upper_hz / f,
+            ..o.track.clone()
+        };
+        let wo = WheelRadiationOptions {
+            elements_per_wavelength: epw * b.upper_hz / f,
+            ..o.wheel.clone()
+        };
+        let tr = track_pressure_from(&track, &spec, f, &ut, &points, &to)?;
+        let wr = wheel_pressure_from(&wheel, &spec, f, &uw, &points, &wo)?;
+        let comp = |name: &str| {
+            tr.components
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, p)| p.clone())
+                .unwrap_or_else(|| vec![c64::new(0.0, 0.0); points.len()])
+        };
+        let (pr, ps) = (comp("rail"), comp("slab"));
+        let drop = |name: &str| {
+            tr.components
+                .iter()
+                .position(|(n, _)| n == name)
+                .and_then(|k| tr.dropped_fraction.get(k))
+                .map_or(f64::NAN, |d| 1.0 - d)
+        };
+        let pressures = (0..points.len())
+            .map(|j| [phasor(pr[j]), phasor(wr.pressures[j]), phasor(ps[j])])
+            .collect();
+        // the coarser of the two meshes sets the band's resolution
+        let h = tr
+            .element_size
+            .max((c / f / wo.elements_per_wavelength).min(wo.radius / 6.0));
+        let achieved = c / (b.upper_hz * h);
+        let expected = accuracy::expected_rel_error(achieved);
+        rows.push(BandResult {
+            key: String::new(),
+            band_hz: b.nominal_hz,
+            frequency_hz: f,
+            level: 0,
+            dofs: tr.ndof + wr.ndof,
+            elements_per_wavelength: achieved,
+            elements_per_wavelength_near: achieved,
+            expected_rel_error: expected,
+            resolved: expected <= accuracy::RESOLVED_ERROR,
+            wheel_receptance: phasor(aw),
+            rail_receptance: phasor(ar),
+            force_rms: force,
+            mean_square_velocity,
+            transfer_ratio: [drop("rail"), 1.0 - wr.dropped_fraction, drop("slab")],
+            pressures,
+            build_s: 0.0,
+            factorise_s: tr.solve_s + wr.solve_s,
+            solve_s: 0.0,
+            structure_s,
+            peak_memory_mb: peak_memory_mb(),
+        });
+        reduced.push(ReducedBand {
+            band_hz: b.nominal_hz,
+            track_dofs: tr.ndof,
+            n_kappa: tr.n_kappa,
+            wheel_dofs: wr.ndof,
+            n_orders: wr.n_orders,
+            wheel_energy_left_out: wr.energy_left_out,
+            track_s: tr.solve_s,
+            wheel_s: wr.solve_s,
+        });
+        tracing::info!(
+            "2.5D band {} Hz: track {} DOFs × {} κ in {:.1} s, wheel {} DOFs × {} n in {:.1} s",
+            b.nominal_hz,
+            tr.ndof,
+            tr.n_kappa,
+            tr.solve_s,
+            wr.ndof,
+            wr.n_orders,
+            wr.solve_s
+        );
+    }
+    progress(FeProgress {
+        done: bands.len(),
+        total: bands.len(),
+        to_compute: 0,
+        message: "solved",
+    });
+    let n = bands.len();
+    let mut r = assemble(
+        s,
+        &bands,
+        &receivers,
+        rows,
+        o.track.radius,
+        o.track.ie_order,
+        n,
+        start,
+    )?;
+    r.reduced = reduced;
+    r.radiation = "2.5d".into();
+    Ok(r)
+}
+
+/// The report's description of the reduced radiation and its per-band cost (the section
+/// `report.md` shows in place of the 3-D air domain's).
+pub fn report_section(r: &FeResults) -> String {
+    use std::fmt::Write as _;
+    let mut m = String::new();
+    let _ = writeln!(
+        m,
+        "Radiation: **2.5D + axisymmetric** (`--radiation 2.5d`). Rail and slab: one 2-D \
+         problem per axial wavenumber κ on the half disc of radius {} m about the rail over the \
+         slab top (infinite elements of order {} beyond it; the slab top an infinite rigid \
+         plane; the second rail mirrored). Wheel: one meridian problem per circumferential \
+         order n (spherical infinite elements; the rail below it ignored; the second wheel \
+         mirrored and both reflected in the slab top). Band levels are the levels at each \
+         band's centre frequency.\n",
+        r.radius_m, r.ie_order
+    );
+    let _ = writeln!(
+        m,
+        "| band Hz | track DOFs | κ | wheel DOFs | n | wheel energy left out | track s | wheel s |\n|---|---|---|---|---|---|---|---|"
+    );
+    for b in &r.reduced {
+        let _ = writeln!(
+            m,
+            "| {} | {} | {} | {} | {} | {:.1e} | {:.1} | {:.1} |",
+            b.band_hz,
+            b.track_dofs,
+            b.n_kappa,
+            b.wheel_dofs,
+            b.n_orders,
+            b.wheel_energy_left_out,
+            b.track_s,
+            b.wheel_s
+        );
+    }
+    let _ = writeln!(m);
+    m
+}
+
+/// Per band where the 3-D run `three_d` has at least `min_epw` P2 elements per wavelength:
+/// the reduced path's level minus the 3-D path's per component (rail, wheel, slab, total),
+/// dB, the receivers' energies summed. Rows: (band Hz, [rail, wheel, slab, total]).
+pub fn compare_bands(
+    reduced: &FeResults,
+    three_d: &FeResults,
+    min_epw: f64,
+) -> Vec<(f64, [f64; 4])> {
+    let energy = |b: &BandResult, k: usize| -> f64 {
+        b.pressures
+            .iter()
+            .map(|p| match k {
+                3 => {
+                    (super::complex(p[0]) + super::complex(p[1]) + super::complex(p[2])).norm_sqr()
+                }
+                _ => super::complex(p[k]).norm_sqr(),
+            })
+            .sum()
+    };
+    let mut out = Vec::new();
+    for b3 in three_d
+        .bands
+        .iter()
+        .filter(|b| b.elements_per_wavelength >= min_epw)
+    {
+        let Some(b2) = reduced.bands.iter().find(|b| b.band_hz == b3.band_hz) else {
+            continue;
+        };
+        if b2.pressures.len() != b3.pressures.len() {
+            continue;
+        }
+        let d = [0, 1, 2, 3].map(|k| 10.0 * (energy(b2, k) / energy(b3, k)).log10());
+        out.push((b3.band_hz, d));
+    }
+    out
+}
+
+/// The report's comparison of the two paths ([`compare_bands`]) as a Markdown section.
+pub fn comparison_section(rows: &[(f64, [f64; 4])], min_epw: f64) -> String {
+    use std::fmt::Write as _;
+    let mut m = String::new();
+    let _ = writeln!(
+        m,
+        "\n## 2.5D + axisymmetric against the 3-D air domain\n\nBands where the 3-D mesh has at \
+         least {min_epw} P2 elements per wavelength; level difference (reduced − 3-D) of the \
+         receivers' summed energy, dB, untuned.\n"
+    );
+    let _ = writeln!(
+        m,
+        "| band Hz | rail | wheel | slab | total |\n|---|---|---|---|---|"
+    );
+    for (b, d) in rows {
+        let _ = writeln!(
+            m,
+            "| {b} | {:+.2} | {:+.2} | {:+.2} | {:+.2} |",
+            d[0], d[1], d[2], d[3]
+        );
+    }
+    m
+}
