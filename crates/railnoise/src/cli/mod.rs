@@ -9,6 +9,7 @@ mod run;
 mod run_fe;
 mod run_radiation;
 mod scenario;
+mod slurm;
 mod spectrum;
 mod structure;
 mod surface;
@@ -72,6 +73,8 @@ enum Command {
     Modes(structure::ModesArgs),
     /// The main job: run a scenario (the seed when omitted) and write tables, plots and a report.
     Run(run::RunArgs),
+    /// Write the sbatch scripts of a sharded run: an array job of band shards, then a merge.
+    Slurm(slurm::SlurmArgs),
     /// Evaluate one analytic track model: receptance, mobility and decay rate.
     Track(track::TrackArgs),
     /// Meshes: CHN60 section properties, the seed track and air, Gmsh file summaries.
@@ -103,6 +106,7 @@ pub fn main() -> std::process::ExitCode {
         Command::Receptance(args) => structure::receptance(args),
         Command::Modes(args) => structure::modes(args),
         Command::Run(args) => run::run(args),
+        Command::Slurm(args) => slurm::run(args),
         Command::Track(args) => track::run(args),
         Command::Mesh(cmd) => mesh::run(cmd),
         Command::AxleBox(args) => axle_box::run(args),
