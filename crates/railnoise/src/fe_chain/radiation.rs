@@ -12,6 +12,42 @@
 //! band's upper edge in both reduced models, so every band is meshed to the same resolution
 //! (the scenario's `acoustic_domain.elements_per_wavelength` is the 3-D domain's); DOFs grow
 //! as f² and the κ count as f.
+//!
+//! ## Cost (measured)
+//!
+//! `railnoise run --model fe --radiation 2.5d --json` (release, seed scenario, 36
+//! receivers, 8 P2/λ at each band's upper edge), on this 2-core machine at load 17–19 (the
+//! process got 20–25 % of a core): the FE wheel and track with their Krylov models ≈ 390 s
+//! wall, then per band
+//!
+//! | band Hz | track DOFs | κ | wheel DOFs | n | track s | wheel s |
+//! |---|---|---|---|---|---|---|
+//! | 100 | 2 384 | 283 | 2 046 | 6 | 9.8 | 0.3 |
+//! | 200 | 2 384 | 317 | 2 046 | 5 | 13.6 | 0.3 |
+//! | 400 | 2 384 | 385 | 2 066 | 29 | 16.3 | 0.9 |
+//! | 630 | 2 752 | 465 | 2 807 | 30 | 26.1 | 3.0 |
+//! | 800 | 3 223 | 521 | 3 470 | 29 | 60.8 | 5.8 |
+//! | 1000 | 3 970 | 591 | 4 573 | 19 | 101.8 | 5.0 |
+//! | 1250 | 5 152 | 681 | 6 160 | 20 | 151.8 | 8.1 |
+//!
+//! The κ count is k(L/2 + s_max)·0.6 propagating (s_max = 30.75 m: the 30 m receiver's
+//! mirror) plus (κ_max − k)(L/2)·0.6 evanescent, κ_max ≈ 160–185 rad/m from the 12-decade
+//! cut at the nearest receiver (V1, 0.17 m from the rail): the evanescent part dominates up
+//! to 630 Hz. Projected at 5 kHz: ≈ 31 000 DOFs × ≈ 2 000 κ. **The 5-minute target
+//! for all 18 bands is not reached**: under this load the run did not finish the upper
+//! bands in the session. Levers not yet pulled: fewer evanescent decades where the
+//! structure's spectrum is already negligible (it falls as the FE interpolant's transform,
+//! κ⁻³, beyond the rail's structural wavenumbers ≤ 30 rad/m), a separate far-field
+//! (stationary-phase) evaluation for the 15–30 m receivers so s_max is 7.5 m (4× fewer
+//! propagating κ at 5 kHz), and profiling the per-κ work (RHS transform, receivers).
+//!
+//! # Current limitations
+//!
+//! * Cost above (the 5-minute target not demonstrated).
+//! * The structural response is computed by this path itself: with `--compare-3d` the 3-D
+//!   run computes it again (once per band per path, not shared across the two paths).
+//! * The limitations of [`crate::radiation_2p5d`] (slab-top baffle) and
+//!   [`crate::radiation_axisym`] (rail below the wheel ignored).
 
 use std::path::Path;
 use std::time::Instant;
