@@ -138,6 +138,8 @@ pub fn run(
             run_fe(scenario, base, Some(out), &a.options(), &progress)?
         }
         railnoise::scenario::RadiationChoice::TwoPointFiveD => {
+            // the 3-D path creates OUT with its store; this one writes only the tables
+            std::fs::create_dir_all(out)?;
             super::run_radiation::run_reduced(scenario, base, a.wheel_h, a.rail_h, &progress)?
         }
     };
