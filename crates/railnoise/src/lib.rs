@@ -143,6 +143,7 @@ pub mod output;
 pub mod pipeline;
 pub mod plots;
 pub mod radiation_2p5d;
+pub mod radiation_axisym;
 pub mod scenario;
 pub mod shard;
 pub mod stages;

@@ -9,6 +9,7 @@ mod receptance_periodic;
 mod run;
 mod run_aero;
 mod run_fe;
+mod run_radiation;
 mod scenario;
 mod slurm;
 mod spectrum;

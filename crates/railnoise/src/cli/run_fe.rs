@@ -49,6 +49,16 @@ pub struct FeArgs {
     /// fastener span; the report then compares both with the analytic track).
     #[arg(long, value_enum)]
     track: Option<FeTrackModel>,
+    /// FE chain: radiation model (overrides the scenario's `acoustic_domain.radiation`): 3d
+    /// (the air domain with infinite elements; resolves the low bands) or 2.5d (2.5D track
+    /// and axisymmetric wheel at 8 P2 elements per wavelength in every band to 5 kHz).
+    #[arg(long, value_enum)]
+    radiation: Option<railnoise::scenario::RadiationChoice>,
+    /// FE chain, with --radiation 2.5d: also run the 3-D air domain (its tables in
+    /// <out>/3d/) and add the two paths side by side, per component, to report.md in the
+    /// bands where the 3-D mesh has at least 6 P2 elements per wavelength.
+    #[arg(long)]
+    compare_3d: bool,
 }
 
 impl FeArgs {
@@ -165,11 +175,24 @@ pub fn run(
     // the rolling chain's artifact keys do not depend on the aero settings
     let mut rolling_s = scenario.clone();
     rolling_s.aero = Default::default();
-    let r = run_fe(&rolling_s, base, Some(out), &a.options(), &progress)?;
+    let radiation = a.radiation.unwrap_or(scenario.acoustic_domain.radiation);
+    let r = match radiation {
+        railnoise::scenario::RadiationChoice::ThreeD => {
+            run_fe(&rolling_s, base, Some(out), &a.options(), &progress)?
+        }
+        railnoise::scenario::RadiationChoice::TwoPointFiveD => {
+            // the 3-D path creates OUT with its store; this one writes only the tables
+            std::fs::create_dir_all(out)?;
+            super::run_radiation::run_reduced(&rolling_s, base, a.wheel_h, a.rail_h, &progress)?
+        }
+    };
     bar.finish_and_clear();
     // the analytic path on the same scenario, for the side-by-side report
     let analytic = run_rolling(scenario, base, &mut Writer::new(None)?)?;
     let files = report::write_all(out, &r, Some(&analytic), &scenario.title)?;
+    if a.compare_3d && radiation == railnoise::scenario::RadiationChoice::TwoPointFiveD {
+        super::run_radiation::compare_3d(scenario, base, out, &r, &a.options(), &progress)?;
+    }
     let aero_line = if scenario.aero.enabled {
         Some(super::run_aero::run(scenario, out, &a.options(), &r)?)
     } else {

@@ -146,6 +146,9 @@ pub struct AcousticDomain {
     /// "mumps-out-of-core" (both need a build with `--features mumps`).
     #[serde(default, skip_serializing_if = "AcousticSolverChoice::is_default")]
     pub solver: AcousticSolverChoice,
+    /// The FE chain's radiation model: "3d" (default) or "2.5d".
+    #[serde(default, skip_serializing_if = "super::RadiationChoice::is_three_d")]
+    pub radiation: super::RadiationChoice,
 }
 
 /// Large-eddy simulation of the near-field flow.
@@ -271,6 +274,7 @@ impl crate::Scenario {
                 max_element_size: 0.05,
                 elements_per_wavelength: 10.0,
                 solver: AcousticSolverChoice::Faer,
+                radiation: Default::default(),
             },
             les: Les {
                 inlet_speed_kmh: 350.0,
