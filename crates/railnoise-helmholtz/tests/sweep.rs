@@ -49,8 +49,12 @@ fn interrupted_sweep_resumes_without_recomputing() {
         write!(f, "{{\"frequency_hz\": 3").unwrap();
     }
     let store = ResultsFile::open(&path).unwrap();
+    // The sweep is parallel: how many of the other three finished before the failure stopped
+    // it depends on the scheduling (none, on a loaded machine), but the failed one is never
+    // kept and the cut line is dropped.
     let before = store.records().len();
-    assert!((1..=3).contains(&before));
+    assert!(before <= 3, "{before} records kept");
+    assert!(store.records().iter().all(|r| r.frequency_hz != 160.0));
     let calls = AtomicUsize::new(0);
     let last = AtomicUsize::new(0);
     let all = run_sweep(
