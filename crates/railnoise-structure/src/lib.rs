@@ -138,6 +138,31 @@
 //! "converged" band by band; at 200 Hz (decay ~4 dB/m) 4 spans are within
 //! 1 dB.
 //!
+//! **Where the gap comes from (issue #19, item 4): the finite model's
+//! ends, not the periodic path.** The symmetric ends (u_x = 0, free shear)
+//! are mirror planes at mid-span, so the N-span model *is* the infinite
+//! track loaded at every x = m·N·L: its receptance is Σ_m a_∞(m·N·L), the
+//! periodic track's rail-top transfer receptances over the images. Summing
+//! them reproduces the finite model from the periodic path alone (rigid
+//! rail, coarse section; test
+//! `finite_model_is_the_periodic_track_plus_the_images_of_its_symmetric_ends`,
+//! release): 2 spans at 1000 Hz, infinite track alone −19.28 dB from the
+//! finite model, with the images +0.63 dB; 8 spans at 400 Hz, −2.48 dB →
+//! +0.19 dB. Where the images die before they return (rail loss factor 1,
+//! decay 1.7–6.8 dB/m), 8 spans equal the periodic answer within 0.11 dB at
+//! 500–2000 Hz (`heavily_damped_finite_track_equals_the_periodic_track`):
+//! that residual is the two models' own difference (their rail meshes along
+//! x subdivide the gaps between pads differently). The Brillouin-zone
+//! integral converges to the exact (cyclic-reduction) answer on the solid
+//! cell: trapezoid errors 0.74, 0.21, 0.028, 3.2·10⁻⁴ at 16/32/64/128 κ
+//! points at 1000 Hz, geometric at 0.934 per point
+//! (`solid_cell_floquet_quadrature_converges_to_the_exact_response`); the
+//! damping (rail η 0.02, pad viscous damping) keeps every Bloch wave off the
+//! real axis (the cyclic reduction stops with an error otherwise). So the
+//! periodic answer is the reference, and the 6.6 dB is physics of the
+//! finite model: a track loaded every N·L, whose images come back at ~1
+//! dB/m decay.
+//!
 //! ## Cost
 //!
 //! Assembly is O(cells) and parallel. A direct sparse complex LU of a slender

@@ -27,6 +27,13 @@ fn rigid_rail(section: f64) -> TrackParameters {
     }
 }
 
+/// The coarse rigid-rail cell (section 0.06 m), built once for the tests that share it
+/// (its assembly and symbolic analysis are most of a CI test's time).
+fn coarse_cell() -> &'static PeriodicTrack {
+    static CELL: std::sync::OnceLock<PeriodicTrack> = std::sync::OnceLock::new();
+    CELL.get_or_init(|| PeriodicTrack::seed(&rigid_rail(0.06), FastenerLayout::Springs(4)).unwrap())
+}
+
 #[test]
 fn beam_cell_matches_closed_form_floquet_solution() {
     let beam = PeriodicBeam::default();
@@ -101,7 +108,7 @@ fn floquet_trapezoid_converges_geometrically_at_the_least_decaying_wave_rate() {
 
 #[test]
 fn condensed_bloch_response_equals_the_direct_bloch_operator_solve() {
-    let t = PeriodicTrack::seed(&rigid_rail(0.06), FastenerLayout::Springs(4)).unwrap();
+    let t = coarse_cell();
     let dof = t.rail_top_dof(-0.5 * t.length()).unwrap();
     let f = t.unit_load(dof).unwrap();
     let cases: &[(f64, f64)] = if slow() {
@@ -146,7 +153,13 @@ fn solid_rigid_rail_against_discrete_timoshenko() {
     } else {
         (0.06, &[700.0], 3.0)
     };
-    let t = PeriodicTrack::seed(&rigid_rail(section), FastenerLayout::Springs(4)).unwrap();
+    let fine;
+    let t = if section == 0.06 {
+        coarse_cell()
+    } else {
+        fine = PeriodicTrack::seed(&rigid_rail(section), FastenerLayout::Springs(4)).unwrap();
+        &fine
+    };
     eprintln!("cell dofs {} face {}", t.cell.n_dofs(), t.cell.n_face());
     let rail = RailBeam {
         youngs_modulus: 2.1e11,
@@ -194,7 +207,7 @@ fn solid_rigid_rail_against_discrete_timoshenko() {
 #[test]
 fn pinned_pinned_frequency_matches_timoshenko() {
     use railnoise_structure::TimoshenkoBeam;
-    let t = PeriodicTrack::seed(&rigid_rail(0.06), FastenerLayout::Springs(4)).unwrap();
+    let t = coarse_cell();
     let fpp = t.pinned_pinned_frequency(900.0).unwrap();
     let e = 2.1e11;
     let b = TimoshenkoBeam::new(e, e / 2.6, 7850.0, 7.745e-3, 3.217e-5, 0.4, 0.65).unwrap();
@@ -232,7 +245,7 @@ fn error_variants() {
         ),
         Err(StructureError::PeriodicFaces { .. })
     ));
-    let t = PeriodicTrack::seed(&rigid_rail(0.06), FastenerLayout::Springs(4)).unwrap();
+    let t = coarse_cell();
     assert!(matches!(
         t.rail_top_dof(1.0),
         Err(StructureError::OutOfRange { .. })
@@ -311,4 +324,263 @@ fn finite_spans_converge_to_the_periodic_track() {
     }
     // more spans, closer to the infinite track
     assert!(worst[3] < worst[0], "{worst:?}");
+}
+
+/// Where the waves die before the model's ends the finite model must be the infinite track:
+/// with a rail loss factor of 1 and 8 spans (5.2 m round trip to the symmetric ends and
+/// back), the wave reflected at the ends returns tens of dB down,
+/// and the finite mid-span receptance matches the periodic (exact) one within 0.2–0.3 dB.
+/// This separates the two suspects of the 6.6 dB gap at the seed's damping: an error in the
+/// periodic path would stay; the finite model's standing waves vanish.
+#[test]
+fn heavily_damped_finite_track_equals_the_periodic_track() {
+    // Slow only: 2 spans at η = 1 (the largest loss factor allowed) are still 2.3 dB off at
+    // 1250 Hz (the images return only ~5 dB down), so the check needs 8 spans. The CI
+    // variant of this question is the images test below.
+    if !slow() {
+        eprintln!("skipped: set RAILNOISE_SLOW_TESTS=1");
+        return;
+    }
+    use railnoise_structure::SeedStructure;
+    let mut p = rigid_rail(0.06);
+    let (spans, eta, freqs, tol_db): (usize, f64, &[f64], f64) =
+        (8, 1.0, &[500.0, 800.0, 1250.0, 2000.0], 0.2);
+    p.rail = ElasticMaterial::new("rail", 2.1e11, 0.3, 7850.0, eta).unwrap();
+    let t = PeriodicTrack::seed(&p, FastenerLayout::Springs(4)).unwrap();
+    let per = t
+        .point_receptance(freqs, -0.5 * t.length(), FloquetMethod::Exact)
+        .unwrap();
+    let s = SeedStructure::track_with_layout(
+        &TrackParameters { spans, ..p.clone() },
+        FastenerLayout::Springs(4),
+    )
+    .unwrap();
+    let fin = s.point_receptance(freqs, None, || {}).unwrap();
+    for ((f, a), b) in freqs.iter().zip(&fin.points).zip(&per.points) {
+        let db = 20.0 * (a.magnitude / b.magnitude).log10();
+        let decay = if slow() {
+            t.bloch_waves(*f).unwrap()[0].decay_db_per_m
+        } else {
+            f64::NAN
+        };
+        eprintln!(
+            "{f} Hz, {spans} spans, η {eta}: {db:+.3} dB vs periodic; least decay {decay:.3} dB/m"
+        );
+        assert!(db.abs() < tol_db, "{f} Hz: {db} dB");
+    }
+}
+
+/// The seed's slab track with the CLI's mesh (rail h 0.1 m, section 0.03 m, slab 0.3 m,
+/// four springs per pad): the chain's `fe-8-span` and `periodic` models.
+fn seed_slab_track(spans: usize) -> TrackParameters {
+    use railnoise_structure::SlabLayer;
+    let concrete = |name: &str, e: f64, rho: f64, eta: f64| {
+        ElasticMaterial::new(name, e, 0.2, rho, eta).unwrap()
+    };
+    TrackParameters {
+        rail: ElasticMaterial::new("rail", 2.1e11, 0.3, 7850.0, 0.02).unwrap(),
+        fastener_stiffness: 6e7,
+        fastener_damping: 1e4,
+        spacing: 0.65,
+        spans,
+        foundation: Foundation::Slab {
+            slab: SlabLayer {
+                material: concrete("slab", 3.57e10, 2500.0, 0.02),
+                width: 2.55,
+                thickness: 0.20,
+            },
+            mortar: SlabLayer {
+                material: concrete("mortar", 7e9, 1800.0, 0.1),
+                width: 2.55,
+                thickness: 0.03,
+            },
+            base_plate: SlabLayer {
+                material: concrete("base plate", 3.65e10, 2500.0, 0.02),
+                width: 2.95,
+                thickness: 0.30,
+            },
+        },
+        element_size: 0.1,
+        section_element_size: 0.03,
+        slab_element_size: 0.3,
+    }
+}
+
+/// The measurement of `docs/performance.md` and the manual (release, ~15 min on 2 shared
+/// cores): the seed slab track's mid-span receptance over 21 third-octave bands
+/// (100 Hz–10 kHz) from the periodic cell and from the finite model of 2, 4, 8 and 16
+/// spans, their cost and DOFs in the same run, and the spans each band needs for 1 dB.
+/// `RAILNOISE_MEASURE=1 cargo test --release -p railnoise-structure --test periodic
+/// seed_slab_track_spans_against_the_periodic_track -- --nocapture`
+#[test]
+fn seed_slab_track_spans_against_the_periodic_track() {
+    if std::env::var("RAILNOISE_MEASURE").is_err() {
+        eprintln!("skipped: set RAILNOISE_MEASURE=1 (release)");
+        return;
+    }
+    use railnoise_rolling::track::{en15461_decay_rate, en15461_positions};
+    use railnoise_structure::SeedStructure;
+    let bands: Vec<f64> = (0..21)
+        .map(|i| 100.0 * 10f64.powf(i as f64 / 10.0))
+        .collect();
+    let tm = std::time::Instant::now();
+    let t = PeriodicTrack::seed(&seed_slab_track(1), FastenerLayout::Springs(4)).unwrap();
+    let build = tm.elapsed();
+    let positions = en15461_positions(t.length());
+    let tm = std::time::Instant::now();
+    let rows = t
+        .transfer(&bands, -0.5 * t.length(), &positions, FloquetMethod::Exact)
+        .unwrap();
+    let sweep = tm.elapsed();
+    eprintln!(
+        "periodic cell: {} DOFs ({} per face); build {build:.1?}, 21 bands {sweep:.1?}",
+        t.cell.n_dofs(),
+        t.cell.n_face()
+    );
+    let per: Vec<f64> = rows.iter().map(|r| r[0].norm()).collect();
+    let decay: Vec<f64> = rows
+        .iter()
+        .map(|r| en15461_decay_rate(&positions, r))
+        .collect();
+    let span_counts = [2usize, 4, 8, 16];
+    let mut db = Vec::new();
+    for &spans in &span_counts {
+        let tm = std::time::Instant::now();
+        let s =
+            SeedStructure::track_with_layout(&seed_slab_track(spans), FastenerLayout::Springs(4))
+                .unwrap();
+        let built = tm.elapsed();
+        let fin = s.point_receptance(&bands, None, || {}).unwrap();
+        let d: Vec<f64> = fin
+            .points
+            .iter()
+            .zip(&per)
+            .map(|(a, b)| 20.0 * (a.magnitude / b).log10())
+            .collect();
+        eprintln!(
+            "{spans} spans: {} DOFs, build {built:.1?}, Krylov model + 21 bands {:.1?}",
+            s.n_dofs(),
+            tm.elapsed() - built
+        );
+        db.push(d);
+    }
+    eprintln!("| band Hz | periodic |a_r| m/N | decay dB/m | 2 | 4 | 8 | 16 spans (dB vs periodic) | spans for 1 dB |");
+    let mut worst = [0.0f64; 4];
+    for (i, f) in bands.iter().enumerate() {
+        // the fewest spans within 1 dB from there on
+        let need = (0..span_counts.len())
+            .find(|&k| (k..span_counts.len()).all(|j| db[j][i].abs() <= 1.0))
+            .map_or("> 16".to_string(), |k| span_counts[k].to_string());
+        eprintln!(
+            "| {f:.0} | {:.3e} | {:.2} | {:+.2} | {:+.2} | {:+.2} | {:+.2} | {need} |",
+            per[i], decay[i], db[0][i], db[1][i], db[2][i], db[3][i]
+        );
+        for k in 0..4 {
+            worst[k] = worst[k].max(db[k][i].abs());
+        }
+    }
+    eprintln!("worst |ΔdB| per span count {span_counts:?}: {worst:?}");
+    assert!(decay.iter().all(|d| *d > 0.0), "{decay:?}");
+    let mean = |k: usize| db[k].iter().map(|d| d.abs()).sum::<f64>() / bands.len() as f64;
+    assert!(
+        mean(3) < mean(0),
+        "mean |ΔdB| 16 spans {} vs 2 spans {}",
+        mean(3),
+        mean(0)
+    );
+}
+
+/// The inverse Floquet transform of the solid cell converges to the exact (cyclic
+/// reduction) answer at 500–2000 Hz: the trapezoid error at the mid-span rail top falls
+/// geometrically with the κ points (a ring of N spans: the images N spans away). So the
+/// exact path, the chain's default, is the limit of the Brillouin-zone integral there too.
+#[test]
+fn solid_cell_floquet_quadrature_converges_to_the_exact_response() {
+    let t = coarse_cell();
+    let dof = t.rail_top_dof(-0.5 * t.length()).unwrap();
+    let freqs: &[f64] = if slow() {
+        &[500.0, 1000.0, 2000.0]
+    } else {
+        &[1000.0]
+    };
+    let load = t.unit_load(dof).unwrap();
+    let r = t.cell.reduction.reduced(dof).unwrap();
+    for &f in freqs {
+        // one condensation, then each rule on it
+        let c = t.cell.condense(f, std::slice::from_ref(&load)).unwrap();
+        let exact = t.cell.infinite(&c, 0).unwrap();
+        let a = t.cell.span_response(&c, &exact, 0, 0).unwrap()[r];
+        let errs: Vec<f64> = [16usize, 32, 64, 128]
+            .iter()
+            .map(|&n| {
+                let fl = t.cell.floquet(&c, 0, n).unwrap();
+                (t.cell.span_response(&c, &fl, 0, 0).unwrap()[r] - a).norm() / a.norm()
+            })
+            .collect();
+        let rate = (errs[3] / errs[1]).powf(1.0 / 96.0);
+        eprintln!(
+            "{f} Hz: trapezoid errors at 16/32/64/128 points {errs:?}, ratio per point {rate:.4}"
+        );
+        assert!(errs[3] < errs[2] && errs[2] < errs[1], "{f} Hz: {errs:?}");
+        assert!(errs[3] < 1e-3, "{f} Hz: {errs:?}");
+    }
+}
+
+/// The finite model's symmetric ends (u_x = 0, free shear) are mirror planes at mid-span, so
+/// the N-span model is the infinite track loaded at every x = m·N·L (the images of the
+/// contact): its point receptance is exactly Σ_m a_∞(m·N·L), the periodic track's rail-top
+/// transfer receptances summed over the images. At the seed's damping this reproduces the
+/// finite model's standing-wave dips and peaks (the 6.6 dB above 400 Hz) from the periodic
+/// path alone: the gap is the finite model's images, and the periodic answer is the
+/// infinite track's.
+#[test]
+fn finite_model_is_the_periodic_track_plus_the_images_of_its_symmetric_ends() {
+    use railnoise_structure::SeedStructure;
+    let (spans, freqs): (usize, &[f64]) = if slow() {
+        (8, &[400.0, 814.0, 1149.0])
+    } else {
+        (2, &[1000.0])
+    };
+    let t = coarse_cell();
+    let l = t.length();
+    let period = spans as f64 * l;
+    // images out to ≥ 150 m: at ≥ 0.5 dB/m they are 75 dB down
+    let m_max = (150.0 / period).ceil() as i64;
+    let distances: Vec<f64> = (-m_max..=m_max).map(|m| m as f64 * period).collect();
+    let a = t
+        .transfer(freqs, -0.5 * l, &distances, FloquetMethod::Exact)
+        .unwrap();
+    let s = SeedStructure::track_with_layout(
+        &TrackParameters {
+            spans,
+            ..rigid_rail(0.06)
+        },
+        FastenerLayout::Springs(4),
+    )
+    .unwrap();
+    let fin = s.point_receptance(freqs, None, || {}).unwrap();
+    for (i, f) in freqs.iter().enumerate() {
+        let centre = m_max as usize;
+        let images: c64 = a[i].iter().sum();
+        let alone = a[i][centre];
+        let fe = c64::new(fin.points[i].re, fin.points[i].im);
+        let db = |x: c64| 20.0 * (x.norm() / fe.norm()).log10();
+        eprintln!(
+            "{f} Hz, {spans} spans: infinite track {:+.2} dB, with the images {:+.3} dB from \
+             the finite model (phase {:+.4} rad)",
+            db(alone),
+            db(images),
+            (images / fe).arg()
+        );
+        // The images close the gap to the two models' own difference (their meshes along x
+        // differ between the pads; 0.1 dB where the images are negligible, see
+        // `heavily_damped_finite_track_equals_the_periodic_track`). Measured (release):
+        // 2 spans at 1000 Hz −19.28 → +0.63 dB, 8 spans at 400 Hz −2.48 → +0.19 dB.
+        assert!(
+            db(images).abs() < 0.1 * db(alone).abs() && db(images).abs() < 1.0,
+            "{f} Hz: {} dB with the images, {} dB without",
+            db(images),
+            db(alone)
+        );
+    }
 }
