@@ -211,6 +211,10 @@
 //!   sparse solve with 2n_f right-hand sides and ~15 dense n_f³ doubling
 //!   steps, so the periodic sweep is slower per frequency than the cached
 //!   Krylov sweep of the 8-span model (it has no Krylov model of its own).
+//!   Measured (release, loaded, same run): the seed slab-track cell, 7 264
+//!   DOFs with n_f = 788, 21 bands in 1 551 s against the 2-span model's
+//!   Krylov model + 21 bands in 36 s and 4 spans' in 80 s
+//!   (`RAILNOISE_MEASURE=1`, test `seed_slab_track_spans_against_the_periodic_track`).
 //!   The Floquet trapezoid rule needs ln(1/tol)/(|Im κ₁| L) points, far too
 //!   many for the lightly damped lateral waves; it is there to show the
 //!   transform and its rate, the exact condensation is the default. The FE
