@@ -9,6 +9,7 @@ use railnoise_core::c64;
 /// Which MPI ranks share one MUMPS system.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum MumpsRanks {
     /// Each process solves its own system alone (MPI_COMM_SELF): ranks that split
     /// bands between them, or a run without `mpirun`.

@@ -154,6 +154,7 @@ impl VelocitySeries for OpenFoamCase {
 
 /// The internal field of a `volVectorField` file.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Field {
     /// `internalField uniform (a b c);`
     Uniform([f64; 3]),

@@ -10,6 +10,7 @@ use crate::external::{check_constant_step, VelocitySeries};
 
 /// Where the velocity array lives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Association {
     /// Cell data if the file has it, else point data.
     Auto,

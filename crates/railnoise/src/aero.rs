@@ -124,6 +124,7 @@ pub mod report;
 
 /// Errors of the aero stage.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum AeroError {
     /// The source region is not inside the acoustic domain.
     #[error(

@@ -44,6 +44,7 @@ pub const COST_EXPONENT: f64 = 2.0;
 
 /// Errors of a shard specification.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[non_exhaustive]
 pub enum ShardError {
     /// `--shard` is not `I/N` with `0 ≤ I < N ≤ MAX_SHARDS`, nor `auto`.
     #[error(

@@ -185,6 +185,7 @@ pub fn run(
             std::fs::create_dir_all(out)?;
             super::run_radiation::run_reduced(&rolling_s, base, a.wheel_h, a.rail_h, &progress)?
         }
+        other => return Err(format!("radiation model {other:?} is not supported by run").into()),
     };
     bar.finish_and_clear();
     // the analytic path on the same scenario, for the side-by-side report

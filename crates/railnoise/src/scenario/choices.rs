@@ -23,6 +23,7 @@ pub enum ModelChoice {
 /// `acoustic_domain.radiation` (and `railnoise run --model fe --radiation`): how the FE
 /// chain's surface vibration becomes sound.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[non_exhaustive]
 pub enum RadiationChoice {
     /// The 3-D air domain with infinite elements (resolves the low bands only).
     #[default]
@@ -71,6 +72,7 @@ impl TrackModelChoice {
 #[derive(
     Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
 )]
+#[non_exhaustive]
 pub enum FeTrackModel {
     /// The finite model of `slab_track.spans` fastener spans with symmetric ends (the seed's 8).
     #[default]
@@ -96,6 +98,7 @@ impl FeTrackModel {
 /// `track.contact`: where the wheel–rail contact sits in the fastener span.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum ContactPosition {
     /// Mid-way between two fasteners.
     #[default]
@@ -270,6 +273,7 @@ impl From<ContactFilterChoice> for String {
 /// `acoustic_domain.solver`: the sparse direct solver of the acoustic FE systems.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum AcousticSolverChoice {
     /// faer's sparse LU, in RAM (pure Rust): the default.
     #[default]
