@@ -58,7 +58,7 @@ impl PointLocator {
     }
 
     /// The cell (block, index in block) and reference coordinates of `x`, if inside the mesh
-    /// (or within [`BOUNDARY_TOLERANCE`] of a curved boundary cell).
+    /// (or within 10⁻⁶ of the cell size of a curved boundary cell).
     pub fn locate(&self, _space: &FeSpace, x: [f64; 3]) -> Option<((usize, usize), [f64; 3])> {
         let loc = match self.inner.locate(x) {
             Some(l) => l,
