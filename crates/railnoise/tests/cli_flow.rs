@@ -111,3 +111,18 @@ fn a_bad_les_grid_setting_is_one_line_and_a_failure() {
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.contains("les.grid.frame"), "{err}");
 }
+
+#[test]
+fn flow_options_of_verify_cylinder_need_re() {
+    // without --re the acoustic cylinder runs: a flow option must not be silently ignored
+    for args in [["--t-end", "0"], ["--cells-per-diameter", "1"]] {
+        let out = railnoise()
+            .args(["verify", "cylinder"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--re"), "{err}");
+    }
+}

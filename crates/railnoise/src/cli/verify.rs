@@ -99,10 +99,10 @@ pub struct CylinderArgs {
     #[arg(long)]
     re: Option<f64>,
     /// Flow case: cells across the diameter.
-    #[arg(long = "cells-per-diameter", default_value_t = 16)]
+    #[arg(long = "cells-per-diameter", default_value_t = 16, requires = "re")]
     cells_per_diameter: usize,
     /// Flow case: simulated time in D/U (the last half is analysed).
-    #[arg(long = "t-end", default_value_t = 100.0)]
+    #[arg(long = "t-end", default_value_t = 100.0, requires = "re")]
     t_end: f64,
     #[command(flatten)]
     acoustic: super::verify_acoustic::AcousticArgs,
