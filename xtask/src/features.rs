@@ -10,6 +10,9 @@
 use std::path::Path;
 use std::process::Command;
 
+/// Features that link system libraries, skipped unless `RAILNOISE_FEATURE_CHECK_SYSTEM=1`.
+pub const SYSTEM_FEATURES: [&str; 2] = ["mumps", "mpi"];
+
 /// One `cargo check` invocation: crate and `--features` (empty: none).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Combination {
@@ -83,7 +86,28 @@ pub fn run(root: &Path) -> Result<(), String> {
     }
     let value: serde_json::Value =
         serde_json::from_slice(&meta.stdout).map_err(|e| format!("cargo metadata: {e}"))?;
-    let combos = combinations(&value)?;
+    // `mumps` and `mpi` link system libraries (Debian libmumps-dev, libopenmpi-dev,
+    // libclang-dev) that a fresh machine lacks; `.ci/features.sh` installs and tests them.
+    // They are checked here only when asked.
+    let with_system = std::env::var_os("RAILNOISE_FEATURE_CHECK_SYSTEM").is_some_and(|v| v == "1");
+    let combos: Vec<Combination> = combinations(&value)?
+        .into_iter()
+        .filter(|c| {
+            let system = c
+                .feature
+                .as_deref()
+                .is_some_and(|f| SYSTEM_FEATURES.contains(&f));
+            if system && !with_system {
+                eprintln!(
+                    "feature-check: {} --features {}: skipped (needs system libraries; \
+                     RAILNOISE_FEATURE_CHECK_SYSTEM=1 checks it)",
+                    c.package,
+                    c.feature.as_deref().unwrap_or_default()
+                );
+            }
+            with_system || !system
+        })
+        .collect();
     let mut failed = Vec::new();
     for c in &combos {
         let mut cmd = Command::new(&cargo);
