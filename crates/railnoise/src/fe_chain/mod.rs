@@ -497,6 +497,27 @@ fn air_levels(
     Ok((mesh0, g, levels, est))
 }
 
+/// The area-weighted mean square of the normal velocity over face set `set` of `st` for the
+/// displacement `u` at `f` Hz (0 for an empty set): the surface velocity level of the tables.
+pub(crate) fn surface_mean_square_velocity(
+    st: &SeedStructure,
+    set: &str,
+    f: f64,
+    u: &[c64],
+) -> Result<f64, FeChainError> {
+    let faces = st.face_normal_velocities(set, f, u)?;
+    let a: f64 = faces.iter().map(|x| x.area).sum();
+    Ok(if a > 0.0 {
+        faces
+            .iter()
+            .map(|x| x.normal_velocity.norm_sqr() * x.area)
+            .sum::<f64>()
+            / a
+    } else {
+        0.0
+    })
+}
+
 /// FNV-1a, 64 bit: the content hash of the aero stage's band files (the rolling bands are
 /// keyed by SHA-256 in the artifact store).
 pub fn fnv1a(bytes: &[u8]) -> u64 {
@@ -1104,18 +1125,8 @@ fn run_bands(
         let force = r_ms[i].sqrt() / sum.norm();
         let uw = st.wheel.harmonic_displacement(f, c64::new(force, 0.0))?;
         let ut = tb.displacement(c64::new(-force, 0.0));
-        let ms = |st: &SeedStructure, set: &str, u: &[c64]| -> Result<f64, FeChainError> {
-            let faces = st.face_normal_velocities(set, f, u)?;
-            let a: f64 = faces.iter().map(|x| x.area).sum();
-            Ok(if a > 0.0 {
-                faces
-                    .iter()
-                    .map(|x| x.normal_velocity.norm_sqr() * x.area)
-                    .sum::<f64>()
-                    / a
-            } else {
-                0.0
-            })
+        let ms = |st: &railnoise_structure::SeedStructure, set: &str, u: &[c64]| {
+            surface_mean_square_velocity(st, set, f, u)
         };
         let mean_square_velocity = [
             ms(&st.wheel, "wheel_surface", &uw)?,

@@ -167,21 +167,8 @@ pub fn run_reduced(
         let force = r_ms[i].sqrt() / (aw + ar + c64::new(s.contact.receptance, 0.0)).norm();
         let uw = wheel.harmonic_displacement(f, c64::new(force, 0.0))?;
         let ut = track.harmonic_displacement(f, c64::new(-force, 0.0))?;
-        let ms = |st: &railnoise_structure::SeedStructure,
-                  set: &str,
-                  u: &[c64]|
-         -> Result<f64, FeChainError> {
-            let faces = st.face_normal_velocities(set, f, u)?;
-            let a: f64 = faces.iter().map(|x| x.area).sum();
-            Ok(if a > 0.0 {
-                faces
-                    .iter()
-                    .map(|x| x.normal_velocity.norm_sqr() * x.area)
-                    .sum::<f64>()
-                    / a
-            } else {
-                0.0
-            })
+        let ms = |st: &railnoise_structure::SeedStructure, set: &str, u: &[c64]| {
+            super::surface_mean_square_velocity(st, set, f, u)
         };
         let mean_square_velocity = [
             ms(&wheel, "wheel_surface", &uw)?,
