@@ -126,3 +126,16 @@ fn flow_options_of_verify_cylinder_need_re() {
         assert!(err.contains("--re"), "{err}");
     }
 }
+
+#[test]
+fn verify_tgv_refuses_an_end_time_past_the_dns_reference() {
+    let out = railnoise()
+        .args([
+            "verify", "tgv", "--n", "4", "--t-end", "23090", "--dt", "0.5",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--t-end") && err.contains("(0, 20]"), "{err}");
+}

@@ -134,7 +134,7 @@ proptest! {
         let args: Vec<String> = match cmd {
             0 => vec!["bands".into(), "--from".into(), a.clone(), "--to".into(), b.clone()],
             1 => vec!["track".into(), fixture.into(), "--freq".into(), a.clone()],
-            // A long but valid run is not a hang: keep the step count small where valid.
+            // --t-end is at most 20 (the DNS span), so with dt 0.5 a valid run is at most 40 steps.
             2 => vec!["verify".into(), "tgv".into(), "--n".into(), "4".into(), "--t-end".into(), a.clone(), "--dt".into(), "0.5".into()],
             5 => vec!["verify".into(), "tgv".into(), "--n".into(), "4".into(), "--t-end".into(), "1".into(), "--dt".into(), b.clone()],
             3 => vec!["receptance".into(), "rail".into(), "--from".into(), a.clone(), "--to".into(), "1e9".into()],

@@ -26,7 +26,7 @@ pub struct TgvArgs {
     /// Reynolds number (ν = 1/Re).
     #[arg(long, default_value_t = 1600.0)]
     re: f64,
-    /// End time.
+    /// End time, at most 20 (the span of the DNS reference).
     #[arg(long = "t-end", default_value_t = 10.0)]
     t_end: f64,
     /// Time step.
@@ -37,10 +37,14 @@ pub struct TgvArgs {
     json: bool,
 }
 
+/// The DNS reference (`tgv_re1600_dns.csv`) ends at t = 19.99: a verification run past it
+/// has nothing to be compared with, and a typo in `--t-end` would run for hours.
+const TGV_T_END_MAX: f64 = 20.0;
+
 pub fn tgv(a: TgvArgs) -> CliResult {
     check_count("--n", a.n as f64, 4, 1024)?;
     check_positive("--re", a.re)?;
-    check_positive("--t-end", a.t_end)?;
+    railnoise_core::check_positive_max("--t-end", a.t_end, TGV_T_END_MAX)?;
     check_range("--dt", a.dt, f64::MIN_POSITIVE, a.t_end)?;
     check_range("--t-end / --dt (steps)", (a.t_end / a.dt).round(), 1.0, 1e6)?;
     let steps = (a.t_end / a.dt).round().max(1.0) as u64;
