@@ -6,6 +6,7 @@
 //! Under `mpirun -np R` (MUMPS only) all ranks factorise the one system together,
 //! each passing its share of the entries. Unless `--no-check`, faer's LU solves the
 //! same system and the example exits non-zero when they differ by more than 1e-10.
+//! Each rank prints its peak RSS (VmHWM) before the check.
 //! Without the `mumps` feature it says so and exits 0.
 
 #[cfg(not(feature = "mumps"))]
@@ -65,6 +66,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         let _ = t;
     }
+    // Each rank's own peak (for `mpirun`, `/usr/bin/time -v` sees only the largest process)
+    if let Some(kb) = peak_rss_kib() {
+        println!(
+            "mumps_ranks: rank {rank}/{size} peak RSS {:.2} GB (VmHWM) before the check",
+            kb as f64 * 1024.0 / 1e9
+        );
+    }
     if check {
         let mut lu = SparseLu::<c64>::new().with_parallelism(Par::Seq);
         lu.analyse(cube.pattern())?;
@@ -84,4 +92,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     Ok(())
+}
+
+/// The process's peak resident set (Linux `/proc/self/status` VmHWM, KiB); `None` elsewhere.
+#[cfg(feature = "mumps")]
+fn peak_rss_kib() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }
