@@ -19,6 +19,9 @@ pub fn workspace_root() -> PathBuf {
 pub fn run(root: &Path) -> Result<(), String> {
     let mut problems = Vec::new();
     let crates = root.join("crates");
+    let table = std::fs::read_to_string(root.join("docs/architecture.md"))
+        .map(|text| dependency_table(&text))
+        .map_err(|e| format!("docs/architecture.md: {e}"))?;
     let mut dirs: Vec<_> = std::fs::read_dir(&crates)
         .map_err(|e| format!("{}: {e}", crates.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -80,6 +83,7 @@ pub fn run(root: &Path) -> Result<(), String> {
                 }
             }
         }
+        problems.extend(dependencies_against_table(&name, &value, &table));
         // A published crate ships only its own folder: embedded files must lie inside it.
         problems.extend(embeds_outside(&dir, &name));
         if !dir.join("README.md").is_file() {
@@ -107,6 +111,112 @@ pub fn run(root: &Path) -> Result<(), String> {
             problems.len(),
             problems.join("\n  ")
         ))
+    }
+}
+
+/// What a crate's row of the crate table in `docs/architecture.md` allows it to depend on.
+#[derive(Debug, PartialEq)]
+enum Allowed {
+    /// "all": any workspace crate (the front ends).
+    All,
+    /// Exactly these workspace crates (full package names).
+    Only(std::collections::BTreeSet<String>),
+}
+
+/// The crate table of `docs/architecture.md` (`| crate | owns | depends on |`): per crate
+/// (package name), the workspace crates its "depends on" cell names. The cell lists short
+/// names (`core, mesh`) separated by commas; a parenthesis explains one, text after `;`
+/// names outside crates, `—` is none and `all` is every crate.
+fn dependency_table(text: &str) -> std::collections::BTreeMap<String, Allowed> {
+    let mut table = std::collections::BTreeMap::new();
+    let mut in_table = false;
+    for line in text.lines() {
+        let cells: Vec<&str> = line
+            .trim()
+            .trim_matches('|')
+            .split('|')
+            .map(str::trim)
+            .collect();
+        if cells.len() == 3 && cells[0] == "crate" && cells[2] == "depends on" {
+            in_table = true;
+            continue;
+        }
+        if !in_table {
+            continue;
+        }
+        if !line.trim_start().starts_with('|') {
+            break;
+        }
+        if cells.len() != 3 || cells[0].starts_with("---") {
+            continue;
+        }
+        let name = cells[0].trim_matches('`').to_string();
+        let own = cells[2].split(';').next().unwrap_or_default();
+        // drop the explanations in parentheses
+        let mut plain = String::new();
+        let mut depth = 0usize;
+        for c in own.chars() {
+            match c {
+                '(' => depth += 1,
+                ')' => depth = depth.saturating_sub(1),
+                _ if depth == 0 => plain.push(c),
+                _ => {}
+            }
+        }
+        let plain = plain.trim();
+        let allowed = if plain == "all" {
+            Allowed::All
+        } else {
+            Allowed::Only(
+                plain
+                    .split(',')
+                    .map(str::trim)
+                    .filter(|d| !d.is_empty() && *d != "—")
+                    .map(|d| format!("railnoise-{d}"))
+                    .collect(),
+            )
+        };
+        table.insert(name, allowed);
+    }
+    table
+}
+
+/// The workspace crates `manifest` depends on (its `[dependencies]`, not dev-dependencies)
+/// against its row of the crate table: every one named there, and every one named used.
+fn dependencies_against_table(
+    name: &str,
+    manifest: &toml::Table,
+    table: &std::collections::BTreeMap<String, Allowed>,
+) -> Vec<String> {
+    let used: std::collections::BTreeSet<String> = manifest
+        .get("dependencies")
+        .and_then(|d| d.as_table())
+        .map(|d| {
+            d.keys()
+                .filter(|k| k.starts_with("railnoise"))
+                .cloned()
+                .collect()
+        })
+        .unwrap_or_default();
+    match table.get(name) {
+        None => vec![format!(
+            "crates/{name}: no row in the crate table of docs/architecture.md"
+        )],
+        Some(Allowed::All) => Vec::new(),
+        Some(Allowed::Only(listed)) => {
+            let mut problems = Vec::new();
+            for d in used.difference(listed) {
+                problems.push(format!(
+                    "crates/{name}: depends on `{d}`, which its row in docs/architecture.md does not list"
+                ));
+            }
+            for d in listed.difference(&used) {
+                problems.push(format!(
+                    "crates/{name}: docs/architecture.md lists `{d}`, which Cargo.toml does not depend on"
+                ));
+            }
+            problems
+        }
     }
 }
 
@@ -177,6 +287,34 @@ mod tests {
         let _ = std::fs::remove_dir_all(&root);
         assert_eq!(p.len(), 1, "{p:?}");
         assert!(p[0].contains("../../outside.csv"), "{p:?}");
+    }
+
+    #[test]
+    fn the_dependency_table_is_read_and_compared() {
+        let text = "intro\n\n| crate | owns | depends on |\n|---|---|---|\n\
+                    | `railnoise-core` | words | — |\n\
+                    | `railnoise-lighthill` | x, y | core, flow (snapshot types), fem; roxmltree |\n\
+                    | `railnoise` | all of it | all |\n\nafter | a | b |\n";
+        let table = super::dependency_table(text);
+        assert_eq!(table.len(), 3, "{table:?}");
+        let manifest: toml::Table = "[dependencies]\nrailnoise-core.workspace = true\n\
+                                     railnoise-mesh.workspace = true\nroxmltree.workspace = true\n"
+            .parse()
+            .unwrap();
+        let p = super::dependencies_against_table("railnoise-lighthill", &manifest, &table);
+        assert_eq!(p.len(), 3, "{p:?}");
+        assert!(p[0].contains("`railnoise-mesh`"), "{p:?}");
+        assert!(
+            p[1].contains("`railnoise-fem`") && p[2].contains("`railnoise-flow`"),
+            "{p:?}"
+        );
+        assert!(super::dependencies_against_table("railnoise", &manifest, &table).is_empty());
+        let none = super::dependencies_against_table("railnoise-core", &manifest, &table);
+        assert_eq!(none.len(), 2, "{none:?}");
+        assert_eq!(
+            super::dependencies_against_table("railnoise-new", &manifest, &table).len(),
+            1
+        );
     }
 
     #[test]

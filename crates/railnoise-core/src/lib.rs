@@ -68,6 +68,33 @@ pub use traits::{ExactSolution, Receptance, RoughnessBand, RoughnessSpectrum};
 #[allow(non_camel_case_types)]
 pub type c64 = num_complex::Complex<f64>;
 
+/// `impl From<CoreError> for $error`: a range check's [`CoreError::OutOfRange`] becomes the
+/// crate's own `OutOfRange { field, value, allowed }` (the variant its callers match), and
+/// every other core error the crate's `Core(CoreError)`, kept whole as its source. With it
+/// a crate calls [`check_range`], [`check_positive`], … directly with `?`: one definition of
+/// the checks and of their conversion for every crate's error.
+#[macro_export]
+macro_rules! impl_from_core_error {
+    ($error:ident) => {
+        impl ::core::convert::From<$crate::CoreError> for $error {
+            fn from(e: $crate::CoreError) -> Self {
+                match e {
+                    $crate::CoreError::OutOfRange {
+                        field,
+                        value,
+                        allowed,
+                    } => $error::OutOfRange {
+                        field,
+                        value,
+                        allowed,
+                    },
+                    other => $error::Core(other),
+                }
+            }
+        }
+    };
+}
+
 /// Check that `value` is finite and inside `[lo, hi]`; the error names the field (the
 /// option or key the user typed) and prints the numbers short. The one range check of the
 /// workspace: every crate's `OutOfRange` comes from here (through `#[from] CoreError`).

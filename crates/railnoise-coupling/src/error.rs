@@ -114,17 +114,14 @@ pub enum CouplingError {
     /// The acoustic stage failed.
     #[error("acoustics")]
     Helmholtz(#[from] railnoise_helmholtz::HelmholtzError),
+    /// An error of the core vocabulary (a memory estimate above the limit).
+    #[error(transparent)]
+    Core(railnoise_core::CoreError),
 }
 
-/// `value` must be finite and in [lo, hi]; the error names `field`.
-pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), CouplingError> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(())
-    } else {
-        Err(CouplingError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: format!("[{lo}, {hi}]"),
-        })
-    }
-}
+/// The range check is core's (one definition in the workspace); its `OutOfRange`
+/// becomes this crate's through `From<CoreError>`.
+pub(crate) use railnoise_core::check_range;
+
+// A range check's `OutOfRange` stays this crate's `OutOfRange`; other core errors are kept whole.
+railnoise_core::impl_from_core_error!(CouplingError);

@@ -26,7 +26,7 @@
 //! map, built once, rather than a closure of (x, n) evaluated per frequency.
 
 use railnoise_core::c64;
-use railnoise_fem::{AcousticSource, FaceValues, FeSpace, FemError, QuadratureRule, MAX_NODES};
+use railnoise_fem::{AcousticSource, FaceValues, FeSpace, QuadratureRule, SourceError, MAX_NODES};
 use railnoise_helmholtz::model::AcousticModel;
 use railnoise_mesh::{CellBlock, CellType, Mesh, Transfer};
 
@@ -604,16 +604,16 @@ impl SurfaceVelocitySource {
 }
 
 impl AcousticSource for SurfaceVelocitySource {
-    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), FemError> {
+    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), SourceError> {
         if (omega - self.omega).abs() > 1e-12 * self.omega.abs().max(1.0) {
-            return Err(FemError::OutOfRange {
+            return Err(SourceError::OutOfRange {
                 field: format!("angular frequency of source {:?}", self.name),
                 value: omega,
                 allowed: format!("{} rad/s, the frequency it was built for", self.omega),
             });
         }
         if space.n_nodes() != self.n_air_nodes {
-            return Err(FemError::SizeMismatch {
+            return Err(SourceError::SizeMismatch {
                 what: format!("air space nodes of source {:?}", self.name),
                 expected: self.n_air_nodes,
                 got: space.n_nodes(),
@@ -621,7 +621,7 @@ impl AcousticSource for SurfaceVelocitySource {
         }
         if let Some(&(last, _)) = self.load.last() {
             if last >= rhs.len() {
-                return Err(FemError::SizeMismatch {
+                return Err(SourceError::SizeMismatch {
                     what: format!("right-hand side of source {:?}", self.name),
                     expected: last + 1,
                     got: rhs.len(),

@@ -4,7 +4,7 @@
 
 use railnoise_core::{c64, Air, ExactSolution};
 use railnoise_coupling::{CouplingError, OneWayTransfer, SurfaceMotion, TransferOptions};
-use railnoise_fem::{AcousticSource, FeSpace, FemError, Par};
+use railnoise_fem::{AcousticSource, FeSpace, Par, SourceError};
 use railnoise_helmholtz::exact::{Harmonic, PulsatingSphere};
 use railnoise_helmholtz::infinite::Envelope;
 use railnoise_helmholtz::model::{fe_space_from_mesh, AcousticModel, InfiniteBoundary, ModelSpec};
@@ -310,11 +310,11 @@ fn error_variants() {
     let mut rhs = vec![c64::new(0.0, 0.0); air.n_dofs()];
     assert!(matches!(
         src.add_to_rhs(11.0, &air, &mut rhs),
-        Err(FemError::OutOfRange { .. })
+        Err(SourceError::OutOfRange { .. })
     ));
     assert!(matches!(
         src.add_to_rhs(10.0, &st, &mut rhs),
-        Err(FemError::SizeMismatch { .. })
+        Err(SourceError::SizeMismatch { .. })
     ));
     // the error message names the option
     let e = OneWayTransfer::new(&st, "z_min", &air, "z_min", 1.2).unwrap_err();

@@ -360,7 +360,8 @@ impl Assembler {
         Ok(())
     }
 
-    /// Add Σ_faces of face set `set` of the load into `out`.
+    /// Add Σ_faces of face set `set` of the load into `out` (the face loop is
+    /// [`crate::add_face_vector`], which sources use without an assembler).
     pub fn add_face_vector<T: Scalar, L: FaceLoad<T>>(
         &self,
         space: &FeSpace,
@@ -369,40 +370,7 @@ impl Assembler {
         out: &mut [T],
     ) -> Result<(), FemError> {
         self.check_len(out.len())?;
-        let nc = space.components();
-        let blocks = space.face_set(set)?;
-        let mut index = 0;
-        let mut coords = [[0.0; 3]; MAX_NODES];
-        let mut dofs = vec![0usize; MAX_NODES * nc];
-        let mut fe = vec![T::zero(); MAX_NODES * nc];
-        for fb in blocks {
-            let et = fb.element();
-            let mut fv = FaceValues::new(et, load.quadrature(et)?)?;
-            for f in 0..fb.len() {
-                let nodes = fb.nodes(f);
-                let nn = nodes.len();
-                let nl = nn * nc;
-                space.gather_coords(nodes, &mut coords[..nn]);
-                space.gather_dofs(nodes, &mut dofs[..nl]);
-                fv.reinit(index, &coords[..nn])?;
-                let face = Face {
-                    index,
-                    set,
-                    element: et,
-                    nodes,
-                    coords: &coords[..nn],
-                    components: nc,
-                };
-                let fe = &mut fe[..nl];
-                fe.iter_mut().for_each(|v| *v = T::zero());
-                load.vector(&face, &fv, fe)?;
-                for (k, &d) in dofs[..nl].iter().enumerate() {
-                    out[d] += fe[k];
-                }
-                index += 1;
-            }
-        }
-        Ok(())
+        crate::source::add_face_vector(space, set, load, out)
     }
 
     /// Add general element matrices given by DOF lists (infinite elements,

@@ -2,7 +2,7 @@ use thiserror::Error;
 
 /// Errors of the finite-element layer. Each names what was wrong, the value,
 /// and where (element, DOF, file) when that is known.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum FemError {
     /// A number lies outside its allowed range (or is NaN/infinite).
@@ -143,14 +143,24 @@ pub enum FemError {
         how: String,
     },
     /// The mesh failed its structural check.
-    #[error("mesh: {0}")]
-    Mesh(String),
+    #[error("mesh")]
+    Mesh(#[source] railnoise_mesh::MeshError),
     /// File input/output.
-    #[error("{path}: {message}")]
+    #[error("{path}: cannot read or write")]
     Io {
         /// The file.
         path: String,
-        /// The system's message.
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A file that was read but is not what it must be (a Matrix Market line that
+    /// does not parse); `path` is `file:line`.
+    #[error("{path}: {message}")]
+    Parse {
+        /// The file and line, `file:line`.
+        path: String,
+        /// What is wrong.
         message: String,
     },
     /// A memory estimate above the limit (or another core-vocabulary error).

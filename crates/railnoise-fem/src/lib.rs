@@ -6,7 +6,10 @@
 //! built once, Dirichlet and multipoint constraints, Matrix Market export,
 //! and the [`LinearSolver`] layer (symbolic factorisation once, numeric per
 //! frequency). The [`AcousticSource`] stage-boundary trait lives here because
-//! it needs the DOF map.
+//! it needs the DOF map; its errors are [`SourceError`] (FE failures kept as the
+//! source), and a face-integrated source (a vibrating surface) hands its integrand,
+//! a [`FaceLoad`], to [`add_face_vector`], the face loop that
+//! [`Assembler::add_face_vector`] runs too.
 //!
 //! ## Elements and conventions
 //!
@@ -174,54 +177,22 @@
 //! ## Cost and its growth with the DOFs N
 //!
 //! * Pattern: O(nnz log) once. nnz(A) ≈ 27 N for P2 tetrahedra (scalar).
-//! * Assembly: O(cells · n_q · n_local²), linear in N. Measured (K and M
-//!   together, release build, 2 shared cores, `cargo bench -p
-//!   railnoise-benches --bench fem -- assemble`): tet4 0.8–1.3 M cells/s,
-//!   tet10 34–95 k cells/s, hex20 8–16 k cells/s, hex27 4.5–11 k cells/s
-//!   (ranges: quiet vs loaded machine). Assembling a 10⁵-DOF P2 system takes
-//!   seconds; factorisation dominates.
-//! * Direct factorisation of the 3-D complex Helmholtz matrix K − (100 − i)M,
-//!   P2 tetrahedra on the unit cube, per fill-reducing ordering
-//!   (`RAILNOISE_BENCH_SCALING=1 cargo bench -p railnoise-benches --bench fem
-//!   --features metis -- no-criterion-case`, the filter skipping the criterion
-//!   groups; `RAILNOISE_BENCH_LU_MAX_DOFS=110000` adds the LU at 10⁵). One
-//!   shot each, release build, 2 cores shared with other jobs (load 4–8; the
-//!   bench run got ≈ 30 % of the CPU): times are ranges over two runs and
-//!   uncertain by ±50 %; fills are exact. "fill" is nnz(L) of the LBLᵀ factor of the 2N
-//!   real system; for the LU, nnz of chol(AᵀA) under its column ordering
-//!   (the bound on its factors). Seconds of numeric factorisation:
+//! * Assembly: O(cells · n_q · n_local²), linear in N and parallel over cells;
+//!   assembling a 10⁵-DOF P2 system takes seconds, the factorisation dominates.
+//! * Direct factorisation of a 3-D P2 system: with nested dissection (the
+//!   default ordering, pure Rust) the LBLᵀ fill grows as ≈ N^1.4 and its work
+//!   as ≈ N², near the N^{4/3} fill and N² work bounds of nested dissection on
+//!   3-D meshes; AMD/COLAMD orderings grow faster (fill ≈ N^1.5–1.65, work
+//!   N^2.4–2.9) and ND halves their fill. The LU grows as ≈ N^2.3 with ND.
+//!   METIS (feature `metis`) gives the same fill as ND on structured cubes and
+//!   ≈ 20 % less on unstructured meshes. All orderings' solutions agree to
+//!   round-off. Memory ends the range: on 24 GiB the largest P2 cube that
+//!   factorises has ≈ 4·10⁵ DOFs.
+//! * A solve costs ≈ N^1.4 (fill-proportional), small beside the factorisation.
 //!
-//!   | DOFs | nnz(A) | LBLᵀ AMD | LBLᵀ ND | LBLᵀ METIS | LU COLAMD | LU ND | LU METIS |
-//!   |---|---|---|---|---|---|---|---|
-//!   | 12 167 | 3.2e5 | 1.9e7, 1.7–2.0 s | 1.2e7, 0.8–0.9 s | 1.2e7, 0.9–1.4 s | 1.3e7, 2.4–3.3 s | 1.3e7, 1.0–2.9 s | 1.3e7, 1.2–2.9 s |
-//!   | 24 389 | 6.6e5 | 5.9e7, 6–11 s | 3.2e7, 1.8–6.5 s | 3.2e7, 5.8–5.9 s | 4.4e7, 12–18 s | 3.8e7, 7–11 s | 3.7e7, 14–15 s |
-//!   | 50 653 | 1.4e6 | 1.7e8, 49–64 s | 8.8e7, 10–25 s | 8.8e7, 19–40 s | 1.4e8, 143–144 s | 1.1e8, 20–73 s | 1.1e8, 78–80 s |
-//!   | 103 823 | 2.9e6 | 5.0e8, 190 s¹ | 2.4e8, 36–75 s | 2.4e8, 59–63 s | | 3.2e8, 255 s | |
-//!   | 205 379 | 5.7e6 | (≈ 12 GB) | 6.0e8, 237–291 s, 6.3 GB peak | 6.2e8, 222 s | | | |
-//!   | 389 017 | 1.1e7 | | 1.45e9, 357 s², 14.4 GB peak | | | | |
-//!
-//!   (¹ session-1 figure. ² one run, sharing the 2 cores with a CI build: 0.95 s at 12k, 26 s at 10⁵,
-//!   98 s at 2·10⁵.) Solves: LBLᵀ ND 0.02 s at 12k, 0.16 s at 50k,
-//!   0.7 s at 10⁵, 4.6 s at 2·10⁵. All orderings' solutions agree to 2e-13.
-//!   Growth (least squares over the sizes above, as the bench prints them):
-//!   LBLᵀ with ND fill ~ N^1.39 and factorisation ~ N^2.0 (12k–205k), with
-//!   METIS N^1.41 and N^1.8, with AMD N^1.53 and N^2.4 (12k–50k); LU with ND
-//!   fill ~ N^1.51 and factorisation ~ N^2.3, with METIS N^1.49 and N^2.3,
-//!   with COLAMD N^1.65 and N^2.6–2.9 (12k–50k). Nested dissection's bounds on 3-D
-//!   meshes are N^{4/3} fill and N² work: the dissection orderings are near
-//!   them, AMD/COLAMD above. ND halves the LBLᵀ fill and cuts its time 2–5×
-//!   (the gap widens with N), the LU's 1.5–4×. railnoise's ND and METIS give
-//!   the same fill on these structured cubes (±3 %); on the unstructured
-//!   spherical-shell mesh of `railnoise verify sphere --full --cell tet`
-//!   (LU, with infinite elements, 21 618 / 51 766 DOFs) the chol(AᵀA) fill
-//!   is COLAMD 3.6e7 / 1.4e8, ND 3.2e7 / 1.1e8, METIS 2.6e7 / 9.2e7 and the
-//!   factorisation 7.4 / 60 s, 5.0 / 20 s, 3.4 / 16 s. ND is the default
-//!   (pure Rust, no system library); METIS is 20 % better on unstructured
-//!   meshes where it is built. Memory ends the range: 3.9·10⁵ P2 DOFs, the
-//!   largest cube size that fits, need 1.45·10⁹ LBLᵀ factor entries and
-//!   14.4 GB peak RSS; the next size (6·10⁵) would need ≈ 28 GB, more than
-//!   the 24 GiB here. In that run the LBLᵀ ND factorisation grows as
-//!   N^1.69 over 12k–389k (solve N^1.36, fill N^1.39).
+//! The measured tables (per ordering, per size, with the commands that
+//! reproduce them) are in `docs/performance.md`, section "Sparse direct
+//! factorisation".
 
 //! ## Other pieces
 //!
@@ -343,7 +314,7 @@ pub use railnoise_core::c64;
 pub use solver::{
     LinearSolver, Par, SolverStats, SparseCholesky, SparseLblt, SparseLu, DEFAULT_PROBE_TOLERANCE,
 };
-pub use source::{AcousticSource, SourceSum};
+pub use source::{add_face_vector, AcousticSource, SourceError, SourceSum};
 pub use space::{quadratic_of, CellBlock, FaceBlock, FeSpace};
 pub use sparse::{Lift, Scalar, SparseMatrix, SparsityPattern};
 pub use values::{map_point, FaceValues, FeValues, Jacobian};

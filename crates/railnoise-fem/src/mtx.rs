@@ -13,10 +13,10 @@ use railnoise_core::c64;
 use crate::error::FemError;
 use crate::sparse::{Scalar, SparseMatrix, SparsityPattern};
 
-fn io_err(path: &Path, e: impl std::fmt::Display) -> FemError {
+fn io_err(path: &Path, source: std::io::Error) -> FemError {
     FemError::Io {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source,
     }
 }
 
@@ -74,7 +74,7 @@ pub fn write_vector_market<T: Scalar>(path: &Path, v: &[T]) -> Result<(), FemErr
 pub fn read_matrix_market(path: &Path) -> Result<SparseMatrix<c64>, FemError> {
     let f = std::fs::File::open(path).map_err(|e| io_err(path, e))?;
     let mut lines = BufReader::new(f).lines().enumerate();
-    let bad = |line: usize, what: &str| FemError::Io {
+    let bad = |line: usize, what: &str| FemError::Parse {
         path: format!("{}:{}", path.display(), line + 1),
         message: what.to_string(),
     };
@@ -323,7 +323,7 @@ pub fn write_system_export(
 /// complex vector: the reader of [`write_vector_market`]'s files.
 pub fn read_vector_market(path: &Path) -> Result<Vec<c64>, FemError> {
     let text = std::fs::read_to_string(path).map_err(|e| io_err(path, e))?;
-    let bad = |line: usize, what: &str| FemError::Io {
+    let bad = |line: usize, what: &str| FemError::Parse {
         path: format!("{}:{}", path.display(), line + 1),
         message: what.to_string(),
     };

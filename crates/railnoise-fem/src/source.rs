@@ -4,9 +4,107 @@
 //! velocity (Helmholtz crate), Lighthill volume sources (Lighthill crate).
 
 use railnoise_core::c64;
+use thiserror::Error;
 
+use crate::assembly::{Face, FaceLoad};
+use crate::element::MAX_NODES;
 use crate::error::FemError;
 use crate::space::FeSpace;
+use crate::sparse::Scalar;
+use crate::values::FaceValues;
+
+/// Errors of an [`AcousticSource`]'s load vector: the source used outside what it was
+/// built for, or the FE machinery failing while it integrates (kept whole).
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum SourceError {
+    /// A source used at a frequency (or with a parameter) it was not built for.
+    #[error("{field} = {} is out of range; allowed {allowed}", railnoise_core::Short(*value))]
+    OutOfRange {
+        /// What was given (names the source).
+        field: String,
+        /// The value given.
+        value: f64,
+        /// What the source accepts.
+        allowed: String,
+    },
+    /// The space or right-hand side does not match the source.
+    #[error("{what}: expected {expected}, got {got}")]
+    SizeMismatch {
+        /// What was checked (names the source).
+        what: String,
+        /// Size required.
+        expected: usize,
+        /// Size given.
+        got: usize,
+    },
+    /// The FE layer failed while integrating the source (face set, quadrature, element map).
+    #[error("integrating the source")]
+    Fem(#[from] FemError),
+    /// A failure of the stage that defines the source (its own error, kept whole).
+    #[error("{source_name}")]
+    Stage {
+        /// The source's name.
+        source_name: String,
+        /// The stage's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+}
+
+/// Add Σ over the faces of face set `set` of `load`'s face vectors into `rhs`, at the
+/// entries of the space's DOFs (`rhs` may be longer: infinite-element DOFs follow the
+/// space's). The one face loop: [`crate::Assembler::add_face_vector`] and every
+/// face-integrated [`AcousticSource`] (a vibrating surface) use it, so a source writes
+/// only its integrand as a [`FaceLoad`].
+pub fn add_face_vector<T: Scalar, L: FaceLoad<T>>(
+    space: &FeSpace,
+    set: &str,
+    load: &L,
+    rhs: &mut [T],
+) -> Result<(), FemError> {
+    if rhs.len() < space.n_dofs() {
+        return Err(FemError::SizeMismatch {
+            what: format!("right-hand side of face set {set:?}"),
+            expected: space.n_dofs(),
+            got: rhs.len(),
+        });
+    }
+    let nc = space.components();
+    let blocks = space.face_set(set)?;
+    let mut index = 0;
+    let mut coords = [[0.0; 3]; MAX_NODES];
+    let mut dofs = vec![0usize; MAX_NODES * nc];
+    let mut fe = vec![T::zero(); MAX_NODES * nc];
+    for fb in blocks {
+        let et = fb.element();
+        let mut fv = FaceValues::new(et, load.quadrature(et)?)?;
+        for f in 0..fb.len() {
+            let nodes = fb.nodes(f);
+            let nn = nodes.len();
+            let nl = nn * nc;
+            space.gather_coords(nodes, &mut coords[..nn]);
+            space.gather_dofs(nodes, &mut dofs[..nl]);
+            fv.reinit(index, &coords[..nn])?;
+            let face = Face {
+                index,
+                set,
+                element: et,
+                nodes,
+                coords: &coords[..nn],
+                components: nc,
+            };
+            let fe = &mut fe[..nl];
+            fe.iter_mut().for_each(|v| *v = T::zero());
+            load.vector(&face, &fv, fe)?;
+            for (k, &d) in dofs[..nl].iter().enumerate() {
+                rhs[d] += fe[k];
+            }
+            index += 1;
+        }
+    }
+    Ok(())
+}
 
 /// Adds its contribution to the acoustic right-hand side f at angular
 /// frequency `omega` (rad/s), under e^{+iωt}: for the weak form
@@ -15,7 +113,7 @@ use crate::space::FeSpace;
 /// longer when the solver appends infinite-element DOFs after the space's).
 pub trait AcousticSource: Send + Sync {
     /// Add (do not overwrite) this source's load vector into `rhs`.
-    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), FemError>;
+    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), SourceError>;
 
     /// Short name for reports and contribution tables.
     fn name(&self) -> String {
@@ -28,7 +126,7 @@ pub trait AcousticSource: Send + Sync {
 pub struct SourceSum(pub Vec<Box<dyn AcousticSource>>);
 
 impl AcousticSource for SourceSum {
-    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), FemError> {
+    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), SourceError> {
         for s in &self.0 {
             s.add_to_rhs(omega, space, rhs)?;
         }

@@ -133,7 +133,7 @@ impl FeSpace {
     /// for P2/Q2 on a linear mesh, or generate a quadratic mesh (its
     /// mid-edge nodes then follow curved boundaries).
     pub fn from_mesh(mesh: &Mesh, components: usize) -> Result<FeSpace, FemError> {
-        mesh.check().map_err(|e| FemError::Mesh(e.to_string()))?;
+        mesh.check().map_err(FemError::Mesh)?;
         let mut s = FeSpace::new(mesh.nodes.clone(), components)?;
         for r in &mesh.regions {
             for b in &r.blocks {

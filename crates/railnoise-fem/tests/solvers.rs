@@ -302,7 +302,7 @@ fn matrix_market_round_trip() {
     )
     .unwrap();
     match read_matrix_market(&dir.join("bad.mtx")) {
-        Err(FemError::Io { path, .. }) => assert!(path.ends_with("bad.mtx:3"), "{path}"),
+        Err(FemError::Parse { path, .. }) => assert!(path.ends_with("bad.mtx:3"), "{path}"),
         other => panic!("{other:?}"),
     }
     let _ = std::fs::remove_dir_all(&dir);

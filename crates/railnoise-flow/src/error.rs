@@ -1,7 +1,7 @@
 use thiserror::Error;
 
 /// Errors of the flow solver. Each names the field, the value and what is allowed.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum FlowError {
     /// The run's interrupt flag ([`crate::RunOptions::interrupt`]) was raised: the run stopped
@@ -49,12 +49,13 @@ pub enum FlowError {
         last_good_step: u64,
     },
     /// A file could not be read or written.
-    #[error("{path}: {message}")]
+    #[error("{path}: cannot read or write")]
     Io {
         /// File path.
         path: String,
-        /// The operating system's or parser's message.
-        message: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
     },
     /// A checkpoint written for other inputs (another scenario, grid, viscosity, speed or
     /// program version) than the run that would resume from it.
@@ -78,36 +79,24 @@ pub enum FlowError {
         /// What does not match.
         message: String,
     },
+    /// An observer of the run (a stage fed by the snapshots, e.g. the Lighthill
+    /// accumulator) failed; its own error is the source.
+    #[error("{observer} failed")]
+    Observer {
+        /// Which observer, and at which step or file where known.
+        observer: String,
+        /// The observer's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// An error of the core vocabulary (a memory estimate above the limit).
     #[error(transparent)]
     Core(railnoise_core::CoreError),
 }
 
-impl From<railnoise_core::CoreError> for FlowError {
-    fn from(e: railnoise_core::CoreError) -> Self {
-        match e {
-            railnoise_core::CoreError::OutOfRange {
-                field,
-                value,
-                allowed,
-            } => FlowError::OutOfRange {
-                field,
-                value,
-                allowed,
-            },
-            other => FlowError::Core(other),
-        }
-    }
-}
+// A range check's `OutOfRange` stays this crate's `OutOfRange`; other core errors are kept whole.
+railnoise_core::impl_from_core_error!(FlowError);
 
-/// [`railnoise_core::check_positive`], as this crate's error.
-pub(crate) fn check_positive(field: &str, value: f64) -> Result<(), FlowError> {
-    railnoise_core::check_positive(field, value)?;
-    Ok(())
-}
-
-/// [`railnoise_core::check_range`], as this crate's error.
-pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), FlowError> {
-    railnoise_core::check_range(field, value, lo, hi)?;
-    Ok(())
-}
+/// The range checks are core's (one definition in the workspace); their `OutOfRange`
+/// becomes this crate's through `From<CoreError>`.
+pub(crate) use railnoise_core::{check_positive, check_range};

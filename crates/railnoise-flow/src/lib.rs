@@ -127,24 +127,12 @@
 //! Per step O(N) for the stencils and O(N log N) for the Poisson solve (N cells:
 //! N log(nx ny) for the transforms, N for the tridiagonal solves); a run to a
 //! fixed time at fixed CFL costs O(N^{4/3} log N). Loops run in parallel over
-//! z-slabs (rayon); a step allocates nothing. Measured with
-//! `cargo bench -p railnoise-benches --bench flow` (Taylor–Green, one RK3 step =
-//! three stages and three Poisson solves) on the 2-core machine with nothing else
-//! running (load average ≈ 1):
-//!
-//! | grid | time per step | cell-steps/s |
-//! |---|---|---|
-//! | 32³ | 2.98 ms | 11.0 M |
-//! | 64³ | 18.7 ms | 14.0 M |
-//! | 128³ | 198 ms | 10.6 M |
-//! | 64³ Poisson solve alone (periodic) | 2.45 ms | 107 M cells/s |
-//!
-//! The 64³ figure is 36× the OpenFOAM v1912 pimpleFoam peer on the same grid
-//! (0.39 M cell-steps/s on one core); with other jobs on the machine it fell to
-//! 6.5–7.8 M. Throughput peaks at 64³: below, rayon's per-slab overhead is not
-//! amortised; above, each 128³ field array (17 MB) is far larger than the caches
-//! and the stencil passes are memory-bound. From 64³ to 128³ the step time grows
-//! 10.6× for 8× the cells (∝ N^1.13: N log N for the FFTs, plus the cache effect).
+//! z-slabs (rayon); a step allocates nothing. Throughput (cell-steps per second) is
+//! highest near 64³: below, rayon's per-slab overhead is not amortised; above, the
+//! field arrays are far larger than the caches and the stencil passes are
+//! memory-bound, so the step time grows a little faster than N. The measured
+//! figures (`cargo bench -p railnoise-benches --bench flow`) are in
+//! `docs/performance.md`, section "LES step".
 //!
 //! ## Current limitations
 //!

@@ -98,10 +98,10 @@ pub trait FlowObserver {
     }
 }
 
-fn io_err(path: &Path, e: impl std::fmt::Display) -> FlowError {
+fn io_err(path: &Path, source: std::io::Error) -> FlowError {
     FlowError::Io {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source,
     }
 }
 

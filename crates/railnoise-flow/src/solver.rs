@@ -125,7 +125,9 @@ impl FlowSolver {
         check_positive("flow.density", cfg.density)?;
         check_positive("flow.blow_up_velocity", cfg.blow_up_velocity)?;
         match cfg.time_step {
-            TimeStep::Fixed(dt) => check_positive("flow.dt", dt)?,
+            TimeStep::Fixed(dt) => {
+                check_positive("flow.dt", dt)?;
+            }
             TimeStep::Adaptive { cfl, max_dt } => {
                 check_range("flow.cfl", cfl, 1e-6, 1.7)?;
                 check_positive("flow.max_dt", max_dt)?;

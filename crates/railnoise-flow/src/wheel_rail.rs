@@ -95,7 +95,8 @@ impl WheelRailCase {
         check_range("les.grid.slab_depth", self.slab_depth, 0.18, 1.0)?;
         check_positive("les.dt", self.dt)?;
         check_positive("air.viscosity", self.viscosity)?;
-        check_positive("air.density", self.density)
+        check_positive("air.density", self.density)?;
+        Ok(())
     }
 
     /// The grid: uniform in x and y; z uniform or growing upwards from the slab.

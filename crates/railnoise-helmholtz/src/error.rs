@@ -79,55 +79,52 @@ pub enum HelmholtzError {
         /// The solver's message (names the likely cause).
         message: String,
     },
+    /// The factorisation or solve of the system failed at one frequency; the solver's
+    /// error (which names the likely cause) is the source.
+    #[error("solve failed at {frequency_hz} Hz ({system})")]
+    SolverFailed {
+        /// Frequency, Hz (NaN where the caller gives a wavenumber instead).
+        frequency_hz: f64,
+        /// Which system: "3-D model", or the reduced model's wavenumber and order.
+        system: String,
+        /// The solver's error (boxed: keeps the crate's error small).
+        #[source]
+        source: Box<railnoise_fem::FemError>,
+    },
     /// Reading or writing a results file failed.
-    #[error("{path}: {message}")]
+    #[error("{path}: cannot read or write")]
     Io {
         /// File path.
         path: String,
-        /// What went wrong (with the line number where known).
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A results file that was read but holds a malformed line.
+    #[error("{path}: {message}")]
+    Parse {
+        /// File path.
+        path: String,
+        /// What is wrong, starting with `line N`.
         message: String,
     },
     /// A lower-level railnoise error.
     #[error(transparent)]
-    Core(#[from] railnoise_core::CoreError),
+    Core(railnoise_core::CoreError),
     /// An error of the FE machinery (element, quadrature, assembly, solver).
     #[error(transparent)]
     Fem(#[from] railnoise_fem::FemError),
+    /// A source's load vector failed.
+    #[error("acoustic source")]
+    Source(#[from] railnoise_fem::SourceError),
     /// An error of the mesh crate (generator arguments, missing face set).
     #[error(transparent)]
     Mesh(#[from] railnoise_mesh::MeshError),
 }
 
-/// Check that `value` is finite and inside `[lo, hi]`.
-pub(crate) fn check_range(
-    field: &str,
-    value: f64,
-    lo: f64,
-    hi: f64,
-) -> Result<f64, HelmholtzError> {
-    railnoise_core::check_range(field, value, lo, hi).map_err(HelmholtzError::from_core)
-}
+/// The range checks are core's (one definition in the workspace); their `OutOfRange`
+/// becomes this crate's through `From<CoreError>`.
+pub(crate) use railnoise_core::{check_positive, check_range};
 
-/// Check that `value` is finite and strictly positive.
-pub(crate) fn check_positive(field: &str, value: f64) -> Result<f64, HelmholtzError> {
-    railnoise_core::check_positive(field, value).map_err(HelmholtzError::from_core)
-}
-
-impl HelmholtzError {
-    /// A core range check's error as this crate's `OutOfRange` (one definition of the
-    /// checks, in `railnoise-core`; the variant callers match stays).
-    pub(crate) fn from_core(e: railnoise_core::CoreError) -> Self {
-        match e {
-            railnoise_core::CoreError::OutOfRange {
-                field,
-                value,
-                allowed,
-            } => HelmholtzError::OutOfRange {
-                field,
-                value,
-                allowed,
-            },
-            other => HelmholtzError::Core(other),
-        }
-    }
-}
+// A range check's `OutOfRange` stays this crate's `OutOfRange`; other core errors are kept whole.
+railnoise_core::impl_from_core_error!(HelmholtzError);

@@ -56,6 +56,10 @@
 //! * dipole (point force **F**): f_i = **F**·∇N_i(x_s), free field −**F**·∇G;
 //! * volume sources (the Lighthill crate) implement the same trait.
 //!
+//! [`model::AcousticModel::solve_many`] solves several sources (each at its own ω)
+//! with one factorisation; the FE chain's rail, wheel and slab right-hand sides and the
+//! Lighthill bins of a band go through it.
+//!
 //! ## Infinite elements
 //!
 //! Astley–Leis conjugated (mapped wave envelope) elements of radial order
@@ -97,22 +101,12 @@
 //! O(n_faces · (n_face_nodes·N)² · n_quadrature) once per mesh. The sparse LU
 //! dominates: for 3-D meshes its fill grows roughly as n^{4/3}–n^{1.5} and its
 //! time as n² or worse (nested dissection, the default; faer's COLAMD was
-//! ≈ 3× slower at 5·10⁴ DOFs). Measured with COLAMD (release build, this
-//! 2-core machine under load, pulsating sphere at ka = 2, a = 0.5 m, FE shell
-//! to 1.0 m, IE order 1; `railnoise verify sphere`):
+//! slower). The solve times of the pulsating-sphere meshes (`railnoise verify
+//! sphere`) are in `docs/performance.md`, section "Acoustic FE + infinite elements".
 //!
-//! | mesh | DOFs | rel. L2 error | solve s |
-//! |---|---|---|---|
-//! | Q2 hex octant, `--elements-per-wavelength 8` | 1 519 | 1.5e-3 | 0.03 |
-//! | Q2 hex octant, 12 | 4 221 | 6.3e-4 | 0.17 |
-//! | P2 tet full sphere, `--full --cell tet`, 8 | 10 766 | 1.5e-3 | 2.7 |
-//! | Q2 hex full sphere, `--full`, 8 | 10 766 | 1.5e-3 | 4.2–4.9 |
-//! | P2 tet full sphere, 10 | 21 618 | 6.1e-4 | 13.4 |
-//!
-//! (dev profile: 31k DOFs 15 s, 100k DOFs 480 s). The peer, NGSolve 6.2 with
-//! a radial PML and UMFPACK, needs 61k P2 DOFs and 13.3 s for 4.5e-3, and P3
-//! stalls at 3.0e-3 in 127 s: the infinite elements have no truncation
-//! floor and need no absorbing layer, so far fewer DOFs reach a lower error.
+//! Against a PML peer (NGSolve with a radial PML, figures in
+//! `docs/performance.md`) the infinite elements have no truncation floor and
+//! need no absorbing layer, so far fewer DOFs reach a lower error.
 //! High elements-per-wavelength on large domains is nevertheless expensive;
 //! prefer quadratic elements with curved geometry, symmetry planes and an
 //! envelope close to the sources.

@@ -359,25 +359,67 @@ impl AcousticModel {
         sources: &[&dyn AcousticSource],
         solver: &mut (impl LinearSolver<c64> + ?Sized),
     ) -> Result<Solution, HelmholtzError> {
-        let h = self.harmonic(frequency_hz)?;
         let t = Instant::now();
-        let mut a = SparseMatrix::<c64>::zeros(self.pattern.clone());
-        self.fill_system(&h, &mut a)?;
-        let mut rhs = vec![c64::new(0.0, 0.0); self.n];
-        for s in sources {
-            s.add_to_rhs(h.omega, &self.space, &mut rhs)?;
-        }
-        let fail = |e: railnoise_fem::FemError| HelmholtzError::Solve {
-            frequency_hz,
-            message: e.to_string(),
-        };
-        solver.factorise(&a).map_err(fail)?;
-        solver.solve_in_place(&mut rhs).map_err(fail)?;
+        let mut rhs = self.rhs(frequency_hz, sources)?;
+        let h = self.factorise_at(frequency_hz, solver)?;
+        solver
+            .solve_in_place(&mut rhs)
+            .map_err(|e| solver_failed(frequency_hz, e))?;
         Ok(Solution {
             p: rhs,
             medium: h,
             solve_s: t.elapsed().as_secs_f64(),
         })
+    }
+
+    /// Solve, with one factorisation of the system at `frequency_hz`, every right-hand side
+    /// of `sources` (each a source evaluated at its own angular frequency: the system's ω
+    /// for rolling components, a DFT bin inside the band for the Lighthill source); one
+    /// solution per source, in order. Reuses `solver`'s symbolic factorisation; a failed
+    /// factorisation or solve is [`HelmholtzError::SolverFailed`].
+    pub fn solve_many(
+        &self,
+        frequency_hz: f64,
+        sources: &[SourceRhs<'_>],
+        solver: &mut (impl LinearSolver<c64> + ?Sized),
+    ) -> Result<Solutions, HelmholtzError> {
+        let t0 = Instant::now();
+        let h = self.factorise_at(frequency_hz, solver)?;
+        let t1 = Instant::now();
+        let mut solutions = Vec::with_capacity(sources.len());
+        for r in sources {
+            let ts = Instant::now();
+            let mut p = vec![c64::new(0.0, 0.0); self.n];
+            r.source.add_to_rhs(r.omega, &self.space, &mut p)?;
+            solver
+                .solve_in_place(&mut p)
+                .map_err(|e| solver_failed(frequency_hz, e))?;
+            solutions.push(Solution {
+                p,
+                medium: h,
+                solve_s: ts.elapsed().as_secs_f64(),
+            });
+        }
+        Ok(Solutions {
+            solutions,
+            factorise_s: (t1 - t0).as_secs_f64(),
+            solve_s: t1.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Fill the system at `frequency_hz` and factorise it numerically in `solver`.
+    fn factorise_at(
+        &self,
+        frequency_hz: f64,
+        solver: &mut (impl LinearSolver<c64> + ?Sized),
+    ) -> Result<Harmonic, HelmholtzError> {
+        let h = self.harmonic(frequency_hz)?;
+        let mut a = SparseMatrix::<c64>::zeros(self.pattern.clone());
+        self.fill_system(&h, &mut a)?;
+        solver
+            .factorise(&a)
+            .map_err(|e| solver_failed(frequency_hz, e))?;
+        Ok(h)
     }
 
     /// The right-hand side of the sum of `sources` at `frequency_hz`.
@@ -521,6 +563,38 @@ impl AcousticModel {
 /// One frequency of [`AcousticModel::export_matrix_market`]: (frequency Hz,
 /// right-hand side, railnoise's solution if it is to be written too).
 pub type FrequencyExport = (f64, Vec<c64>, Option<Vec<c64>>);
+
+/// The 3-D model's factorisation or solve failing at `frequency_hz`.
+fn solver_failed(frequency_hz: f64, source: railnoise_fem::FemError) -> HelmholtzError {
+    HelmholtzError::SolverFailed {
+        frequency_hz,
+        system: "3-D model".into(),
+        source: Box::new(source),
+    }
+}
+
+/// One right-hand side of [`AcousticModel::solve_many`]: a source evaluated at angular
+/// frequency `omega` (rad/s); its name is the source's [`AcousticSource::name`].
+#[derive(Clone, Copy)]
+pub struct SourceRhs<'a> {
+    /// Angular frequency at which the source is evaluated, rad/s.
+    pub omega: f64,
+    /// The source.
+    pub source: &'a dyn AcousticSource,
+}
+
+/// The solutions of [`AcousticModel::solve_many`] with the cost of their shared
+/// factorisation.
+#[derive(Debug, Clone)]
+pub struct Solutions {
+    /// One per right-hand side, in order (`solve_s` of each: its right-hand side and
+    /// triangular solves).
+    pub solutions: Vec<Solution>,
+    /// Seconds: system fill and numeric factorisation.
+    pub factorise_s: f64,
+    /// Seconds: all right-hand sides and triangular solves.
+    pub solve_s: f64,
+}
 
 /// A solved pressure field: nodal values (then the IE radial DOFs).
 #[derive(Debug, Clone)]

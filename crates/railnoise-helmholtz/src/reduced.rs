@@ -357,9 +357,10 @@ impl ReducedModel {
         }
         let mut a = SparseMatrix::<c64>::zeros(self.k.pattern().clone());
         self.fill_system(k, order, &mut a);
-        let fail = |e: FemError| HelmholtzError::Solve {
+        let fail = |source: FemError| HelmholtzError::SolverFailed {
             frequency_hz: f64::NAN,
-            message: format!("reduced model, wavenumber {k}, order {order}: {e}"),
+            system: format!("reduced model, wavenumber {k}, order {order}"),
+            source: Box::new(source),
         };
         let constraints = if order > 0 && !self.axis_dofs.is_empty() {
             let mut c = Constraints::<c64>::new();

@@ -14,7 +14,8 @@
 
 use railnoise_core::c64;
 use railnoise_fem::{
-    AcousticSource, FaceValues, FeSpace, FemError, Jacobian, QuadratureRule, MAX_NODES,
+    add_face_vector, AcousticSource, ElementType, Face, FaceLoad, FaceValues, FeSpace, FemError,
+    Jacobian, QuadratureRule, SourceError,
 };
 
 use crate::error::HelmholtzError;
@@ -33,31 +34,58 @@ pub struct NormalVelocity<F> {
     pub velocity: F,
 }
 
-impl<F: Fn([f64; 3], [f64; 3]) -> c64 + Send + Sync> AcousticSource for NormalVelocity<F> {
-    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), FemError> {
-        let factor = -I * omega * self.density;
-        for fb in space.face_set(&self.face_set)? {
-            let et = fb.element();
-            let nn = et.n_nodes();
-            let mut fv = FaceValues::new(et, QuadratureRule::for_element(et, 3)?)?;
-            let mut xs = [[0.0; 3]; MAX_NODES];
-            for f in 0..fb.len() {
-                let nodes = fb.nodes(f);
-                space.gather_coords(nodes, &mut xs[..nn]);
-                fv.reinit(f, &xs[..nn])?;
-                for q in 0..fv.n_points() {
-                    let v = factor * (self.velocity)(fv.point(q), fv.normal(q)) * fv.jxw(q);
-                    for (a, &node) in nodes.iter().enumerate() {
-                        rhs[space.dof(node, 0)] += v * fv.shape(q, a);
-                    }
-                }
+/// The integrand of [`NormalVelocity`] on one face: f_i = factor ∮ v_n N_i dS with
+/// factor = −iωρ.
+struct NormalVelocityLoad<'a, F> {
+    factor: c64,
+    velocity: &'a F,
+}
+
+impl<F: Fn([f64; 3], [f64; 3]) -> c64 + Send + Sync> FaceLoad<c64> for NormalVelocityLoad<'_, F> {
+    fn quadrature(&self, element: ElementType) -> Result<QuadratureRule, FemError> {
+        QuadratureRule::for_element(element, 3)
+    }
+    fn vector(&self, face: &Face<'_>, fv: &FaceValues, fe: &mut [c64]) -> Result<(), FemError> {
+        for q in 0..fv.n_points() {
+            let v = self.factor * (self.velocity)(fv.point(q), fv.normal(q)) * fv.jxw(q);
+            for (a, out) in fe.iter_mut().enumerate().take(face.nodes.len()) {
+                *out += v * fv.shape(q, a);
             }
         }
         Ok(())
     }
+}
+
+impl<F: Fn([f64; 3], [f64; 3]) -> c64 + Send + Sync> AcousticSource for NormalVelocity<F> {
+    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), SourceError> {
+        let load = NormalVelocityLoad {
+            factor: -I * omega * self.density,
+            velocity: &self.velocity,
+        };
+        Ok(add_face_vector(space, &self.face_set, &load, rhs)?)
+    }
     fn name(&self) -> String {
         format!("normal velocity on {}", self.face_set)
     }
+}
+
+/// Add `values` at `dofs` of `rhs`; a right-hand side too short for the located point's DOFs
+/// (another space than the one the source was located in) is an error, not a panic.
+fn add_at(
+    rhs: &mut [c64],
+    dofs: &[usize],
+    values: impl Iterator<Item = c64>,
+    name: &str,
+) -> Result<(), SourceError> {
+    let len = rhs.len();
+    for (&d, v) in dofs.iter().zip(values) {
+        *rhs.get_mut(d).ok_or_else(|| SourceError::SizeMismatch {
+            what: format!("right-hand side of the {name} (its DOF {d})"),
+            expected: d + 1,
+            got: len,
+        })? += v;
+    }
+    Ok(())
 }
 
 /// Shape values and physical gradients of a located point.
@@ -127,12 +155,10 @@ impl PointMonopole {
 }
 
 impl AcousticSource for PointMonopole {
-    fn add_to_rhs(&self, omega: f64, _space: &FeSpace, rhs: &mut [c64]) -> Result<(), FemError> {
+    fn add_to_rhs(&self, omega: f64, _space: &FeSpace, rhs: &mut [c64]) -> Result<(), SourceError> {
         let s = I * omega * self.density * self.volume_velocity;
-        for (&d, &v) in self.at.dofs.iter().zip(&self.at.values) {
-            rhs[d] += s * v;
-        }
-        Ok(())
+        let values = self.at.values.iter().map(|&v| s * v);
+        add_at(rhs, &self.at.dofs, values, "point monopole")
     }
     fn name(&self) -> String {
         "point monopole".into()
@@ -165,11 +191,19 @@ impl PointDipole {
 }
 
 impl AcousticSource for PointDipole {
-    fn add_to_rhs(&self, _omega: f64, _space: &FeSpace, rhs: &mut [c64]) -> Result<(), FemError> {
-        for (&d, g) in self.at.dofs.iter().zip(&self.at.grads) {
-            rhs[d] += self.force[0] * g[0] + self.force[1] * g[1] + self.force[2] * g[2];
-        }
-        Ok(())
+    fn add_to_rhs(
+        &self,
+        _omega: f64,
+        _space: &FeSpace,
+        rhs: &mut [c64],
+    ) -> Result<(), SourceError> {
+        let f = self.force;
+        let values = self
+            .at
+            .grads
+            .iter()
+            .map(|g| f[0] * g[0] + f[1] * g[1] + f[2] * g[2]);
+        add_at(rhs, &self.at.dofs, values, "point dipole")
     }
     fn name(&self) -> String {
         "point dipole".into()

@@ -45,9 +45,9 @@ impl ResultsFile {
     /// truncated last line (an interrupted write) is dropped; a malformed line
     /// elsewhere is an error naming the file and line.
     pub fn open(path: &Path) -> Result<Self, HelmholtzError> {
-        let io = |e: std::io::Error| HelmholtzError::Io {
+        let io = |source: std::io::Error| HelmholtzError::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
+            source,
         };
         let mut done = Vec::new();
         if path.exists() {
@@ -66,7 +66,7 @@ impl ResultsFile {
                         tracing::warn!("{}: dropping a truncated last line", path.display())
                     }
                     Err(e) => {
-                        return Err(HelmholtzError::Io {
+                        return Err(HelmholtzError::Parse {
                             path: path.display().to_string(),
                             message: format!("line {}: {e}", i + 1),
                         })
@@ -106,9 +106,9 @@ impl ResultsFile {
 
     /// Append one record and flush.
     pub fn append(&self, r: &FrequencyRecord) -> Result<(), HelmholtzError> {
-        let io = |e: std::io::Error| HelmholtzError::Io {
+        let io = |source: std::io::Error| HelmholtzError::Io {
             path: self.path.display().to_string(),
-            message: e.to_string(),
+            source,
         };
         let line = serde_json::to_string(r).map_err(|e| io(e.into()))?;
         let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());

@@ -89,7 +89,7 @@ fn malformed_line_in_the_middle_is_an_error_with_its_line() {
     let good = serde_json::to_string(&record(1.0)).unwrap();
     std::fs::write(&path, format!("{good}\nnot json\n{good}\n")).unwrap();
     match ResultsFile::open(&path) {
-        Err(HelmholtzError::Io { message, .. }) => {
+        Err(HelmholtzError::Parse { message, .. }) => {
             assert!(message.starts_with("line 2"), "{message}")
         }
         Err(e) => panic!("wrong error {e}"),

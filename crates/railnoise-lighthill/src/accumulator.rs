@@ -437,9 +437,9 @@ impl FlowObserver for LighthillAccumulator {
             return Ok(());
         }
         self.record(s.time, s.velocity, s.density)
-            .map_err(|e| FlowError::Inconsistent {
-                field: "Lighthill accumulator".into(),
-                message: e.to_string(),
+            .map_err(|e| FlowError::Observer {
+                observer: "Lighthill accumulator".into(),
+                source: Box::new(e),
             })
     }
 }

@@ -72,6 +72,9 @@ pub enum LighthillError {
     /// From the finite-element layer.
     #[error("finite elements")]
     Fem(#[from] railnoise_fem::FemError),
+    /// A source's load vector failed.
+    #[error("acoustic source")]
+    Source(#[from] railnoise_fem::SourceError),
     /// From the acoustic solver.
     #[error("acoustic solver")]
     Helmholtz(#[from] railnoise_helmholtz::HelmholtzError),
@@ -81,15 +84,14 @@ pub enum LighthillError {
     /// From the flow solver.
     #[error("flow")]
     Flow(#[from] railnoise_flow::FlowError),
+    /// An error of the core vocabulary (a memory estimate above the limit).
+    #[error(transparent)]
+    Core(railnoise_core::CoreError),
 }
 
-pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), LighthillError> {
-    if !(value >= lo && value <= hi) {
-        return Err(LighthillError::OutOfRange {
-            field: field.into(),
-            value,
-            allowed: format!("[{lo}, {hi}]"),
-        });
-    }
-    Ok(())
-}
+/// The range check is core's (one definition in the workspace); its `OutOfRange`
+/// becomes this crate's through `From<CoreError>`.
+pub(crate) use railnoise_core::check_range;
+
+// A range check's `OutOfRange` stays this crate's `OutOfRange`; other core errors are kept whole.
+railnoise_core::impl_from_core_error!(LighthillError);

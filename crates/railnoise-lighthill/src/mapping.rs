@@ -5,7 +5,9 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use railnoise_core::c64;
-use railnoise_fem::{AcousticSource, FeSpace, FeValues, FemError, QuadratureRule, MAX_DEGREE};
+use railnoise_fem::{
+    AcousticSource, FeSpace, FeValues, FemError, QuadratureRule, SourceError, MAX_DEGREE,
+};
 
 use crate::accumulator::Tensor6;
 use crate::error::LighthillError;
@@ -230,10 +232,10 @@ impl LighthillSource {
 }
 
 impl AcousticSource for LighthillSource {
-    fn add_to_rhs(&self, _omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), FemError> {
+    fn add_to_rhs(&self, _omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), SourceError> {
         let m = &self.mapping;
         if space.n_dofs() != m.n_dofs || rhs.len() < m.n_dofs {
-            return Err(FemError::SizeMismatch {
+            return Err(SourceError::SizeMismatch {
                 what: "Lighthill source: DOFs of the space it was mapped on".into(),
                 expected: m.n_dofs,
                 got: space.n_dofs().min(rhs.len()),

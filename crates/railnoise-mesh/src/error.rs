@@ -188,11 +188,7 @@ impl MeshError {
                 value,
                 allowed,
             },
-            other => MeshError::OutOfRange {
-                field: String::new(),
-                value: f64::NAN,
-                allowed: other.to_string(),
-            },
+            other => MeshError::Core(other),
         }
     }
 }

@@ -1,9 +1,66 @@
 //! Wheel–rail contact: Hertz theory (semi-axes, approach, linearised stiffness, contact
 //! receptance) and the contact filter.
 
+use railnoise_core::{c64, Receptance};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{positive, Result, RollingError};
+
+/// The wheel–rail contact force per unit roughness displacement (seed eq. 1), N/m:
+/// `p/R = 1/(a_w + a_r + a_c)`, with the wheel and rail point receptances `a_w`, `a_r`
+/// and the contact receptance `a_c` (all m/N, e^{+iωt}). The one definition of the
+/// coupling: the analytic rolling model, the axle box and the FE chain all call it,
+/// whether the receptances come from analytic models or from FE tables.
+pub fn contact_force(wheel: c64, rail: c64, contact: f64) -> c64 {
+    (wheel + rail + contact).inv()
+}
+
+/// The two bodies of one wheel–rail contact as point receptances, behind the
+/// [`Receptance`] seam: analytic models (`ModalWheel`, the track models) or FE tables
+/// (`railnoise_structure::ReceptanceTable`) plug in alike.
+pub struct ContactPair {
+    /// The wheel's point receptance a_w at the contact, m/N.
+    pub wheel: Box<dyn Receptance>,
+    /// The track's (rail's) point receptance a_r at the contact, m/N.
+    pub track: Box<dyn Receptance>,
+    /// The contact receptance a_c, m/N.
+    pub contact_receptance: f64,
+}
+
+impl ContactPair {
+    /// A pair with a positive, finite contact receptance (option `contact_receptance`).
+    pub fn new(
+        wheel: Box<dyn Receptance>,
+        track: Box<dyn Receptance>,
+        contact_receptance: f64,
+    ) -> Result<Self> {
+        positive("contact_receptance", contact_receptance)?;
+        Ok(Self {
+            wheel,
+            track,
+            contact_receptance,
+        })
+    }
+
+    /// (a_w, a_r) at `frequency_hz`, m/N.
+    pub fn receptances(&self, frequency_hz: f64) -> Result<(c64, c64)> {
+        let w = self
+            .wheel
+            .receptance(frequency_hz)
+            .map_err(RollingError::from_core)?;
+        let r = self
+            .track
+            .receptance(frequency_hz)
+            .map_err(RollingError::from_core)?;
+        Ok((w, r))
+    }
+
+    /// The contact force per unit roughness at `frequency_hz` ([`contact_force`]), N/m.
+    pub fn force(&self, frequency_hz: f64) -> Result<c64> {
+        let (w, r) = self.receptances(frequency_hz)?;
+        Ok(contact_force(w, r, self.contact_receptance))
+    }
+}
 
 /// Complete elliptic integrals K(m) and E(m) of parameter m = e² (0 ≤ m < 1), by the
 /// arithmetic–geometric mean (Abramowitz & Stegun 17.6).

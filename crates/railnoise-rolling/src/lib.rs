@@ -172,7 +172,7 @@ pub mod roughness;
 pub mod track;
 pub mod wheel;
 
-pub use contact::{hertz, ContactReceptance, HertzContact, HertzInput};
+pub use contact::{contact_force, hertz, ContactPair, ContactReceptance, HertzContact, HertzInput};
 pub use error::{Result, RollingError};
 pub use irregularity::TrackIrregularity;
 pub use model::{BandTransfer, RollingModel, TrackModel};

@@ -4,6 +4,7 @@
 use railnoise_core::{c64, Air, Band, BandSet, Receiver, Receptance};
 use serde::{Deserialize, Serialize};
 
+use crate::contact::{contact_force, ContactPair};
 use crate::error::{positive, Result, RollingError};
 use crate::radiation::{
     passby_geometry, rail_radiation_efficiency, slab_radiation_efficiency,
@@ -151,6 +152,17 @@ struct TrackAtFrequency {
 }
 
 impl RollingModel {
+    /// This model's wheel and track behind the [`railnoise_core::Receptance`] seam, with its
+    /// contact receptance: the analytic half of [`ContactPair`], which FE receptance
+    /// tables replace one for one.
+    pub fn contact_pair(&self) -> Result<ContactPair> {
+        ContactPair::new(
+            Box::new(self.wheel.clone()),
+            Box::new(self.track.clone()),
+            self.contact_receptance,
+        )
+    }
+
     fn validate(&self) -> Result<()> {
         positive("contact_receptance", self.contact_receptance)?;
         positive("rail_radius", self.rail_radius)?;
@@ -376,7 +388,7 @@ impl RollingModel {
                 let (c0, c1) = (&coarse[i0][l], &coarse[i1][l]);
                 let mix = |a: f64, b: f64| a + t * (b - a);
                 let ar = exact_point.unwrap_or(c0.point + (c1.point - c0.point) * t);
-                let p2 = 1.0 / (aw + ar + self.contact_receptance).norm_sqr();
+                let p2 = contact_force(aw, ar, self.contact_receptance).norm_sqr();
                 acc.force += p2;
                 acc.wheel_velocity += w2 * aw.norm_sqr() * p2;
                 acc.rail_velocity += w2 * ar.norm_sqr() * p2;

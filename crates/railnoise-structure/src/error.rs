@@ -2,7 +2,7 @@ use thiserror::Error;
 
 /// Errors of the structural solvers and models. Each names the field or
 /// object, the value and what was allowed or expected.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum StructureError {
     /// A number lies outside its allowed range (or is NaN/infinite).
@@ -103,40 +103,44 @@ pub enum StructureError {
         reason: String,
     },
     /// Reading or writing a file failed.
-    #[error("{file}: {message}")]
+    #[error("{file}: cannot read or write")]
     Io {
         /// File path.
         file: String,
-        /// The operating system's or parser's message.
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A file that was read but does not hold what it must (malformed line, a store
+    /// written for another model).
+    #[error("{file}: {message}")]
+    BadFile {
+        /// File path.
+        file: String,
+        /// What is wrong, with the line where known.
         message: String,
     },
-    /// An error from the FE layer (assembly, quadrature, solver), as its message.
-    #[error("FE layer: {0}")]
-    Fem(String),
+    /// A request the code path cannot serve (an element kind it does not take, a method
+    /// without its model).
+    #[error("{what}")]
+    Unsupported {
+        /// What was asked for, and what to give instead.
+        what: String,
+    },
+    /// An error from the FE layer (assembly, quadrature, solver), kept whole.
+    #[error("FE layer")]
+    Fem(#[source] railnoise_fem::FemError),
+    /// An error from the mesh layer (generators, readers, face sets), kept whole.
+    #[error("mesh")]
+    Mesh(#[from] railnoise_mesh::MeshError),
     /// An error from the core vocabulary.
     #[error(transparent)]
-    Core(#[from] railnoise_core::CoreError),
+    Core(railnoise_core::CoreError),
 }
 
-/// Check that `value` is finite and in `[lo, hi]`.
-pub(crate) fn check_range(
-    field: &str,
-    value: f64,
-    lo: f64,
-    hi: f64,
-) -> Result<f64, StructureError> {
-    railnoise_core::check_range(field, value, lo, hi).map_err(StructureError::from_core)
-}
-
-/// Check that `value` is finite and strictly positive.
-pub(crate) fn check_positive(field: &str, value: f64) -> Result<f64, StructureError> {
-    railnoise_core::check_positive(field, value).map_err(StructureError::from_core)
-}
-
-/// Check that `value` is finite and non-negative.
-pub(crate) fn check_non_negative(field: &str, value: f64) -> Result<f64, StructureError> {
-    railnoise_core::check_non_negative(field, value).map_err(StructureError::from_core)
-}
+/// The range checks are core's (one definition in the workspace); their `OutOfRange`
+/// becomes this crate's through `From<CoreError>`.
+pub(crate) use railnoise_core::{check_non_negative, check_positive, check_range};
 
 pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<(), StructureError> {
     if expected != got {
@@ -149,21 +153,5 @@ pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<(), S
     Ok(())
 }
 
-impl StructureError {
-    /// A core range check's error as this crate's `OutOfRange` (one definition of the
-    /// checks, in `railnoise-core`; the variant callers match stays).
-    pub(crate) fn from_core(e: railnoise_core::CoreError) -> Self {
-        match e {
-            railnoise_core::CoreError::OutOfRange {
-                field,
-                value,
-                allowed,
-            } => StructureError::OutOfRange {
-                field,
-                value,
-                allowed,
-            },
-            other => StructureError::Core(other),
-        }
-    }
-}
+// A range check's `OutOfRange` stays this crate's `OutOfRange`; other core errors are kept whole.
+railnoise_core::impl_from_core_error!(StructureError);

@@ -174,24 +174,12 @@
 //! plus O(m) per output DOF, independent of n. Memory: the factor plus 2m
 //! vectors of n (Q and MQ).
 //!
-//! Measured (`cargo bench -p railnoise-benches --bench structure`, release,
-//! 2 cores shared with other jobs, so ±30 %), m = 300:
-//!
-//! | model (CLI defaults) | DOFs | build | Krylov model | 21-band sweep (cached) |
-//! |---|---|---|---|---|
-//! | wheel, h 40 mm, 37 cells around | 25 866 | 3.9 s | 29 s | 81 ms |
-//! | track: rail h 0.1 m on 4-spring pads on the slab | 45 800 | 5.8 s | 55 s | 85 ms |
-//! | wheel, h 80 mm, 24 cells around | 9 939 | – | 7.4 s | – |
-//!
-//! From 9.9k to 25.9k to 45.8k DOFs (different bodies, so indicative) the
-//! Krylov build grows about like n^1.3;
-//! the cached sweep is flat in n (m³ work). The direct wheel sweep (one
-//! complex LU per frequency, `RAILNOISE_BENCH_DIRECT=1`) took 739 s, ~9000×
-//! the cached Krylov sweep and 25× its build, and agreed with it to
-//! < 0.001 dB in all 21 bands.
-//! Before the Krylov model was cached, a caller going band by band paid the
-//! build on every call: the slow rail test (`tests/seed_track.rs`, 16 sweeps)
-//! took 2228 s wall / 815 s CPU in release; with the cache 127 s / 35 s.
+//! The Krylov build grows about like n^1.3 across the seed bodies; the cached
+//! sweep is flat in n (m³ work) and agrees with the direct sweep (one complex
+//! LU per frequency) to < 0.001 dB, at a small fraction of its cost. The model
+//! caches its Krylov basis, so a caller going band by band pays the build once.
+//! Figures (`cargo bench -p railnoise-benches --bench structure`) are in
+//! `docs/performance.md`, section "Structure: Krylov sweep".
 //!
 //! ## Current limitations
 //!
@@ -211,10 +199,8 @@
 //!   sparse solve with 2n_f right-hand sides and ~15 dense n_f³ doubling
 //!   steps, so the periodic sweep is slower per frequency than the cached
 //!   Krylov sweep of the 8-span model (it has no Krylov model of its own).
-//!   Measured (release, loaded, same run): the seed slab-track cell, 7 264
-//!   DOFs with n_f = 788, 21 bands in 1 551 s against the 2-span model's
-//!   Krylov model + 21 bands in 36 s and 4 spans' in 80 s
-//!   (`RAILNOISE_MEASURE=1`, test `seed_slab_track_spans_against_the_periodic_track`).
+//!   For the seed slab track the periodic sweep costs some 20–40× the
+//!   finite model's (figures in `docs/performance.md`, periodic track row).
 //!   The Floquet trapezoid rule needs ln(1/tol)/(|Im κ₁| L) points, far too
 //!   many for the lightly damped lateral waves; it is there to show the
 //!   transform and its rate, the exact condensation is the default. The FE

@@ -381,6 +381,6 @@ pub(crate) fn fem(e: railnoise_fem::FemError) -> StructureError {
             name,
             available,
         },
-        other => StructureError::Fem(other.to_string()),
+        other => StructureError::Fem(other),
     }
 }

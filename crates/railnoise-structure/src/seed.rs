@@ -31,7 +31,7 @@ use crate::rom::ReducedModel;
 use crate::{StructureError, SweepStore};
 
 fn mesh_err(e: railnoise_mesh::MeshError) -> StructureError {
-    StructureError::Fem(format!("mesh: {e}"))
+    StructureError::Mesh(e)
 }
 
 fn element_of(ct: CellType) -> Result<ElementType, StructureError> {
@@ -42,10 +42,12 @@ fn element_of(ct: CellType) -> Result<ElementType, StructureError> {
         CellType::Quad4 => ElementType::Quad4,
         CellType::Tri3 => ElementType::Tri3,
         other => {
-            return Err(StructureError::Fem(format!(
+            return Err(StructureError::Unsupported {
+                what: format!(
                 "cell type {} not accepted here: give linear cells, the structure elevates them",
                 other.name()
-            )))
+            ),
+            })
         }
     })
 }
@@ -809,9 +811,11 @@ impl SeedStructure {
                     .sweep(&todo, &f, |_, u| extract(u), |_, fr, v| done(fr, v))?
             }
             SweepMethod::Krylov { .. } if !todo.is_empty() => {
-                let rom = self.krylov_model()?.ok_or_else(|| {
-                    StructureError::Fem("Krylov method without a Krylov model".into())
-                })?;
+                let rom = self
+                    .krylov_model()?
+                    .ok_or_else(|| StructureError::Unsupported {
+                        what: "Krylov method without a Krylov model".into(),
+                    })?;
                 use rayon::prelude::*;
                 todo.par_iter()
                     .map(|&fr| {
@@ -915,18 +919,11 @@ impl SeedStructure {
         &self,
         dir: &std::path::Path,
     ) -> Result<serde_json::Value, StructureError> {
-        let io = |file: &std::path::Path, e: &dyn std::fmt::Display| StructureError::Io {
+        let io = |file: &std::path::Path, source: std::io::Error| StructureError::Io {
             file: file.display().to_string(),
-            message: e.to_string(),
+            source,
         };
-        std::fs::create_dir_all(dir).map_err(|e| io(dir, &e))?;
-        let fem_io = |e: railnoise_fem::FemError| match e {
-            railnoise_fem::FemError::Io { path, message } => StructureError::Io {
-                file: path,
-                message,
-            },
-            other => fem(other),
-        };
+        std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
         let m = &self.assembled.matrices;
         let files = [
             ("K.mtx", &m.stiffness, "stiffness K, N/m"),
@@ -949,11 +946,11 @@ impl SeedStructure {
         let mut listing = serde_json::Map::new();
         for (name, a, what) in files {
             let a = crate::linalg::to_fem(a.as_ref())?;
-            railnoise_fem::write_matrix_market(&dir.join(name), &a).map_err(fem_io)?;
+            railnoise_fem::write_matrix_market(&dir.join(name), &a).map_err(fem)?;
             listing.insert(name.into(), what.into());
         }
         let f: Vec<f64> = self.unit_load()?.iter().map(|v| v.re).collect();
-        railnoise_fem::write_vector_market(&dir.join("f.mtx"), &f).map_err(fem_io)?;
+        railnoise_fem::write_vector_market(&dir.join("f.mtx"), &f).map_err(fem)?;
         listing.insert(
             "f.mtx".into(),
             "unit vertical force (1 N) at the contact point, N".into(),
@@ -971,8 +968,12 @@ impl SeedStructure {
             "units": "SI",
         });
         let path = dir.join("manifest.json");
-        let text = serde_json::to_string_pretty(&manifest).map_err(|e| io(&path, &e))?;
-        std::fs::write(&path, text).map_err(|e| io(&path, &e))?;
+        let text =
+            serde_json::to_string_pretty(&manifest).map_err(|e| StructureError::BadFile {
+                file: path.display().to_string(),
+                message: e.to_string(),
+            })?;
+        std::fs::write(&path, text).map_err(|e| io(&path, e))?;
         Ok(manifest)
     }
 

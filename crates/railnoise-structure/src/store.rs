@@ -34,10 +34,18 @@ pub struct SweepStore {
     done: Vec<(f64, Vec<c64>)>,
 }
 
-fn io(path: &Path, e: impl std::fmt::Display) -> StructureError {
+fn io(path: &Path, source: std::io::Error) -> StructureError {
     StructureError::Io {
         file: path.display().to_string(),
-        message: e.to_string(),
+        source,
+    }
+}
+
+/// A store that was read but does not hold what it must.
+fn bad(path: &Path, message: impl std::fmt::Display) -> StructureError {
+    StructureError::BadFile {
+        file: path.display().to_string(),
+        message: message.to_string(),
     }
 }
 
@@ -52,9 +60,9 @@ impl SweepStore {
             let mut lines = text.lines();
             if let Some(first) = lines.next() {
                 let h: Header = serde_json::from_str(first)
-                    .map_err(|e| io(path, format!("line 1: not a sweep header: {e}")))?;
+                    .map_err(|e| bad(path, format!("line 1: not a sweep header: {e}")))?;
                 if h.model != key {
-                    return Err(io(
+                    return Err(bad(
                         path,
                         format!(
                             "written for model \"{}\", not \"{key}\"; remove it or choose another output",
@@ -95,7 +103,7 @@ impl SweepStore {
         }
         if fresh {
             let h =
-                serde_json::to_string(&Header { model: key.into() }).map_err(|e| io(path, e))?;
+                serde_json::to_string(&Header { model: key.into() }).map_err(|e| bad(path, e))?;
             writeln!(file, "{h}").map_err(|e| io(path, e))?;
         }
         Ok(Self {
@@ -125,11 +133,11 @@ impl SweepStore {
             re: values.iter().map(|v| v.re).collect(),
             im: values.iter().map(|v| v.im).collect(),
         };
-        let s = serde_json::to_string(&line).map_err(|e| io(&self.path, e))?;
+        let s = serde_json::to_string(&line).map_err(|e| bad(&self.path, e))?;
         let mut f = self
             .file
             .lock()
-            .map_err(|_| io(&self.path, "writer poisoned"))?;
+            .map_err(|_| bad(&self.path, "writer poisoned"))?;
         writeln!(f, "{s}")
             .and_then(|_| f.flush())
             .map_err(|e| io(&self.path, e))

@@ -99,7 +99,7 @@ fn store_resumes_and_refuses_another_model() {
     assert_eq!(s.get(160.0).unwrap()[0], c64::new(5.0, 6.0));
     drop(s);
     match SweepStore::open(&path, "model-b") {
-        Err(railnoise_structure::StructureError::Io { file, message }) => {
+        Err(railnoise_structure::StructureError::BadFile { file, message }) => {
             assert!(
                 file.ends_with("sweep.jsonl") && message.contains("model-a"),
                 "{message}"

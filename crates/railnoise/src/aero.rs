@@ -616,10 +616,10 @@ impl Recorder {
     }
 }
 
-fn flow_io(p: &Path, e: impl std::fmt::Display) -> FlowError {
+fn flow_io(p: &Path, source: std::io::Error) -> FlowError {
     FlowError::Io {
         path: p.display().to_string(),
-        message: e.to_string(),
+        source,
     }
 }
 
@@ -659,9 +659,9 @@ impl FlowObserver for Recorder {
         }
         self.acc
             .restore_state(&bytes[body..])
-            .map_err(|e| FlowError::Checkpoint {
-                path: p.display().to_string(),
-                message: e.to_string(),
+            .map_err(|e| FlowError::Observer {
+                observer: format!("Lighthill accumulator checkpoint {}", p.display()),
+                source: Box::new(e),
             })?;
         self.last_flushed = Some(step);
         Ok(())

@@ -227,7 +227,7 @@ pub fn axle_box_vibration(
             let mut a = vec![0.0; bands.len()];
             for (i, fr) in freqs.iter().enumerate() {
                 let omega = 2.0 * std::f64::consts::PI * fr;
-                let p = (w[i][0] + r[i][0] + a_c).inv();
+                let p = railnoise_rolling::contact_force(w[i][0], r[i][0], a_c);
                 let acc = w[i][1] * p * (omega * omega);
                 f[i / per_band] += p.norm_sqr() / per_band as f64;
                 a[i / per_band] += acc.norm_sqr() / per_band as f64;

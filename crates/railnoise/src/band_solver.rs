@@ -16,17 +16,14 @@
 //! the rolling and aero stages, which know nothing of how the band is meshed or factorised.
 
 use railnoise_core::{c64, Receiver};
-use railnoise_fem::{AcousticSource, FeSpace};
+use railnoise_fem::FeSpace;
 
 use crate::pipeline::PipelineError;
 
-/// One right-hand side of a band: a source evaluated at angular frequency `omega` (rad/s).
-pub struct BandRhs<'a> {
-    /// Angular frequency at which the source is evaluated, rad/s.
-    pub omega: f64,
-    /// The source.
-    pub source: &'a dyn AcousticSource,
-}
+/// One right-hand side of a band: a source evaluated at angular frequency `omega` (rad/s);
+/// the acoustic model's own [`railnoise_helmholtz::model::SourceRhs`], which
+/// [`railnoise_helmholtz::model::AcousticModel::solve_many`] solves with one factorisation.
+pub type BandRhs<'a> = railnoise_helmholtz::model::SourceRhs<'a>;
 
 /// Complex receiver pressures (Pa, e^{+iωt}) of one right-hand side, in the order of
 /// [`BandSolver::receivers`].

@@ -5,12 +5,13 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum ScenarioError {
     /// The file could not be read.
-    #[error("{file}: {message}")]
+    #[error("{file}: cannot read")]
     Io {
         /// File path.
         file: String,
-        /// The operating system's message.
-        message: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
     },
     /// TOML syntax error, unknown key or wrong type (the message names the key, line and column).
     #[error("{file}: {message}")]

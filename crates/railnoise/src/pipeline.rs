@@ -50,13 +50,25 @@ pub enum PipelineError {
     #[error(transparent)]
     Store(#[from] crate::store::StoreError),
     /// Writing a result failed.
-    #[error("{file}: {message}")]
+    #[error("{file}: cannot write")]
     Io {
         /// The file.
         file: String,
-        /// The operating system's message.
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A plot could not be drawn (the plotting library's message).
+    #[error("{file}: {message}")]
+    Plot {
+        /// The file.
+        file: String,
+        /// The plotting library's message.
         message: String,
     },
+    /// A mesh operation failed (the radiating surface's mesh).
+    #[error("mesh")]
+    Mesh(#[from] railnoise_mesh::MeshError),
 }
 
 /// A spectrum with its A-weighted overall level, for the JSON tables.
@@ -171,10 +183,10 @@ pub struct Directivity {
     pub total_dba: Vec<f64>,
 }
 
-fn io_err(path: &Path, e: impl std::fmt::Display) -> PipelineError {
+fn io_err(path: &Path, source: std::io::Error) -> PipelineError {
     PipelineError::Io {
         file: path.display().to_string(),
-        message: e.to_string(),
+        source,
     }
 }
 
@@ -778,7 +790,7 @@ fn spectra_plot(
         .collect();
     let p = dir.join(name);
     crate::plots::spectra_svg(&p, title, y_label, bands_hz, &curves).map_err(|m| {
-        PipelineError::Io {
+        PipelineError::Plot {
             file: p.display().to_string(),
             message: m,
         }
@@ -839,7 +851,7 @@ pub fn write_reports(
             &["rail", "wheel", "slab"],
             &shares,
         )
-        .map_err(|m| PipelineError::Io {
+        .map_err(|m| PipelineError::Plot {
             file: p.display().to_string(),
             message: m,
         })?;
@@ -867,7 +879,7 @@ pub fn write_reports(
                 &format!("Directivity on arc `{}`, overall dB(A)", d.set),
                 &curves,
             )
-            .map_err(|m| PipelineError::Io {
+            .map_err(|m| PipelineError::Plot {
                 file: p.display().to_string(),
                 message: m,
             })?;

@@ -24,7 +24,7 @@
 
 use std::path::Path;
 
-use railnoise_core::{BandSet, Quantity, Receiver, Receptance, Spectrum};
+use railnoise_core::{BandSet, Quantity, Receiver, Spectrum};
 use railnoise_rolling::radiation::PassBy;
 use railnoise_rolling::roughness::{energy_sum, to_frequency_bands};
 use railnoise_rolling::{BandConversion, BandTransfer, HertzContact, TableRoughness};
@@ -509,13 +509,11 @@ pub fn run_stages(
 /// way.
 fn receptances(s: &Scenario, bands: &BandSet) -> Result<Receptances, PipelineError> {
     let (model, _) = rolling_model(s)?;
-    let track: &dyn Receptance = &model.track;
-    let wheel: &dyn Receptance = &model.wheel;
+    let pair = model.contact_pair()?;
     let rows = bands
         .iter()
         .map(|b| {
-            let w = wheel.receptance(b.centre_hz)?;
-            let r = track.receptance(b.centre_hz)?;
+            let (w, r) = pair.receptances(b.centre_hz)?;
             Ok(ReceptanceRow {
                 centre_hz: b.centre_hz,
                 wheel: (w.re, w.im),
@@ -524,7 +522,7 @@ fn receptances(s: &Scenario, bands: &BandSet) -> Result<Receptances, PipelineErr
         })
         .collect::<Result<Vec<_>, PipelineError>>()?;
     Ok(Receptances {
-        models: (wheel.name(), track.name()),
+        models: (pair.wheel.name(), pair.track.name()),
         rows,
     })
 }

@@ -112,16 +112,16 @@ pub fn surface_velocity_bands(
             allowed: "[0, ∞) N".into(),
         }));
     }
-    let io = |p: &Path, e: &dyn std::fmt::Display| PipelineError::Io {
+    let io = |p: &Path, source: std::io::Error| PipelineError::Io {
         file: p.display().to_string(),
-        message: e.to_string(),
+        source,
     };
     // Bands already finished by an earlier run, keyed by the model size.
     let key = format!("{} {} DOFs", structure.name, structure.n_dofs());
     let mut done: Vec<SurfaceBand> = Vec::new();
     let mut table = None;
     if let Some(dir) = out {
-        std::fs::create_dir_all(dir).map_err(|e| io(dir, &e))?;
+        std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
         let path = dir.join("surface_velocity.jsonl");
         let old = std::fs::read_to_string(&path).unwrap_or_default();
         let mut lines = old.lines();
@@ -138,11 +138,11 @@ pub fn surface_velocity_bands(
             .write(true)
             .truncate(!same_model)
             .open(&path)
-            .map_err(|e| io(&path, &e))?;
+            .map_err(|e| io(&path, e))?;
         if !same_model {
-            writeln!(file, "{key}").map_err(|e| io(&path, &e))?;
+            writeln!(file, "{key}").map_err(|e| io(&path, e))?;
         } else if !old.is_empty() && !old.ends_with('\n') {
-            writeln!(file).map_err(|e| io(&path, &e))?;
+            writeln!(file).map_err(|e| io(&path, e))?;
         }
         table = Some((path, file));
     }
@@ -197,17 +197,15 @@ pub fn surface_velocity_bands(
                 .map(|&n| [iw * full[3 * n], iw * full[3 * n + 1], iw * full[3 * n + 2]])
                 .collect();
             let mut w = VtuWriter::new(surface);
-            w.point_field("velocity", railnoise_mesh::Field::ComplexVector(&velocity))
-                .map_err(|e| io(path, &e))?;
+            w.point_field("velocity", railnoise_mesh::Field::ComplexVector(&velocity))?;
             // zero-area faces have no normal velocity: then the cells do not line up
             if *n_faces == vn_cells.len() {
                 w.cell_field(
                     "normal_velocity",
                     railnoise_mesh::Field::ComplexScalar(&vn_cells),
-                )
-                .map_err(|e| io(path, &e))?;
+                )?;
             }
-            w.write(path).map_err(|e| io(path, &e))?;
+            w.write(path)?;
         }
         let row = SurfaceBand {
             nominal_hz: band.nominal_hz,
@@ -216,9 +214,9 @@ pub fn surface_velocity_bands(
             sets,
         };
         if let Some((path, file)) = table.as_mut() {
-            let line = serde_json::to_string(&row).map_err(|e| io(path, &e))?;
-            writeln!(file, "{line}").map_err(|e| io(path, &e))?;
-            file.flush().map_err(|e| io(path, &e))?;
+            let line = serde_json::to_string(&row).map_err(|e| io(path, e.into()))?;
+            writeln!(file, "{line}").map_err(|e| io(path, e))?;
+            file.flush().map_err(|e| io(path, e))?;
         }
         results.push(row);
         progress(i + 1, bands.len());
@@ -238,10 +236,7 @@ fn radiating_surface(
     let mut n_faces = 0;
     for set in &structure.radiating {
         let mut blocks = Vec::new();
-        for fb in space
-            .face_set(set)
-            .map_err(|e| StructureError::Fem(e.to_string()))?
-        {
+        for fb in space.face_set(set).map_err(StructureError::Fem)? {
             let Some(ct) = cell_type(fb.element()) else {
                 continue;
             };
@@ -258,12 +253,7 @@ fn radiating_surface(
             n_faces += fb.len();
             blocks.push(CellBlock::new(ct, conn));
         }
-        surface
-            .add_region(set, blocks)
-            .map_err(|e| PipelineError::Io {
-                file: set.clone(),
-                message: e.to_string(),
-            })?;
+        surface.add_region(set, blocks)?;
     }
     surface.nodes = used.iter().map(|&n| space.nodes()[n]).collect();
     Ok((surface, used, n_faces))

@@ -12,8 +12,8 @@ use railnoise::fe_chain::FeChainError;
 use railnoise::pipeline::PipelineError;
 use railnoise::Scenario;
 use railnoise_core::{c64, Air, BandFraction, Receiver};
-use railnoise_fem::{FeSpace, LinearSolver, Par, SparseLu, SparseMatrix};
-use railnoise_helmholtz::model::{fe_space_from_mesh, AcousticModel, ModelSpec, Solution};
+use railnoise_fem::{FeSpace, Par, SparseLu};
+use railnoise_helmholtz::model::{fe_space_from_mesh, AcousticModel, ModelSpec};
 use railnoise_mesh::generate::{box_mesh, Axis};
 use railnoise_mesh::CellType;
 
@@ -80,26 +80,16 @@ impl BandSolver for BoxDomain {
         band_hz: f64,
         rhs: &[BandRhs<'_>],
     ) -> Result<Vec<ReceiverPressures>, PipelineError> {
-        let h = self.model.harmonic(band_hz).map_err(fe)?;
-        let mut a = SparseMatrix::<c64>::zeros(self.model.pattern().clone());
-        self.model.fill_system(&h, &mut a).map_err(fe)?;
-        self.solver.factorise(&a).map_err(fe)?;
+        let sols = self
+            .model
+            .solve_many(band_hz, rhs, &mut self.solver)
+            .map_err(fe)?;
         let mut out = vec![];
-        for r in rhs {
-            let mut v = vec![c64::new(0.0, 0.0); self.model.n_dofs()];
-            r.source
-                .add_to_rhs(r.omega, self.model.space(), &mut v)
-                .map_err(fe)?;
-            self.solver.solve_in_place(&mut v).map_err(fe)?;
-            let sol = Solution {
-                p: v,
-                medium: h,
-                solve_s: 0.0,
-            };
+        for sol in &sols.solutions {
             let p = self
                 .receivers
                 .iter()
-                .map(|x| self.model.evaluate(&sol, [x.x, x.y, x.z]).map_err(fe))
+                .map(|x| self.model.evaluate(sol, [x.x, x.y, x.z]).map_err(fe))
                 .collect::<Result<Vec<_>, _>>()?;
             out.push(p);
         }

@@ -10,9 +10,10 @@ use std::collections::HashMap;
 use std::time::Instant;
 
 use railnoise_core::{c64, Air, Receiver};
-use railnoise_fem::{FeSpace, LinearSolver, Par, SolverBackend, SparseMatrix};
+use railnoise_fem::{FeSpace, LinearSolver, Par, SolverBackend};
 use railnoise_helmholtz::infinite::Envelope;
 use railnoise_helmholtz::model::{AcousticModel, InfiniteBoundary, ModelSpec, Solution};
+use railnoise_helmholtz::HelmholtzError;
 use railnoise_mesh::profile::wheel_dims;
 use railnoise_mesh::{crh3_wheel_profile, CellBlock, CellType, Mesh, TrackSpec};
 
@@ -557,37 +558,28 @@ impl AirDomain {
         self.model.n_dofs()
     }
 
-    /// Factorise at `band_hz` and solve every right-hand side; the full solutions.
+    /// Factorise at `band_hz` and solve every right-hand side; the full solutions
+    /// ([`AcousticModel::solve_many`]: one factorisation for all of them).
     pub fn solve_full(
         &mut self,
         band_hz: f64,
         rhs: &[BandRhs<'_>],
     ) -> Result<Vec<Solution>, FeChainError> {
-        let t0 = Instant::now();
-        let h = self.model.harmonic(band_hz)?;
-        let mut a = SparseMatrix::<c64>::zeros(self.model.pattern().clone());
-        self.model.fill_system(&h, &mut a)?;
-        let fail = |e: railnoise_fem::FemError| FeChainError::Solve { band_hz, source: e };
-        self.solver.factorise(&a).map_err(fail)?;
-        let t1 = Instant::now();
-        let mut out = Vec::with_capacity(rhs.len());
-        for r in rhs {
-            let mut v = vec![c64::new(0.0, 0.0); self.model.n_dofs()];
-            r.source
-                .add_to_rhs(r.omega, self.model.space(), &mut v)
-                .map_err(fail)?;
-            self.solver.solve_in_place(&mut v).map_err(fail)?;
-            out.push(Solution {
-                p: v,
-                medium: h,
-                solve_s: 0.0,
-            });
-        }
+        let many = self
+            .model
+            .solve_many(band_hz, rhs, self.solver.as_mut())
+            .map_err(|e| match e {
+                HelmholtzError::SolverFailed { source, .. } => FeChainError::Solve {
+                    band_hz,
+                    source: *source,
+                },
+                other => FeChainError::Helmholtz(other),
+            })?;
         self.last = SolveStats {
-            factorise_s: (t1 - t0).as_secs_f64(),
-            solve_s: t1.elapsed().as_secs_f64(),
+            factorise_s: many.factorise_s,
+            solve_s: many.solve_s,
         };
-        Ok(out)
+        Ok(many.solutions)
     }
 
     /// The pressure of `sol` at a receiver; the half model's symmetry plane y = 0 mirrors

@@ -111,6 +111,9 @@ pub enum FeChainError {
     /// The acoustic model failed.
     #[error(transparent)]
     Helmholtz(#[from] railnoise_helmholtz::HelmholtzError),
+    /// A source's load vector failed.
+    #[error("acoustic source")]
+    Source(#[from] railnoise_fem::SourceError),
     /// A band's factorisation or solve failed.
     #[error("acoustic solve of the {band_hz} Hz band")]
     Solve {

@@ -164,7 +164,8 @@ pub fn run_reduced(
         let aw = wheel.point_receptance(&[f], None, || {})?.points[0];
         let ar = track.point_receptance(&[f], None, || {})?.points[0];
         let (aw, ar) = (c64::new(aw.re, aw.im), c64::new(ar.re, ar.im));
-        let force = r_ms[i].sqrt() / (aw + ar + c64::new(s.contact.receptance, 0.0)).norm();
+        let force =
+            r_ms[i].sqrt() * railnoise_rolling::contact_force(aw, ar, s.contact.receptance).norm();
         let uw = wheel.harmonic_displacement(f, c64::new(force, 0.0))?;
         let ut = track.harmonic_displacement(f, c64::new(-force, 0.0))?;
         let ms = |st: &railnoise_structure::SeedStructure, set: &str, u: &[c64]| {

@@ -13,7 +13,10 @@
 //! [`SurfaceMap::new`]).
 
 use railnoise_core::c64;
-use railnoise_fem::{AcousticSource, FaceValues, FeSpace, FemError, QuadratureRule, MAX_NODES};
+use railnoise_fem::{
+    add_face_vector, AcousticSource, ElementType, Face, FaceLoad, FaceValues, FeSpace, FemError,
+    QuadratureRule, SourceError, MAX_NODES,
+};
 use railnoise_mesh::{CellBlock, Mesh, Transfer};
 use railnoise_structure::SeedStructure;
 
@@ -152,13 +155,12 @@ impl SurfaceVelocity {
                 space.gather_coords(nodes, &mut xs[..nn]);
                 fv.reinit(f, &xs[..nn])?;
                 for q in 0..fv.n_points() {
-                    let n = fv.normal(q);
-                    let mut vn = c64::new(0.0, 0.0);
-                    for (a, &node) in nodes.iter().enumerate() {
-                        let v = self.velocity.get(node).copied().unwrap_or_default();
-                        vn += (v[0] * n[0] + v[1] * n[1] + v[2] * n[2]) * fv.shape(q, a);
-                    }
-                    visit(nodes, &fv, q, vn);
+                    visit(
+                        nodes,
+                        &fv,
+                        q,
+                        normal_velocity_at(&self.velocity, nodes, &fv, q),
+                    );
                 }
             }
         }
@@ -190,27 +192,46 @@ impl SurfaceVelocity {
     }
 }
 
-impl AcousticSource for SurfaceVelocity {
-    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), FemError> {
-        let factor = -I * omega * self.density;
-        let mut bad = None;
-        self.for_each_point(space, |nodes, fv, q, vn| {
-            let v = factor * vn * fv.jxw(q);
-            for (a, &node) in nodes.iter().enumerate() {
-                match rhs.get_mut(space.dof(node, 0)) {
-                    Some(r) => *r += v * fv.shape(q, a),
-                    None => bad = Some(node),
-                }
+/// v·n at quadrature point `q` of a face, interpolated from the nodal velocities (zero
+/// for a node without one).
+fn normal_velocity_at(velocity: &[[c64; 3]], nodes: &[usize], fv: &FaceValues, q: usize) -> c64 {
+    let n = fv.normal(q);
+    let mut vn = c64::new(0.0, 0.0);
+    for (a, &node) in nodes.iter().enumerate() {
+        let v = velocity.get(node).copied().unwrap_or_default();
+        vn += (v[0] * n[0] + v[1] * n[1] + v[2] * n[2]) * fv.shape(q, a);
+    }
+    vn
+}
+
+/// The integrand of [`SurfaceVelocity`] on one face: f_i = −iωρ ∮ N_i v·n dS.
+struct SurfaceVelocityLoad<'a> {
+    factor: c64,
+    velocity: &'a [[c64; 3]],
+}
+
+impl FaceLoad<c64> for SurfaceVelocityLoad<'_> {
+    fn quadrature(&self, element: ElementType) -> Result<QuadratureRule, FemError> {
+        QuadratureRule::for_element(element, 4)
+    }
+    fn vector(&self, face: &Face<'_>, fv: &FaceValues, fe: &mut [c64]) -> Result<(), FemError> {
+        for q in 0..fv.n_points() {
+            let v = self.factor * normal_velocity_at(self.velocity, face.nodes, fv, q) * fv.jxw(q);
+            for (a, out) in fe.iter_mut().enumerate().take(face.nodes.len()) {
+                *out += v * fv.shape(q, a);
             }
-        })?;
-        match bad {
-            Some(node) => Err(FemError::SizeMismatch {
-                what: format!("right-hand side of {} (node {node})", self.face_set),
-                expected: space.n_dofs(),
-                got: rhs.len(),
-            }),
-            None => Ok(()),
         }
+        Ok(())
+    }
+}
+
+impl AcousticSource for SurfaceVelocity {
+    fn add_to_rhs(&self, omega: f64, space: &FeSpace, rhs: &mut [c64]) -> Result<(), SourceError> {
+        let load = SurfaceVelocityLoad {
+            factor: -I * omega * self.density,
+            velocity: &self.velocity,
+        };
+        Ok(add_face_vector(space, &self.face_set, &load, rhs)?)
     }
 
     fn name(&self) -> String {

@@ -138,9 +138,9 @@ impl Scenario {
 
     /// Read and validate a scenario file.
     pub fn from_file(path: &std::path::Path) -> Result<Scenario, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
             file: path.display().to_string(),
-            message: e.to_string(),
+            source,
         })?;
         Scenario::from_toml_str(&text, &path.display().to_string())
     }
