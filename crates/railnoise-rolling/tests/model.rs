@@ -320,3 +320,55 @@ fn wheel_mode_table_errors_name_file_and_line() {
         Err(RollingError::OutOfRange { .. })
     ));
 }
+
+/// A receptance that is the same at every frequency (a stand-in for an FE table).
+struct Constant(railnoise_core::c64);
+
+impl railnoise_core::Receptance for Constant {
+    fn receptance(
+        &self,
+        _f: f64,
+    ) -> std::result::Result<railnoise_core::c64, railnoise_core::CoreError> {
+        Ok(self.0)
+    }
+}
+
+#[test]
+fn contact_force_is_one_function_behind_the_receptance_seam() {
+    use railnoise_core::{c64, Receptance};
+    let m = seed_model();
+    let pair = m.contact_pair().unwrap();
+    let f = 500.0;
+    let (w, r) = pair.receptances(f).unwrap();
+    assert_eq!(w, m.wheel.receptance(f).unwrap());
+    assert_eq!(r, m.track.receptance(f).unwrap());
+    // seed eq. 1: p (a_w + a_r + a_c) = R, per unit roughness
+    let p = pair.force(f).unwrap();
+    let one = p * (w + r + c64::new(m.contact_receptance, 0.0));
+    assert_relative_eq!(one.re, 1.0, epsilon = 1e-12);
+    assert_relative_eq!(one.im, 0.0, epsilon = 1e-12);
+    // any receptance plugs in for the track (an FE table the same way)
+    let stiff = c64::new(0.0, -2e-9);
+    let swapped = ContactPair::new(
+        Box::new(m.wheel.clone()),
+        Box::new(Constant(stiff)),
+        m.contact_receptance,
+    )
+    .unwrap();
+    let q = swapped.force(f).unwrap();
+    let expected = contact_force(w, stiff, m.contact_receptance);
+    assert_relative_eq!(
+        (q - expected).norm() / expected.norm(),
+        0.0,
+        epsilon = 1e-15
+    );
+    assert!(
+        (q - p).norm() > 1e-3 * p.norm(),
+        "the track receptance matters"
+    );
+    // the contact receptance is checked where the pair is made
+    match ContactPair::new(Box::new(Constant(w)), Box::new(Constant(r)), 0.0) {
+        Err(RollingError::OutOfRange { field, .. }) => assert_eq!(field, "contact_receptance"),
+        other => panic!("expected OutOfRange, got {:?}", other.err()),
+    }
+}
