@@ -17,8 +17,8 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, BenchmarkId, Criterion};
 use railnoise::Scenario;
 use railnoise_structure::{
-    ElasticMaterial, FastenerLayout, Foundation, SeedStructure, SlabLayer, SweepMethod,
-    TrackParameters,
+    ElasticMaterial, FastenerLayout, Foundation, HarmonicSolver, HarmonicSystem, SeedStructure,
+    SlabLayer, SweepMethod, TrackParameters,
 };
 
 /// The 21 nominal 1/3-octave centres 50 Hz – 5 kHz (exact base-10 values).
@@ -153,7 +153,45 @@ fn krylov_build(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, krylov_build, sweeps);
+/// One direct harmonic solve (numeric factorisation + solve of the complex
+/// symmetric K + iK_η + iωC − ω²M, symbolic analysis shared) of a coarse
+/// wheel at 1 kHz: fem's LU against fem's LBLᵀ; prints their agreement.
+fn harmonic_factorisation(c: &mut Criterion) {
+    let sc = Scenario::seed();
+    let s = wheel(&sc, 0.08);
+    let f = s.unit_load().expect("unit load");
+    let systems = [HarmonicSolver::Lu, HarmonicSolver::Lblt].map(|kind| {
+        HarmonicSystem::with_solver(&s.assembled.matrices, kind).expect("harmonic system")
+    });
+    let solve = |sys: &HarmonicSystem| {
+        let mut u = f.clone();
+        sys.solve_in_place(1000.0, &mut u, railnoise_fem::Par::Seq)
+            .expect("harmonic solve");
+        u
+    };
+    let (lu, lblt) = (solve(&systems[0]), solve(&systems[1]));
+    let scale = lu.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let diff = lu
+        .iter()
+        .zip(&lblt)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    println!(
+        "structure one-shot: wheel h 80 mm at 1 kHz, {} DOFs: max |u_LBLT − u_LU| / max |u_LU| = {:.2e}",
+        s.n_dofs(),
+        diff / scale
+    );
+    let mut g = c.benchmark_group("structure/harmonic solve at 1 kHz, wheel h 80 mm");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    for (name, sys) in [("LU", &systems[0]), ("LBLT", &systems[1])] {
+        g.bench_with_input(BenchmarkId::new(name, s.n_dofs()), sys, |b, sys| {
+            b.iter(|| black_box(solve(sys)))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, krylov_build, harmonic_factorisation, sweeps);
 
 fn main() {
     benches();

@@ -222,10 +222,10 @@ impl StrongCoupling {
         // the monolithic pattern
         let m = &assembled.matrices;
         let parts = [
-            m.stiffness.as_ref(),
-            m.hysteretic.as_ref(),
-            m.damping.as_ref(),
-            m.mass.as_ref(),
+            m.stiffness.as_faer(),
+            m.hysteretic.as_faer(),
+            m.damping.as_faer(),
+            m.mass.as_faer(),
         ];
         let mut entries: Vec<(usize, usize)> = Vec::new();
         for a in parts {

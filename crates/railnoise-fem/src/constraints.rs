@@ -10,11 +10,20 @@
 //! keep the scaling), and [`Constraints::distribute`] fills the slave values
 //! into a solution afterwards. The pattern must contain the master–master
 //! couplings: build it with [`crate::Assembler::with_constraints`].
+//!
+//! Where the constrained DOFs must leave the system instead (an eigenproblem
+//! would keep the identity rows as spurious modes), [`Constraints::elimination`]
+//! gives the map `T` from the free DOFs to all DOFs (u = T ū, free DOFs
+//! numbered in ascending order), and [`Elimination::eliminate`] the reduced
+//! matrix `Tᵀ A T` on a pattern of its own; homogeneous constraints only.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use rayon::prelude::*;
 
 use crate::error::FemError;
-use crate::sparse::{Scalar, SparseMatrix};
+use crate::sparse::{Scalar, SparseMatrix, SparsityPattern};
 
 #[derive(Debug, Clone, PartialEq)]
 struct Line<T> {
@@ -303,6 +312,70 @@ impl<T: Scalar> Constraints<T> {
         Ok(())
     }
 
+    /// The elimination map `T` on `n_dofs` DOFs (see the module docs): each
+    /// free DOF is an unknown, a slave is the weighted sum of its masters'
+    /// unknowns, a Dirichlet DOF is zero. The lines must be closed
+    /// ([`Constraints::close`]) and homogeneous (g = 0).
+    pub fn elimination(&self, n_dofs: usize) -> Result<Elimination, FemError> {
+        if let Some((&s, _)) = self.lines.range(n_dofs..).next() {
+            return Err(FemError::IndexOutOfRange {
+                what: "constrained DOF".into(),
+                index: s,
+                len: n_dofs,
+            });
+        }
+        let mut free = vec![usize::MAX; n_dofs];
+        let mut n_reduced = 0;
+        for (d, f) in free.iter_mut().enumerate() {
+            if !self.lines.contains_key(&d) {
+                *f = n_reduced;
+                n_reduced += 1;
+            }
+        }
+        let mut row_ptr = Vec::with_capacity(n_dofs + 1);
+        row_ptr.push(0);
+        let mut cols = Vec::with_capacity(n_dofs);
+        let mut weights = Vec::with_capacity(n_dofs);
+        for (d, &f) in free.iter().enumerate() {
+            match self.lines.get(&d) {
+                None => {
+                    cols.push(f);
+                    weights.push(1.0);
+                }
+                Some(l) => {
+                    if l.value != T::zero() {
+                        return Err(FemError::Constraint {
+                            dof: d,
+                            reason: "an inhomogeneous value cannot be eliminated; use apply()"
+                                .into(),
+                        });
+                    }
+                    for &(m, w) in &l.masters {
+                        let r = free.get(m).copied().unwrap_or(usize::MAX);
+                        if r == usize::MAX {
+                            return Err(FemError::Constraint {
+                                dof: d,
+                                reason: format!(
+                                    "master {m} is itself constrained or out of range; call \
+                                     close() first"
+                                ),
+                            });
+                        }
+                        cols.push(r);
+                        weights.push(w);
+                    }
+                }
+            }
+            row_ptr.push(cols.len());
+        }
+        Ok(Elimination {
+            row_ptr,
+            cols,
+            weights,
+            n_reduced,
+        })
+    }
+
     /// Set every constrained entry of a solution: u_s = Σ w_m u_m + g_s.
     pub fn distribute(&self, u: &mut [T]) -> Result<(), FemError> {
         for (&s, l) in &self.lines {
@@ -320,5 +393,141 @@ impl<T: Scalar> Constraints<T> {
             u[s] = v;
         }
         Ok(())
+    }
+}
+
+/// The map `u = T ū` from the free DOFs ū to all DOFs that eliminates a set
+/// of homogeneous constraints ([`Constraints::elimination`]); row `d` of `T`
+/// is `[1]` for a free DOF, the master weights for a slave, empty for a
+/// Dirichlet DOF.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Elimination {
+    row_ptr: Vec<usize>,
+    cols: Vec<usize>,
+    weights: Vec<f64>,
+    n_reduced: usize,
+}
+
+impl Elimination {
+    /// Nothing constrained on `n` DOFs.
+    pub fn identity(n: usize) -> Elimination {
+        Elimination {
+            row_ptr: (0..=n).collect(),
+            cols: (0..n).collect(),
+            weights: vec![1.0; n],
+            n_reduced: n,
+        }
+    }
+    /// Number of all DOFs (rows of `T`).
+    pub fn n_full(&self) -> usize {
+        self.row_ptr.len() - 1
+    }
+    /// Number of free DOFs (columns of `T`).
+    pub fn n_reduced(&self) -> usize {
+        self.n_reduced
+    }
+    /// Row `d` of `T`: the free unknowns and weights DOF `d` is made of
+    /// (empty for a Dirichlet DOF or `d` out of range).
+    pub fn row(&self, d: usize) -> (&[usize], &[f64]) {
+        match (self.row_ptr.get(d), self.row_ptr.get(d + 1)) {
+            (Some(&a), Some(&b)) => (&self.cols[a..b], &self.weights[a..b]),
+            _ => (&[], &[]),
+        }
+    }
+    /// The free unknown DOF `d` equals (a free DOF, or a slave tied to one
+    /// master with weight 1); `None` for a Dirichlet DOF or another combination.
+    pub fn reduced(&self, d: usize) -> Option<usize> {
+        match self.row(d) {
+            ([r], [w]) => (*w == 1.0).then_some(*r),
+            _ => None,
+        }
+    }
+    /// All DOFs from the free ones: `T ū`.
+    pub fn expand<S: Scalar>(&self, u: &[S]) -> Vec<S> {
+        (0..self.n_full())
+            .map(|d| {
+                let (c, w) = self.row(d);
+                c.iter().zip(w).fold(S::zero(), |s, (&r, &w)| {
+                    s + u.get(r).copied().unwrap_or_default() * w
+                })
+            })
+            .collect()
+    }
+    /// The reduced load `Tᵀ f` from a load on all DOFs.
+    pub fn restrict<S: Scalar>(&self, f: &[S]) -> Vec<S> {
+        let mut out = vec![S::zero(); self.n_reduced];
+        for (d, fd) in f.iter().enumerate().take(self.n_full()) {
+            let (c, w) = self.row(d);
+            for (&r, &w) in c.iter().zip(w) {
+                out[r] += *fd * w;
+            }
+        }
+        out
+    }
+    /// The reduced matrix `Tᵀ A T` (its pattern: the couplings that survive,
+    /// plus the diagonal), built column by column in parallel.
+    pub fn eliminate<S: Scalar>(&self, a: &SparseMatrix<S>) -> Result<SparseMatrix<S>, FemError> {
+        let n = self.n_full();
+        if a.n() != n {
+            return Err(FemError::SizeMismatch {
+                what: "matrix to eliminate constraints from".into(),
+                expected: n,
+                got: a.n(),
+            });
+        }
+        // Tᵀ by columns of T: for each free unknown, the DOFs and weights it enters
+        let mut t_ptr = vec![0usize; self.n_reduced + 1];
+        for &r in &self.cols {
+            t_ptr[r + 1] += 1;
+        }
+        for r in 0..self.n_reduced {
+            t_ptr[r + 1] += t_ptr[r];
+        }
+        let mut fill = t_ptr.clone();
+        let mut t_rows = vec![(0usize, 0.0f64); self.cols.len()];
+        for d in 0..n {
+            let (c, w) = self.row(d);
+            for (&r, &w) in c.iter().zip(w) {
+                t_rows[fill[r]] = (d, w);
+                fill[r] += 1;
+            }
+        }
+        let (cp, ri, v) = (a.pattern().col_ptr(), a.pattern().row_idx(), a.values());
+        let columns: Vec<(Vec<usize>, Vec<S>)> = (0..self.n_reduced)
+            .into_par_iter()
+            .map(|c| {
+                let mut e: Vec<(usize, S)> = vec![(c, S::zero())];
+                for &(j, wj) in &t_rows[t_ptr[c]..t_ptr[c + 1]] {
+                    for p in cp[j]..cp[j + 1] {
+                        let (rc, rw) = self.row(ri[p]);
+                        for (&r, &wi) in rc.iter().zip(rw) {
+                            e.push((r, v[p] * (wi * wj)));
+                        }
+                    }
+                }
+                e.sort_by_key(|&(r, _)| r);
+                let mut rows: Vec<usize> = Vec::with_capacity(e.len());
+                let mut vals: Vec<S> = Vec::with_capacity(e.len());
+                for (r, x) in e {
+                    if rows.last() == Some(&r) {
+                        if let Some(l) = vals.last_mut() {
+                            *l += x;
+                        }
+                    } else {
+                        rows.push(r);
+                        vals.push(x);
+                    }
+                }
+                (rows, vals)
+            })
+            .collect();
+        let mut values = Vec::with_capacity(columns.iter().map(|c| c.1.len()).sum());
+        let mut cols = Vec::with_capacity(self.n_reduced);
+        for (rows, vals) in columns {
+            values.extend(vals);
+            cols.push(rows);
+        }
+        let pattern = SparsityPattern::from_sorted_columns(self.n_reduced, cols);
+        SparseMatrix::from_values(Arc::new(pattern), values)
     }
 }

@@ -323,7 +323,7 @@ pub mod verification;
 
 pub use assembly::{Assembler, Cell, CellKernel, CellLoad, Face, FaceKernel, FaceLoad};
 pub use backend::{MumpsRanks, SolverBackend};
-pub use constraints::Constraints;
+pub use constraints::{Constraints, Elimination};
 pub use element::{ElementType, Shape, MAX_NODES};
 pub use error::FemError;
 pub use kernels::{BodyLoad, FaceFluxLoad, FaceMass, Laplace, Mass};

@@ -217,6 +217,12 @@ impl SparsityPattern {
         Ok(Self::from_columns(self.n(), cols))
     }
 
+    /// From the sorted, duplicate-free row indices of each column, each
+    /// containing its diagonal (the caller guarantees both).
+    pub(crate) fn from_sorted_columns(n: usize, cols: Vec<Vec<usize>>) -> SparsityPattern {
+        Self::from_columns(n, cols)
+    }
+
     fn from_columns(n: usize, cols: Vec<Vec<usize>>) -> SparsityPattern {
         let mut col_ptr = Vec::with_capacity(n + 1);
         col_ptr.push(0);
@@ -293,6 +299,71 @@ impl<T: Scalar> SparseMatrix<T> {
             });
         }
         Ok(SparseMatrix { pattern, values })
+    }
+
+    /// A square `n × n` matrix from (row, column, value) triplets, duplicates
+    /// summed; the pattern is the entries' plus the diagonal.
+    pub fn from_triplets(
+        n: usize,
+        entries: &[(usize, usize, T)],
+    ) -> Result<SparseMatrix<T>, FemError> {
+        let ij: Vec<(usize, usize)> = entries.iter().map(|&(i, j, _)| (i, j)).collect();
+        let mut m = Self::zeros(Arc::new(SparsityPattern::from_entries(n, &ij)?));
+        for &(i, j, v) in entries {
+            m.add(i, j, v)?;
+        }
+        Ok(m)
+    }
+
+    /// The same matrix on a larger `pattern` (which must contain this one's
+    /// entries): the step before [`Self::set_linear_combination`] of
+    /// matrices with different patterns.
+    pub fn on_pattern(&self, pattern: Arc<SparsityPattern>) -> Result<SparseMatrix<T>, FemError> {
+        if Arc::ptr_eq(&pattern, &self.pattern) {
+            return Ok(self.clone());
+        }
+        if pattern.n() != self.n() {
+            return Err(FemError::SizeMismatch {
+                what: "matrix moved to another pattern".into(),
+                expected: self.n(),
+                got: pattern.n(),
+            });
+        }
+        let mut m = Self::zeros(pattern);
+        for j in 0..self.n() {
+            let p0 = self.pattern.col_ptr()[j];
+            for (k, &i) in self.pattern.column(j).iter().enumerate() {
+                m.add(i, j, self.values[p0 + k])?;
+            }
+        }
+        Ok(m)
+    }
+
+    /// Σ c_k A_k of square matrices of one size on the union of their patterns.
+    pub fn linear_combination(
+        terms: &[(T, &SparseMatrix<T>)],
+    ) -> Result<SparseMatrix<T>, FemError> {
+        let Some((_, first)) = terms.first() else {
+            return Err(FemError::SizeMismatch {
+                what: "linear combination terms".into(),
+                expected: 1,
+                got: 0,
+            });
+        };
+        let mut pattern = first.pattern.clone();
+        for (_, m) in &terms[1..] {
+            if !Arc::ptr_eq(&m.pattern, &pattern) && *m.pattern != *pattern {
+                pattern = Arc::new(pattern.union(&m.pattern)?);
+            }
+        }
+        let moved = terms
+            .iter()
+            .map(|(c, m)| Ok((*c, m.on_pattern(pattern.clone())?)))
+            .collect::<Result<Vec<_>, FemError>>()?;
+        let refs: Vec<(T, &SparseMatrix<T>)> = moved.iter().map(|(c, m)| (*c, m)).collect();
+        let mut out = Self::zeros(pattern);
+        out.set_linear_combination(&refs)?;
+        Ok(out)
     }
 
     /// The identity on `pattern`'s diagonal.

@@ -558,3 +558,90 @@ fn metis_without_its_feature_is_a_named_backend_error() {
         }
     }
 }
+
+/// Elimination of homogeneous constraints: a fixed–free chain of unit
+/// masses and springs with its ground DOF fixed reduces to the exact
+/// tridiagonal stiffness (2 on the diagonal, 1 at the free end, −1 off it);
+/// a weighted line gives the dense `Tᵀ A T`; expand and restrict are adjoint.
+#[test]
+fn constraint_elimination_gives_the_reduced_chain_and_dense_congruence() {
+    let n = 6; // DOF 0 grounded, 1..=5 free, DOF 5 tied to 4 in one case
+    let mut k = Vec::new();
+    for e in 0..n - 1 {
+        let (a, b) = (e, e + 1);
+        k.extend([(a, a, 1.0), (b, b, 1.0), (a, b, -1.0), (b, a, -1.0)]);
+    }
+    let a = SparseMatrix::from_triplets(n, &k).unwrap();
+    let mut c = Constraints::<f64>::new();
+    c.add_dirichlet(0, 0.0).unwrap();
+    c.close(n).unwrap();
+    let t = c.elimination(n).unwrap();
+    assert_eq!((t.n_full(), t.n_reduced()), (n, n - 1));
+    assert_eq!(t.reduced(0), None);
+    assert_eq!(t.reduced(3), Some(2));
+    let r = t.eliminate(&a).unwrap();
+    for i in 0..n - 1 {
+        for j in 0..n - 1 {
+            let exact = match (i, j) {
+                _ if i == j && i == n - 2 => 1.0,
+                _ if i == j => 2.0,
+                _ if i.abs_diff(j) == 1 => -1.0,
+                _ => 0.0,
+            };
+            assert_eq!(r.get(i, j), exact, "({i}, {j})");
+        }
+    }
+    // a slave on two masters with weights, and a chain through a tie
+    let mut c = Constraints::<f64>::new();
+    c.add_dirichlet(0, 0.0).unwrap();
+    c.add_line(2, &[(1, 0.25), (3, 0.75)], 0.0).unwrap();
+    c.add_line(5, &[(2, 2.0)], 0.0).unwrap();
+    c.close(n).unwrap();
+    let t = c.elimination(n).unwrap();
+    assert_eq!(t.n_reduced(), 3); // DOFs 1, 3, 4
+    let (cols, w) = t.row(5);
+    let mut row5: Vec<(usize, f64)> = cols.iter().copied().zip(w.iter().copied()).collect();
+    row5.sort_by_key(|e| e.0);
+    assert_eq!(row5, vec![(0, 0.5), (1, 1.5)]);
+    // dense T and Tᵀ A T by hand
+    let mut td = vec![vec![0.0; 3]; n];
+    for (d, row) in td.iter_mut().enumerate() {
+        let (cols, w) = t.row(d);
+        for (&j, &x) in cols.iter().zip(w) {
+            row[j] += x;
+        }
+    }
+    let r = t.eliminate(&a).unwrap();
+    for i in 0..3 {
+        for j in 0..3 {
+            let mut s = 0.0;
+            for p in 0..n {
+                for q in 0..n {
+                    s += td[p][i] * a.get(p, q) * td[q][j];
+                }
+            }
+            assert!(
+                (r.get(i, j) - s).abs() < 1e-14,
+                "({i}, {j}): {} vs {s}",
+                r.get(i, j)
+            );
+        }
+    }
+    // adjoint: (T ū)·f = ū·(Tᵀ f)
+    let u = [
+        c64::new(1.0, -2.0),
+        c64::new(0.5, 0.25),
+        c64::new(-3.0, 1.0),
+    ];
+    let f: Vec<c64> = (0..n).map(|d| c64::new(d as f64, 1.0 - d as f64)).collect();
+    let lhs: c64 = t.expand(&u).iter().zip(&f).map(|(a, b)| a * b).sum();
+    let rhs: c64 = u.iter().zip(&t.restrict(&f)).map(|(a, b)| a * b).sum();
+    assert!((lhs - rhs).norm() < 1e-13 * lhs.norm());
+    // an inhomogeneous value cannot be eliminated
+    let mut c = Constraints::<f64>::new();
+    c.add_dirichlet(1, 0.5).unwrap();
+    assert!(matches!(
+        c.elimination(n),
+        Err(FemError::Constraint { dof: 1, .. })
+    ));
+}

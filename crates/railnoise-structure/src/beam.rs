@@ -17,7 +17,7 @@ use serde::Serialize;
 use crate::eigen::{lowest_modes, LanczosOptions};
 use crate::elasticity::ElasticMaterial;
 use crate::error::check_positive;
-use crate::model::{fem, StructuralModel};
+use crate::model::StructuralModel;
 use crate::timoshenko::{BeamSupport, TimoshenkoBeam};
 use crate::StructureError;
 
@@ -70,12 +70,10 @@ pub fn box_space(
             }
         }
     }
-    let mut space = FeSpace::new(nodes, 3).map_err(fem)?;
-    space
-        .add_cells(region, ElementType::Hex8, conn)
-        .map_err(fem)?;
+    let mut space = FeSpace::new(nodes, 3)?;
+    space.add_cells(region, ElementType::Hex8, conn)?;
     if quadratic {
-        space = space.to_quadratic(false).map_err(fem)?;
+        space = space.to_quadratic(false)?;
     }
     Ok(space)
 }
@@ -154,8 +152,8 @@ pub fn verify_beam(
     let mut wanted = 3 * count + 8;
     loop {
         let modes = lowest_modes(
-            m.stiffness.as_ref(),
-            m.mass.as_ref(),
+            &m.stiffness,
+            &m.mass,
             wanted.min(red.n_reduced()),
             LanczosOptions {
                 shift: -(2.0 * std::f64::consts::PI * 0.1 * theory[0]).powi(2),

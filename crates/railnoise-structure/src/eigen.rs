@@ -13,7 +13,7 @@
 //! even with rigid-body modes (free–free bodies); it is factorised by sparse LU,
 //! so any shift works.
 
-use faer::sparse::SparseColMatRef;
+use railnoise_fem::SparseMatrix;
 
 use crate::linalg::{check_square, linear_combination, lu_factor, mul_add};
 use crate::StructureError;
@@ -53,12 +53,12 @@ impl Default for LanczosOptions {
 /// The `count` modes nearest the shift (the lowest ones for a shift below the
 /// spectrum), sorted by frequency.
 pub fn lowest_modes(
-    k: SparseColMatRef<'_, usize, f64>,
-    m: SparseColMatRef<'_, usize, f64>,
+    k: &SparseMatrix<f64>,
+    m: &SparseMatrix<f64>,
     count: usize,
     options: LanczosOptions,
 ) -> Result<Vec<Mode>, StructureError> {
-    let n = k.nrows();
+    let n = k.n();
     check_square("stiffness matrix", k, n)?;
     check_square("mass matrix", m, n)?;
     if count == 0 || count > n {
@@ -69,7 +69,7 @@ pub fn lowest_modes(
         });
     }
     let shifted = linear_combination(&[(1.0, k), (-options.shift, m)])?;
-    let factor = lu_factor(shifted.as_ref(), "shifted stiffness K − σM")?;
+    let factor = lu_factor(&shifted, "shifted stiffness K − σM")?;
     let max_dim = options.max_dimension.min(n).max(count);
     let mut q: Vec<Vec<f64>> = Vec::new();
     let mut alpha: Vec<f64> = Vec::new();

@@ -110,9 +110,12 @@ pub enum StructureError {
         /// The operating system's or parser's message.
         message: String,
     },
-    /// An error from the FE layer (assembly, quadrature, solver), as its message.
+    /// An error from the FE layer (assembly, quadrature, constraints, solver).
     #[error("FE layer: {0}")]
-    Fem(String),
+    Fem(#[source] railnoise_fem::FemError),
+    /// An error from the mesh layer (generation, reading), as its message.
+    #[error("mesh: {0}")]
+    Mesh(String),
     /// An error from the core vocabulary.
     #[error(transparent)]
     Core(#[from] railnoise_core::CoreError),
@@ -147,6 +150,31 @@ pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<(), S
         });
     }
     Ok(())
+}
+
+/// fem's errors: an inverted element and an unknown region or face-set name
+/// become this crate's own variants (callers match them); every other error
+/// is kept whole as the source of [`StructureError::Fem`].
+impl From<railnoise_fem::FemError> for StructureError {
+    fn from(e: railnoise_fem::FemError) -> Self {
+        use railnoise_fem::FemError as F;
+        match e {
+            F::InvertedElement { element, det, .. } => StructureError::InvertedElement {
+                element,
+                det_j: det,
+            },
+            F::UnknownName {
+                kind,
+                name,
+                available,
+            } => StructureError::MissingName {
+                what: kind,
+                name,
+                available,
+            },
+            other => StructureError::Fem(other),
+        }
+    }
 }
 
 impl StructureError {

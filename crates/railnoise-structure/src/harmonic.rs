@@ -2,26 +2,30 @@
 //!
 //! Under e^{+iωt} a hysteretic material contributes `K_η = Σ_e η_e K_e` (its
 //! modulus is `E(1 + iη)`), viscous dashpots and Rayleigh damping contribute
-//! `iωC`, and inertia `−ω²M`. The four real matrices are assembled once; their
-//! patterns are merged into one, whose symbolic LU (`railnoise-fem`'s
-//! [`SparseLu`]: nested-dissection fill ordering by default, supernodal when
-//! it pays) is computed once. Each frequency then only
-//! refills the values (no allocation of structure) and runs a numeric
-//! factorisation and a solve. Frequencies are distributed over rayon's
-//! threads with faer sequential inside each, which on a few cores beats a
-//! parallel factorisation of one matrix at a time; every finished frequency
-//! is handed to a callback (e.g. a [`crate::SweepStore`] writing to disk).
+//! `iωC`, and inertia `−ω²M`. The four real matrices are assembled once and
+//! moved onto the union of their patterns (`railnoise-fem`'s
+//! [`SparsityPattern::union`]); the symbolic factorisation on that pattern is
+//! computed once. Each frequency then only refills the values
+//! ([`SparseMatrix::set_linear_combination`], no allocation of structure) and
+//! runs a numeric factorisation and a solve. The dynamic stiffness is complex
+//! symmetric (Aᵀ = A, not Hermitian): besides the default
+//! [`HarmonicSolver::Lu`] (fem's [`SparseLu`], nested-dissection ordering,
+//! partial pivoting) it can be factorised by [`HarmonicSolver::Lblt`] (fem's
+//! [`SparseLblt`]: fill on the pattern of A, pivoting inside supernodes);
+//! the bench `structure/harmonic solve` times the two on a wheel.
+//! Frequencies are distributed over rayon's threads with faer sequential
+//! inside each, which on a few cores beats a parallel factorisation of one
+//! matrix at a time; every finished frequency is handed to a callback (e.g.
+//! a [`crate::SweepStore`] writing to disk).
 
 use std::sync::Arc;
 
-use faer::sparse::SparseColMatRef;
 use faer::Par;
-use railnoise_fem::{LinearSolver, SparseLu, SparsityPattern};
+use railnoise_fem::{LinearSolver, SparseLblt, SparseLu, SparseMatrix, SparsityPattern};
 use rayon::prelude::*;
 
 use crate::error::check_len;
-use crate::linalg::{check_square, solver_err, SparseMatrix};
-use crate::model::fem;
+use crate::linalg::{check_square, solver_err};
 use crate::StructureError;
 use railnoise_core::c64;
 
@@ -29,108 +33,114 @@ use railnoise_core::c64;
 #[derive(Debug, Clone)]
 pub struct StructuralMatrices {
     /// Stiffness K, N/m.
-    pub stiffness: SparseMatrix,
+    pub stiffness: SparseMatrix<f64>,
     /// Hysteretic (loss) stiffness K_η = Σ η_e K_e, N/m.
-    pub hysteretic: SparseMatrix,
+    pub hysteretic: SparseMatrix<f64>,
     /// Viscous damping C (dashpots, Rayleigh), N·s/m.
-    pub damping: SparseMatrix,
+    pub damping: SparseMatrix<f64>,
     /// Mass M, kg.
-    pub mass: SparseMatrix,
+    pub mass: SparseMatrix<f64>,
 }
 
 impl StructuralMatrices {
     /// Number of degrees of freedom.
     pub fn n_dofs(&self) -> usize {
-        self.stiffness.nrows()
+        self.stiffness.n()
     }
 }
 
-/// A structure prepared for repeated harmonic solves: the merged pattern and
-/// `railnoise-fem`'s sparse LU analysed on it once.
+/// The sparse direct solver of the complex-symmetric dynamic stiffness.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum HarmonicSolver {
+    /// fem's [`SparseLblt`] (symmetric indefinite, on the real equivalent).
+    Lblt,
+    /// fem's [`SparseLu`] (partial pivoting).
+    #[default]
+    Lu,
+}
+
+#[derive(Clone)]
+enum Factor {
+    Lblt(Box<SparseLblt<c64>>),
+    Lu(Box<SparseLu<c64>>),
+}
+
+/// A structure prepared for repeated harmonic solves: the matrices on their
+/// union pattern and `railnoise-fem`'s sparse solver analysed on it once.
 pub struct HarmonicSystem {
     n: usize,
     pattern: Arc<SparsityPattern>,
-    k: Vec<f64>,
-    kh: Vec<f64>,
-    c: Vec<f64>,
-    m: Vec<f64>,
-    solver: SparseLu<c64>,
-}
-
-fn scatter(
-    pattern: &SparsityPattern,
-    a: SparseColMatRef<'_, usize, f64>,
-    out: &mut [f64],
-) -> Result<(), StructureError> {
-    let (cp, ri, v) = (a.col_ptr(), a.row_idx(), a.val());
-    for j in 0..a.ncols() {
-        for p in cp[j]..cp[j + 1] {
-            // the union pattern contains every entry
-            let q = pattern
-                .position(ri[p], j)
-                .ok_or_else(|| StructureError::BadIndex {
-                    what: "matrix entry in the union pattern".into(),
-                    index: ri[p],
-                    count: pattern.n(),
-                })?;
-            out[q] += v[p];
-        }
-    }
-    Ok(())
+    k: SparseMatrix<f64>,
+    kh: SparseMatrix<f64>,
+    c: SparseMatrix<f64>,
+    m: SparseMatrix<f64>,
+    solver: Factor,
 }
 
 impl HarmonicSystem {
-    /// Merge the patterns and compute the symbolic factorisation.
+    /// Merge the patterns and compute the symbolic factorisation (the
+    /// default solver, [`HarmonicSolver::Lblt`]).
     pub fn new(mats: &StructuralMatrices) -> Result<Self, StructureError> {
+        Self::with_solver(mats, HarmonicSolver::default())
+    }
+
+    /// As [`Self::new`] with the sparse solver `kind`.
+    pub fn with_solver(
+        mats: &StructuralMatrices,
+        kind: HarmonicSolver,
+    ) -> Result<Self, StructureError> {
         let n = mats.n_dofs();
         let parts = [
-            ("stiffness", mats.stiffness.as_ref()),
-            ("hysteretic stiffness", mats.hysteretic.as_ref()),
-            ("damping", mats.damping.as_ref()),
-            ("mass", mats.mass.as_ref()),
+            ("stiffness", &mats.stiffness),
+            ("hysteretic stiffness", &mats.hysteretic),
+            ("damping", &mats.damping),
+            ("mass", &mats.mass),
         ];
-        let mut entries = Vec::new();
+        let mut pattern = mats.stiffness.pattern().clone();
         for (what, a) in parts {
             check_square(what, a, n)?;
-            if let Some(p) = a.val().iter().position(|v| !v.is_finite()) {
+            if let Some(p) = a.values().iter().position(|v| !v.is_finite()) {
                 return Err(StructureError::OutOfRange {
                     field: format!("{what} matrix entry {p}"),
-                    value: a.val()[p],
+                    value: a.values()[p],
                     allowed: "finite".into(),
                 });
             }
-            let (cp, ri) = (a.col_ptr(), a.row_idx());
-            for j in 0..n {
-                for p in cp[j]..cp[j + 1] {
-                    entries.push((ri[p], j));
-                }
+            if !Arc::ptr_eq(a.pattern(), &pattern) && **a.pattern() != *pattern {
+                pattern = Arc::new(pattern.union(a.pattern())?);
             }
         }
-        let pattern = Arc::new(SparsityPattern::from_entries(n, &entries).map_err(fem)?);
-        let nnz = pattern.nnz();
-        let mut vals = [
-            vec![0.0; nnz],
-            vec![0.0; nnz],
-            vec![0.0; nnz],
-            vec![0.0; nnz],
-        ];
-        for ((_, a), out) in parts.iter().zip(vals.iter_mut()) {
-            scatter(&pattern, *a, out)?;
-        }
-        let mut solver = SparseLu::new();
-        solver
-            .analyse(&pattern)
-            .map_err(|e| solver_err("dynamic stiffness (symbolic LU)", e))?;
-        let [k, kh, c, m] = vals;
+        let [k, kh, c, m] = parts.map(|(_, a)| a.on_pattern(pattern.clone()));
+        let what = "dynamic stiffness (symbolic factorisation)";
+        let solver = match kind {
+            HarmonicSolver::Lblt => {
+                let mut s = SparseLblt::new();
+                s.analyse(&pattern).map_err(|e| solver_err(what, e))?;
+                Factor::Lblt(Box::new(s))
+            }
+            HarmonicSolver::Lu => {
+                let mut s = SparseLu::new();
+                s.analyse(&pattern).map_err(|e| solver_err(what, e))?;
+                Factor::Lu(Box::new(s))
+            }
+        };
         Ok(Self {
             n,
             pattern,
-            k,
-            kh,
-            c,
-            m,
+            k: k?,
+            kh: kh?,
+            c: c?,
+            m: m?,
             solver,
         })
+    }
+
+    /// The sparse solver in use.
+    pub fn solver(&self) -> HarmonicSolver {
+        match self.solver {
+            Factor::Lblt(_) => HarmonicSolver::Lblt,
+            Factor::Lu(_) => HarmonicSolver::Lu,
+        }
     }
 
     /// Number of degrees of freedom.
@@ -140,15 +150,25 @@ impl HarmonicSystem {
 
     /// Non-zeros of the merged pattern.
     pub fn nnz(&self) -> usize {
-        self.k.len()
+        self.pattern.nnz()
     }
 
-    /// Values of the dynamic stiffness `K + iK_η + iωC − ω²M` on the merged pattern.
-    pub fn fill(&self, omega: f64, out: &mut [c64]) {
-        let w2 = omega * omega;
-        for p in 0..out.len() {
-            out[p] = c64::new(self.k[p] - w2 * self.m[p], self.kh[p] + omega * self.c[p]);
-        }
+    /// The dynamic stiffness `K + iK_η + iωC − ω²M` on the merged pattern,
+    /// written into `out` (whose pattern must be [`Self::pattern`]).
+    pub fn fill(&self, omega: f64, out: &mut SparseMatrix<c64>) -> Result<(), StructureError> {
+        let one = c64::new(1.0, 0.0);
+        out.set_linear_combination(&[
+            (one, &self.k),
+            (c64::new(0.0, 1.0), &self.kh),
+            (c64::new(0.0, omega), &self.c),
+            (c64::new(-omega * omega, 0.0), &self.m),
+        ])?;
+        Ok(())
+    }
+
+    /// The merged pattern of K, K_η, C and M.
+    pub fn pattern(&self) -> &Arc<SparsityPattern> {
+        &self.pattern
     }
 
     /// Solve at one frequency for the right-hand sides in `rhs` (column-major,
@@ -176,16 +196,15 @@ impl HarmonicSystem {
         }
         let r = rhs.len() / self.n;
         let omega = 2.0 * std::f64::consts::PI * frequency_hz;
-        let mut vals = vec![c64::new(0.0, 0.0); self.nnz()];
-        self.fill(omega, &mut vals);
-        let a =
-            railnoise_fem::SparseMatrix::from_values(self.pattern.clone(), vals).map_err(fem)?;
-        // the symbolic part is shared (Arc); only the numeric factor is new
-        let mut lu = self.solver.clone().with_parallelism(par);
+        let mut a = SparseMatrix::<c64>::zeros(self.pattern.clone());
+        self.fill(omega, &mut a)?;
         let what = format!("dynamic stiffness at {frequency_hz} Hz");
-        lu.factorise(&a).map_err(|e| solver_err(&what, e))?;
-        lu.solve_many_in_place(rhs, r)
-            .map_err(|e| solver_err(&what, e))
+        // the symbolic part is shared (Arc); only the numeric factor is new
+        match &self.solver {
+            Factor::Lblt(s) => factor_solve((**s).clone().with_parallelism(par), &a, rhs, r),
+            Factor::Lu(s) => factor_solve((**s).clone().with_parallelism(par), &a, rhs, r),
+        }
+        .map_err(|e| solver_err(&what, e))
     }
 
     /// Sweep `frequencies_hz`: for each, solve with `rhs` (column-major
@@ -215,4 +234,14 @@ impl HarmonicSystem {
             })
             .collect()
     }
+}
+
+fn factor_solve(
+    mut s: impl LinearSolver<c64>,
+    a: &SparseMatrix<c64>,
+    rhs: &mut [c64],
+    r: usize,
+) -> Result<(), railnoise_fem::FemError> {
+    s.factorise(a)?;
+    s.solve_many_in_place(rhs, r)
 }

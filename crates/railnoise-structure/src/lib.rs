@@ -14,9 +14,13 @@
 //! wedges; consistent mass; fem's degree-2p quadrature; parallel assembly on a
 //! pattern built once). Discrete springs and dashpots join DOFs or tie them to
 //! ground; point masses add to the mass diagonal; fixed DOFs (clamps, symmetry
-//! planes `u·n = 0`) and rigid translation ties are *eliminated*
-//! ([`model::Reduction`], `Tᵀ A T`), so modal, transient and harmonic solvers
-//! see a regular system with no spurious constrained modes.
+//! planes `u·n = 0`) and rigid translation ties are *eliminated*: they are
+//! `railnoise-fem`'s [`railnoise_fem::Constraints`] lines, and fem's
+//! [`railnoise_fem::Elimination`] ([`model::Reduction`]) forms `Tᵀ A T`, so
+//! modal, transient and harmonic solvers see a regular system with no
+//! spurious constrained modes. Every matrix is fem's
+//! [`railnoise_fem::SparseMatrix`]; sums of matrices with different patterns
+//! are fem's union and linear combination.
 //!
 //! ## Damping and sign conventions
 //!
@@ -33,8 +37,9 @@
 //! Every sparse factorisation goes through `railnoise-fem`'s solver layer
 //! ([`railnoise_fem::LinearSolver`]: symbolic analysis once, numeric
 //! factorisation per matrix, a conditioning probe after each factorisation);
-//! [`linalg`] only converts the matrices and names the matrix in a
-//! [`StructureError::Singular`] error.
+//! [`linalg`] only names the matrix in a [`StructureError::Singular`] error.
+//! fem's errors keep their chain ([`StructureError::Fem`] holds the
+//! [`railnoise_fem::FemError`] as its source).
 //!
 //! * [`newmark`]: Newmark-β, average acceleration by default (β = 1/4, γ = 1/2,
 //!   the seed's "α = 0.25, β = 0.5" in ANSYS naming), general β, γ, consistent
@@ -56,9 +61,8 @@
 //!   damping in the reduced m×m matrices; the default for the seed models
 //!   ([`SweepMethod`]), checked against the direct solve.
 //!   [`SeedStructure`] builds it on the first Krylov sweep and caches it
-//!   ([`SeedStructure::krylov_model`], keyed by basis size, shift and load
-//!   DOF), so every later sweep, receptance or surface velocity costs only
-//!   m×m dense solves.
+//!   ([`KrylovCache`], keyed by basis size, shift and load DOF), so every
+//!   later sweep, receptance or surface velocity costs only m×m dense solves.
 //! * [`timoshenko`]: exact Timoshenko frequency equations (free, cantilever,
 //!   pinned, clamped) by a scaled 4×4 determinant, scanned and bisected; the
 //!   pinned closed form checks the scan. [`beam::verify_beam`] compares a
@@ -79,6 +83,13 @@
 //! (`u_x = 0`), the half slab track has `u_y = 0` on y = 0 and the base plate
 //! bottom is fixed. Wheel: the mesh crate's CRH3-type profile revolved,
 //! hex20/wedge15, its bore tied to an axle node carrying the unsprung mass.
+//!
+//! The parts stand on their own: [`SeedModel`] is the model before assembly
+//! (fem space from the mesh, materials, springs, constraints, contact DOF,
+//! radiating face sets); [`StructuralModel::assemble`] gives the reduced
+//! matrices ([`AssembledModel`]); [`HarmonicSystem`] solves them per
+//! frequency; [`KrylovCache`] keeps one Krylov model. [`SeedStructure`]
+//! holds one of each ([`SeedStructure::from_model`]) for the CLI's sweeps.
 //!
 //! ## The infinite periodic track ([`periodic`], [`PeriodicTrack`])
 //!
@@ -260,16 +271,17 @@ pub mod timoshenko;
 pub use eigen::{lowest_modes, LanczosOptions, Mode};
 pub use elasticity::{ElasticKernel, ElasticMaterial, ElasticMatrix};
 pub use error::StructureError;
-pub use harmonic::{HarmonicSystem, StructuralMatrices};
+pub use harmonic::{HarmonicSolver, HarmonicSystem, StructuralMatrices};
 pub use model::{AssembledModel, Rayleigh, Reduction, Spring, StructuralModel};
 pub use newmark::{EnergyRecord, NewmarkScheme, NewmarkSolver, NewmarkState};
 pub use periodic::{BlochWave, Condensed, FaceResponse, PeriodicCell};
 pub use periodic_beam::{verify_periodic_beam, PeriodicBeam, PeriodicBeamReport};
 pub use periodic_track::{FloquetMethod, PeriodicReceptance, PeriodicSolution, PeriodicTrack};
 pub use receptance::{log_frequencies, ReceptancePoint, ReceptanceTable};
+pub use rom::KrylovCache;
 pub use sdof::Sdof;
 pub use seed::{
-    FaceVelocity, FastenerLayout, Foundation, SeedStructure, SlabLayer, SweepMethod,
+    FaceVelocity, FastenerLayout, Foundation, SeedModel, SeedStructure, SlabLayer, SweepMethod,
     TrackParameters,
 };
 pub use store::SweepStore;

@@ -1,38 +1,32 @@
-//! Small sparse helpers on faer matrices, and the bridge to `railnoise-fem`'s
+//! Small sparse helpers on fem's [`SparseMatrix`], and the bridge to `railnoise-fem`'s
 //! solver layer ([`LinearSolver`]: symbolic analysis once, numeric
 //! factorisation, a conditioning probe), which every factorisation of this
 //! crate goes through. [`Factored`] only adds the name of the matrix to the
 //! errors, so a singular system reports which one and its likely cause.
 
-use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
-use railnoise_fem::{FemError, LinearSolver, SparseCholesky, SparseLu};
+use railnoise_fem::{FemError, LinearSolver, SparseCholesky, SparseLu, SparseMatrix};
 
-use crate::model::fem;
 use crate::StructureError;
 
-/// Real sparse matrix in compressed-column form, the type the solvers take.
-pub type SparseMatrix = SparseColMat<usize, f64>;
-
-/// `y += alpha · A x` for a CSC matrix; no allocation (faer's sparse × dense
-/// kernel, optimised even in the dev profile).
-pub fn mul_add(a: SparseColMatRef<'_, usize, f64>, x: &[f64], alpha: f64, y: &mut [f64]) {
+/// `y += alpha · A x`; no allocation (faer's sparse × dense kernel,
+/// optimised even in the dev profile).
+pub fn mul_add(a: &SparseMatrix<f64>, x: &[f64], alpha: f64, y: &mut [f64]) {
     faer::sparse::linalg::matmul::sparse_dense_matmul(
         faer::ColMut::from_slice_mut(y).as_mat_mut(),
         faer::Accum::Add,
-        a,
+        a.as_faer(),
         faer::ColRef::from_slice(x).as_mat(),
         alpha,
         faer::Par::Seq,
     );
 }
 
-/// `xᵀ A y` for a CSC matrix.
-pub fn quad_form(a: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &[f64]) -> f64 {
-    let cp = a.col_ptr();
-    let ri = a.row_idx();
-    let v = a.val();
+/// `xᵀ A y`.
+pub fn quad_form(a: &SparseMatrix<f64>, x: &[f64], y: &[f64]) -> f64 {
+    let p = a.pattern();
+    let (cp, ri, v) = (p.col_ptr(), p.row_idx(), a.values());
     let mut s = 0.0;
-    for j in 0..a.ncols() {
+    for j in 0..a.n() {
         let mut cj = 0.0;
         for p in cp[j]..cp[j + 1] {
             cj += v[p] * x[ri[p]];
@@ -46,86 +40,43 @@ pub fn quad_form(a: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &[f64]) -> f6
 pub fn from_triplets(
     n: usize,
     entries: &[(usize, usize, f64)],
-) -> Result<SparseMatrix, StructureError> {
-    let t: Vec<Triplet<usize, usize, f64>> = entries
-        .iter()
-        .map(|&(r, c, v)| Triplet::new(r, c, v))
-        .collect();
-    for &(r, c, _) in entries {
-        if r >= n || c >= n {
-            return Err(StructureError::BadIndex {
-                what: "matrix entry row/column".into(),
-                index: r.max(c),
-                count: n,
-            });
-        }
+) -> Result<SparseMatrix<f64>, StructureError> {
+    if let Some(&(r, c, _)) = entries.iter().find(|&&(r, c, _)| r >= n || c >= n) {
+        return Err(StructureError::BadIndex {
+            what: "matrix entry row/column".into(),
+            index: r.max(c),
+            count: n,
+        });
     }
-    SparseMatrix::try_new_from_triplets(n, n, &t).map_err(|e| StructureError::Singular {
-        what: "triplet assembly".into(),
-        detail: format!("{e:?}"),
-    })
+    Ok(SparseMatrix::from_triplets(n, entries)?)
 }
 
-/// `a·A + b·B + c·C` for square matrices of equal size (patterns may differ).
+/// `a·A + b·B + c·C` for square matrices of equal size (patterns may
+/// differ: fem's union of the patterns and linear combination).
 pub fn linear_combination(
-    terms: &[(f64, SparseColMatRef<'_, usize, f64>)],
-) -> Result<SparseMatrix, StructureError> {
-    let n = terms.first().map(|t| t.1.nrows()).unwrap_or(0);
-    let mut entries = Vec::new();
-    for (s, m) in terms {
-        check_square("linear combination term", *m, n)?;
-        let cp = m.col_ptr();
-        let ri = m.row_idx();
-        let v = m.val();
-        for j in 0..m.ncols() {
-            for p in cp[j]..cp[j + 1] {
-                entries.push((ri[p], j, s * v[p]));
-            }
-        }
+    terms: &[(f64, &SparseMatrix<f64>)],
+) -> Result<SparseMatrix<f64>, StructureError> {
+    let n = terms.first().map(|t| t.1.n()).unwrap_or(0);
+    for (_, m) in terms {
+        check_square("linear combination term", m, n)?;
     }
-    from_triplets(n, &entries)
+    Ok(SparseMatrix::linear_combination(terms)?)
 }
 
+/// The matrix `m` (square by construction) has dimension `n`.
 pub(crate) fn check_square(
     what: &str,
-    m: SparseColMatRef<'_, usize, f64>,
+    m: &SparseMatrix<f64>,
     n: usize,
 ) -> Result<(), StructureError> {
-    if m.nrows() != n {
+    if m.n() != n {
         return Err(StructureError::DimensionMismatch {
             what: format!("{what} rows"),
             expected: n,
-            got: m.nrows(),
-        });
-    }
-    if m.ncols() != n {
-        return Err(StructureError::DimensionMismatch {
-            what: format!("{what} columns"),
-            expected: n,
-            got: m.ncols(),
+            got: m.n(),
         });
     }
     Ok(())
-}
-
-/// fem's matrix type (its pattern: ours plus the diagonal) for fem's solvers.
-pub fn to_fem(
-    a: SparseColMatRef<'_, usize, f64>,
-) -> Result<railnoise_fem::SparseMatrix<f64>, StructureError> {
-    let n = a.nrows();
-    check_square("matrix", a, n)?;
-    let (cp, ri, v) = (a.col_ptr(), a.row_idx(), a.val());
-    let entries: Vec<(usize, usize)> = (0..n)
-        .flat_map(|j| (cp[j]..cp[j + 1]).map(move |p| (ri[p], j)))
-        .collect();
-    let pattern = railnoise_fem::SparsityPattern::from_entries(n, &entries).map_err(fem)?;
-    let mut m = railnoise_fem::SparseMatrix::zeros(std::sync::Arc::new(pattern));
-    for j in 0..n {
-        for p in cp[j]..cp[j + 1] {
-            m.add(ri[p], j, v[p]).map_err(fem)?;
-        }
-    }
-    Ok(m)
 }
 
 /// A failure of fem's solver layer on the matrix `what`: singular, not
@@ -138,7 +89,7 @@ pub(crate) fn solver_err(what: &str, e: FemError) -> StructureError {
             what: what.into(),
             detail: e.to_string(),
         },
-        other => fem(other),
+        other => other.into(),
     }
 }
 
@@ -150,22 +101,16 @@ pub struct Factored<S> {
 
 impl<S: LinearSolver<f64>> Factored<S> {
     /// Analyse and factorise `a` with `solver`; `what` names the matrix in errors.
-    pub fn new(
-        mut solver: S,
-        a: SparseColMatRef<'_, usize, f64>,
-        what: &str,
-    ) -> Result<Self, StructureError> {
-        check_square(what, a, a.nrows())?;
-        if a.val().iter().any(|v| !v.is_finite()) {
+    pub fn new(mut solver: S, a: &SparseMatrix<f64>, what: &str) -> Result<Self, StructureError> {
+        if a.values().iter().any(|v| !v.is_finite()) {
             return Err(StructureError::Singular {
                 what: what.into(),
                 detail: "matrix has non-finite entries".into(),
             });
         }
-        let m = to_fem(a)?;
         solver
-            .analyse(m.pattern())
-            .and_then(|_| solver.factorise(&m))
+            .analyse(a.pattern())
+            .and_then(|_| solver.factorise(a))
             .map_err(|e| solver_err(what, e))?;
         Ok(Self {
             solver,
@@ -198,17 +143,11 @@ pub type SpdFactor = Factored<SparseCholesky<f64>>;
 pub type LuFactor = Factored<SparseLu<f64>>;
 
 /// Factorise a symmetric positive definite `a` by sparse Cholesky.
-pub fn spd_factor(
-    a: SparseColMatRef<'_, usize, f64>,
-    what: &str,
-) -> Result<SpdFactor, StructureError> {
+pub fn spd_factor(a: &SparseMatrix<f64>, what: &str) -> Result<SpdFactor, StructureError> {
     Factored::new(SparseCholesky::new(), a, what)
 }
 
 /// Factorise a general `a` by sparse LU.
-pub fn lu_factor(
-    a: SparseColMatRef<'_, usize, f64>,
-    what: &str,
-) -> Result<LuFactor, StructureError> {
+pub fn lu_factor(a: &SparseMatrix<f64>, what: &str) -> Result<LuFactor, StructureError> {
     Factored::new(SparseLu::new(), a, what)
 }

@@ -4,20 +4,20 @@
 //!
 //! Constraints are eliminated, not penalised: a fixed DOF (clamped boundary,
 //! symmetry plane `u·n = 0` on an axis-aligned plane) is dropped, and a tied
-//! DOF (rigid link `u_s = u_m`) shares its master's unknown. The reduced
-//! matrices are `Tᵀ A T` with the 0/1 map `T` from reduced to full DOFs, so
+//! DOF (rigid link `u_s = u_m`) shares its master's unknown. Both are fem's
+//! [`Constraints`] lines; the reduced matrices are fem's elimination
+//! `Tᵀ A T` with the 0/1 map `T` from reduced to full DOFs, so
 //! eigenvalue, Newmark and harmonic solvers all see a regular system with no
 //! spurious constrained modes.
 
 use std::collections::BTreeMap;
 
-use railnoise_core::c64;
-use railnoise_fem::{Assembler, FeSpace};
+use railnoise_fem::{Assembler, Constraints, FeSpace, SparseMatrix};
 
 use crate::elasticity::{ElasticKernel, ElasticMaterial, ElasticMatrix};
 use crate::error::{check_non_negative, check_positive};
 use crate::harmonic::StructuralMatrices;
-use crate::linalg::{from_triplets, linear_combination, SparseMatrix};
+use crate::linalg::{from_triplets, linear_combination};
 use crate::StructureError;
 
 /// A linear spring and a viscous dashpot in parallel between two DOFs, or from one DOF to ground.
@@ -33,51 +33,9 @@ pub struct Spring {
     pub damping: f64,
 }
 
-/// How full DOFs map to the reduced unknowns.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Reduction {
-    map: Vec<Option<usize>>,
-    n_reduced: usize,
-}
-
-impl Reduction {
-    /// The identity map on `n` DOFs (nothing fixed or tied).
-    pub fn identity(n: usize) -> Self {
-        Self {
-            map: (0..n).map(Some).collect(),
-            n_reduced: n,
-        }
-    }
-    /// Reduced index of full DOF `d` (`None` if fixed).
-    pub fn reduced(&self, d: usize) -> Option<usize> {
-        self.map.get(d).copied().flatten()
-    }
-    /// Number of reduced unknowns.
-    pub fn n_reduced(&self) -> usize {
-        self.n_reduced
-    }
-    /// Number of full DOFs.
-    pub fn n_full(&self) -> usize {
-        self.map.len()
-    }
-    /// Full vector from a reduced one (fixed DOFs zero, tied DOFs copied).
-    pub fn expand(&self, u: &[c64]) -> Vec<c64> {
-        self.map
-            .iter()
-            .map(|r| r.map_or(c64::new(0.0, 0.0), |r| u[r]))
-            .collect()
-    }
-    /// Reduced load `Tᵀ f` from a full one.
-    pub fn restrict(&self, f: &[c64]) -> Vec<c64> {
-        let mut out = vec![c64::new(0.0, 0.0); self.n_reduced];
-        for (d, r) in self.map.iter().enumerate() {
-            if let Some(r) = r {
-                out[*r] += f[d];
-            }
-        }
-        out
-    }
-}
+/// How full DOFs map to the reduced unknowns: fem's constraint
+/// elimination `u = T ū` ([`railnoise_fem::Elimination`]).
+pub type Reduction = railnoise_fem::Elimination;
 
 /// Rayleigh damping C = α M + β K.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -265,67 +223,51 @@ impl StructuralModel {
         Ok(())
     }
 
-    /// The DOF map after fixing and tying.
-    pub fn reduction(&self) -> Reduction {
-        let n = self.space.n_dofs();
-        let mut map = vec![None; n];
-        let mut next = 0;
-        for d in 0..n {
-            if self.fixed[d] || self.ties.contains_key(&d) {
-                continue;
-            }
-            map[d] = Some(next);
-            next += 1;
+    /// The fixed DOFs (u = 0) and ties (u_s = u_m) as fem constraint lines,
+    /// closed (a chain of ties resolves to its last master; a slave that is
+    /// also fixed stays fixed).
+    pub fn constraints(&self) -> Result<Constraints<f64>, StructureError> {
+        let mut c = Constraints::new();
+        for (d, _) in self.fixed.iter().enumerate().filter(|(_, f)| **f) {
+            c.add_dirichlet(d, 0.0)?;
         }
         for (&s, &m) in &self.ties {
             if !self.fixed[s] {
-                map[s] = map[m];
+                c.add_line(s, &[(m, 1.0)], 0.0)?;
             }
         }
-        Reduction {
-            map,
-            n_reduced: next,
-        }
+        c.close(self.space.n_dofs())?;
+        Ok(c)
+    }
+
+    /// The DOF map after fixing and tying: fem's elimination of
+    /// [`Self::constraints`].
+    pub fn reduction(&self) -> Result<Reduction, StructureError> {
+        Ok(self.constraints()?.elimination(self.space.n_dofs())?)
     }
 
     /// Assemble K, K_η, M (in parallel, fem's assembler), add springs,
     /// dashpots, point masses and Rayleigh damping, and reduce.
     pub fn assemble(&self) -> Result<AssembledModel, StructureError> {
-        let asm = Assembler::new(&self.space).map_err(fem)?;
+        let asm = Assembler::new(&self.space)?;
         let kernel = |m| ElasticKernel {
             materials: &self.materials,
             matrix: m,
         };
-        let k = asm
-            .matrix(&self.space, &kernel(ElasticMatrix::Stiffness))
-            .map_err(fem)?;
-        let kh = asm
-            .matrix(&self.space, &kernel(ElasticMatrix::LossStiffness))
-            .map_err(fem)?;
-        let m = asm
-            .matrix(&self.space, &kernel(ElasticMatrix::Mass))
-            .map_err(fem)?;
-        let red = self.reduction();
-        let reduce = |a: &railnoise_fem::SparseMatrix<f64>,
+        let k = asm.matrix(&self.space, &kernel(ElasticMatrix::Stiffness))?;
+        let kh = asm.matrix(&self.space, &kernel(ElasticMatrix::LossStiffness))?;
+        let m = asm.matrix(&self.space, &kernel(ElasticMatrix::Mass))?;
+        let red = self.reduction()?;
+        let n = self.space.n_dofs();
+        // Tᵀ (A + extra) T, the discrete springs and masses on a pattern of their own
+        let reduce = |a: &SparseMatrix<f64>,
                       extra: &[(usize, usize, f64)]|
-         -> Result<SparseMatrix, StructureError> {
-            let f = a.as_faer();
-            let (cp, ri, v) = (f.col_ptr(), f.row_idx(), f.val());
-            let mut t = Vec::with_capacity(v.len() + extra.len());
-            for j in 0..f.ncols() {
-                let Some(rj) = red.reduced(j) else { continue };
-                for p in cp[j]..cp[j + 1] {
-                    if let Some(ri) = red.reduced(ri[p]) {
-                        t.push((ri, rj, v[p]));
-                    }
-                }
+         -> Result<SparseMatrix<f64>, StructureError> {
+            if extra.is_empty() {
+                return Ok(red.eliminate(a)?);
             }
-            for &(i, j, x) in extra {
-                if let (Some(ri), Some(rj)) = (red.reduced(i), red.reduced(j)) {
-                    t.push((ri, rj, x));
-                }
-            }
-            from_triplets(red.n_reduced(), &t)
+            let e = from_triplets(n, extra)?;
+            Ok(red.eliminate(&linear_combination(&[(1.0, a), (1.0, &e)])?)?)
         };
         let mut ks = Vec::new();
         let mut cs = Vec::new();
@@ -347,11 +289,11 @@ impl StructuralModel {
         let stiffness = reduce(&k, &ks)?;
         let hysteretic = reduce(&kh, &[])?;
         let mass = reduce(&m, &ms)?;
-        let dashpots = reduce(&asm.zero_matrix::<f64>(), &cs)?;
+        let dashpots = red.eliminate(&from_triplets(n, &cs)?)?;
         let damping = linear_combination(&[
-            (1.0, dashpots.as_ref()),
-            (self.rayleigh.alpha, mass.as_ref()),
-            (self.rayleigh.beta, stiffness.as_ref()),
+            (1.0, &dashpots),
+            (self.rayleigh.alpha, &mass),
+            (self.rayleigh.beta, &stiffness),
         ])?;
         Ok(AssembledModel {
             matrices: StructuralMatrices {
@@ -362,25 +304,5 @@ impl StructuralModel {
             },
             reduction: red,
         })
-    }
-}
-
-pub(crate) fn fem(e: railnoise_fem::FemError) -> StructureError {
-    use railnoise_fem::FemError as F;
-    match e {
-        F::InvertedElement { element, det, .. } => StructureError::InvertedElement {
-            element,
-            det_j: det,
-        },
-        F::UnknownName {
-            kind,
-            name,
-            available,
-        } => StructureError::MissingName {
-            what: kind,
-            name,
-            available,
-        },
-        other => StructureError::Fem(other.to_string()),
     }
 }

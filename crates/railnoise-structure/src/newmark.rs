@@ -14,7 +14,7 @@
 //! the average-acceleration rule `E − E(0) − W_ext + W_damp` vanishes to
 //! round-off, which the tests assert.
 
-use faer::sparse::SparseColMatRef;
+use railnoise_fem::SparseMatrix;
 
 use crate::error::{check_len, check_positive};
 use crate::linalg::{check_square, linear_combination, mul_add, quad_form, spd_factor, SpdFactor};
@@ -99,9 +99,9 @@ pub struct EnergyRecord {
 
 /// A Newmark integrator bound to `M`, `C`, `K` and a fixed step.
 pub struct NewmarkSolver<'a> {
-    m: SparseColMatRef<'a, usize, f64>,
-    c: SparseColMatRef<'a, usize, f64>,
-    k: SparseColMatRef<'a, usize, f64>,
+    m: &'a SparseMatrix<f64>,
+    c: &'a SparseMatrix<f64>,
+    k: &'a SparseMatrix<f64>,
     scheme: NewmarkScheme,
     dt: f64,
     factor: SpdFactor,
@@ -118,9 +118,9 @@ impl<'a> NewmarkSolver<'a> {
     /// `f0 = f(0)`. The initial acceleration is the consistent one,
     /// `M a₀ = f₀ − C v₀ − K u₀` (so `M` must be positive definite).
     pub fn new(
-        m: SparseColMatRef<'a, usize, f64>,
-        c: SparseColMatRef<'a, usize, f64>,
-        k: SparseColMatRef<'a, usize, f64>,
+        m: &'a SparseMatrix<f64>,
+        c: &'a SparseMatrix<f64>,
+        k: &'a SparseMatrix<f64>,
         scheme: NewmarkScheme,
         dt: f64,
         u0: Vec<f64>,
@@ -129,7 +129,7 @@ impl<'a> NewmarkSolver<'a> {
     ) -> Result<Self, StructureError> {
         let scheme = NewmarkScheme::new(scheme.beta, scheme.gamma)?;
         check_positive("newmark.dt", dt)?;
-        let n = m.nrows();
+        let n = m.n();
         check_square("mass matrix", m, n)?;
         check_square("damping matrix", c, n)?;
         check_square("stiffness matrix", k, n)?;
@@ -152,7 +152,7 @@ impl<'a> NewmarkSolver<'a> {
         spd_factor(m, "mass matrix (initial acceleration)")?.solve_in_place(&mut a0)?;
         let (b, g) = (scheme.beta, scheme.gamma);
         let k_eff = linear_combination(&[(1.0, k), (g / (b * dt), c), (1.0 / (b * dt * dt), m)])?;
-        let factor = spd_factor(k_eff.as_ref(), "Newmark effective stiffness")?;
+        let factor = spd_factor(&k_eff, "Newmark effective stiffness")?;
         let e0 = 0.5 * quad_form(m, &v0, &v0) + 0.5 * quad_form(k, &u0, &u0);
         let state = NewmarkState {
             t: 0.0,
@@ -297,9 +297,9 @@ pub fn verify_sdof(
     let one = |v: f64| crate::linalg::from_triplets(1, &[(0, 0, v)]);
     let (m, c, k) = (one(sdof.mass)?, one(sdof.damping)?, one(sdof.stiffness)?);
     let mut solver = NewmarkSolver::new(
-        m.as_ref(),
-        c.as_ref(),
-        k.as_ref(),
+        &m,
+        &c,
+        &k,
         scheme,
         dt,
         vec![sdof.x0],

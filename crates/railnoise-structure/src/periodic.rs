@@ -59,7 +59,7 @@ use rayon::prelude::*;
 
 use crate::harmonic::StructuralMatrices;
 use crate::linalg::solver_err;
-use crate::model::{fem, Reduction};
+use crate::model::Reduction;
 use crate::StructureError;
 
 /// 20 lg(e): dB per neper of amplitude.
@@ -292,17 +292,18 @@ impl PeriodicCell {
             })
             .collect();
         let parts = [
-            matrices.stiffness.as_ref(),
-            matrices.hysteretic.as_ref(),
-            matrices.damping.as_ref(),
-            matrices.mass.as_ref(),
+            &matrices.stiffness,
+            &matrices.hysteretic,
+            &matrices.damping,
+            &matrices.mass,
         ];
         let mut ii: BTreeMap<(usize, usize), Quad> = BTreeMap::new();
         let mut ib: BTreeMap<(usize, usize), Quad> = BTreeMap::new();
         let mut bi: BTreeMap<(usize, usize), Quad> = BTreeMap::new();
         let mut bb: BTreeMap<(usize, usize), Quad> = BTreeMap::new();
         for (q, a) in parts.iter().enumerate() {
-            crate::linalg::check_square("periodic cell matrix", *a, n)?;
+            crate::linalg::check_square("periodic cell matrix", a, n)?;
+            let a = a.as_faer();
             let (cp, ri, v) = (a.col_ptr(), a.row_idx(), a.val());
             for j in 0..n {
                 for p in cp[j]..cp[j + 1] {
@@ -318,7 +319,7 @@ impl PeriodicCell {
         }
         let n_i = interior.len();
         let entries: Vec<(usize, usize)> = ii.keys().copied().collect();
-        let ii_pattern = Arc::new(SparsityPattern::from_entries(n_i, &entries).map_err(fem)?);
+        let ii_pattern = Arc::new(SparsityPattern::from_entries(n_i, &entries)?);
         let mut ii_vals = [
             vec![0.0; ii_pattern.nnz()],
             vec![0.0; ii_pattern.nnz()],
@@ -409,10 +410,10 @@ impl PeriodicCell {
         let m = &self.matrices;
         let mut acc: BTreeMap<(usize, usize), c64> = BTreeMap::new();
         for (q, a) in [
-            m.stiffness.as_ref(),
-            m.hysteretic.as_ref(),
-            m.damping.as_ref(),
-            m.mass.as_ref(),
+            m.stiffness.as_faer(),
+            m.hysteretic.as_faer(),
+            m.damping.as_faer(),
+            m.mass.as_faer(),
         ]
         .iter()
         .enumerate()
@@ -430,10 +431,10 @@ impl PeriodicCell {
             }
         }
         let entries: Vec<(usize, usize)> = acc.keys().copied().collect();
-        let pattern = Arc::new(SparsityPattern::from_entries(n, &entries).map_err(fem)?);
+        let pattern = Arc::new(SparsityPattern::from_entries(n, &entries)?);
         let mut a = railnoise_fem::SparseMatrix::zeros(pattern);
         for (&(r, c), v) in &acc {
-            a.add(r, c, *v).map_err(fem)?;
+            a.add(r, c, *v)?;
         }
         let mut f = vec![Z; n];
         for (d, (j, tj)) in t.iter().enumerate() {
@@ -476,11 +477,11 @@ impl PeriodicCell {
             }
             crate::linalg::from_triplets(n, &e)
         };
-        let k = reduce(self.matrices.stiffness.as_ref())?;
-        let m = reduce(self.matrices.mass.as_ref())?;
+        let k = reduce(self.matrices.stiffness.as_faer())?;
+        let m = reduce(self.matrices.mass.as_faer())?;
         let modes = crate::lowest_modes(
-            k.as_ref(),
-            m.as_ref(),
+            &k,
+            &m,
             count.clamp(1, n),
             crate::LanczosOptions {
                 shift: (2.0 * std::f64::consts::PI * near_hz).powi(2),
@@ -532,8 +533,7 @@ impl PeriodicCell {
                 )
             })
             .collect();
-        let a =
-            railnoise_fem::SparseMatrix::from_values(self.ii_pattern.clone(), vals).map_err(fem)?;
+        let a = railnoise_fem::SparseMatrix::from_values(self.ii_pattern.clone(), vals)?;
         let mut lu = self.lu.clone().with_parallelism(faer::Par::Seq);
         let what = format!("periodic cell interior dynamic stiffness at {frequency_hz} Hz");
         lu.factorise(&a).map_err(|e| solver_err(&what, e))?;

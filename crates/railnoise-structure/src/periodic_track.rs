@@ -83,7 +83,7 @@ impl PeriodicTrack {
         for &n in &lefts {
             by_yz.insert(key(n), n);
         }
-        let red = model.reduction();
+        let red = model.reduction()?;
         let (mut left, mut right) = (Vec::new(), Vec::new());
         let mismatch = |n: usize, reason: String| StructureError::PeriodicFaces {
             node: n,

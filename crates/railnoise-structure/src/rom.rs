@@ -34,13 +34,13 @@ pub struct ReducedModel {
 }
 
 /// `Qᵀ A Q`: one sparse × dense and one dense product.
-fn project(a: faer::sparse::SparseColMatRef<'_, usize, f64>, q: faer::MatRef<'_, f64>) -> Mat<f64> {
+fn project(a: &railnoise_fem::SparseMatrix<f64>, q: faer::MatRef<'_, f64>) -> Mat<f64> {
     let (n, m) = (q.nrows(), q.ncols());
     let mut aq = Mat::<f64>::zeros(n, m);
     faer::sparse::linalg::matmul::sparse_dense_matmul(
         aq.as_mut(),
         Accum::Replace,
-        a,
+        a.as_faer(),
         q,
         1.0,
         Par::rayon(0),
@@ -85,10 +85,9 @@ impl ReducedModel {
             });
         }
         let sigma = -(2.0 * std::f64::consts::PI * shift_hz).powi(2);
-        let a =
-            linear_combination(&[(1.0, mats.stiffness.as_ref()), (-sigma, mats.mass.as_ref())])?;
-        let factor = spd_factor(a.as_ref(), "shifted stiffness K + |σ|M (Krylov reduction)")?;
-        let mm = mats.mass.as_ref();
+        let a = linear_combination(&[(1.0, &mats.stiffness), (-sigma, &mats.mass)])?;
+        let factor = spd_factor(&a, "shifted stiffness K + |σ|M (Krylov reduction)")?;
+        let mm = &mats.mass;
         let mut q = Mat::<f64>::zeros(n, size);
         // M q_j alongside q_j: the Gram–Schmidt coefficients Qᵀ(Mv) = (MQ)ᵀv
         // are then dense products only
@@ -152,9 +151,9 @@ impl ReducedModel {
         let q = q.subcols(0, used).to_owned();
         let f: Vec<f64> = (0..used).map(|j| dot(q.col_as_slice(j), load)).collect();
         Ok(Self {
-            k: project(mats.stiffness.as_ref(), q.as_ref()),
-            kh: project(mats.hysteretic.as_ref(), q.as_ref()),
-            c: project(mats.damping.as_ref(), q.as_ref()),
+            k: project(&mats.stiffness, q.as_ref()),
+            kh: project(&mats.hysteretic, q.as_ref()),
+            c: project(&mats.damping, q.as_ref()),
             m: project(mm, q.as_ref()),
             f,
             q,
@@ -211,5 +210,71 @@ impl ReducedModel {
                 .for_each(|(x, v)| *x += *yj * *v);
         }
         u
+    }
+}
+
+/// What a cached Krylov model was built for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct KrylovKey {
+    size: usize,
+    shift_hz: f64,
+    load_dof: usize,
+    n: usize,
+}
+
+/// A [`ReducedModel`] for a unit load at one reduced DOF, built on first use
+/// and shared (thread-safe) by every later call with the same basis size,
+/// shift, load DOF and system size; any other request rebuilds it.
+#[derive(Default)]
+pub struct KrylovCache {
+    slot: std::sync::Mutex<Option<(KrylovKey, std::sync::Arc<ReducedModel>)>>,
+}
+
+impl KrylovCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The Krylov model of `mats` with `size` vectors (at most the DOF count)
+    /// about the shift `shift_hz` for a unit load at reduced DOF `load_dof`.
+    pub fn get_or_build(
+        &self,
+        mats: &StructuralMatrices,
+        load_dof: usize,
+        size: usize,
+        shift_hz: f64,
+    ) -> Result<std::sync::Arc<ReducedModel>, StructureError> {
+        let n = mats.n_dofs();
+        if load_dof >= n {
+            return Err(StructureError::BadIndex {
+                what: "Krylov load DOF".into(),
+                index: load_dof,
+                count: n,
+            });
+        }
+        let key = KrylovKey {
+            size: size.min(n),
+            shift_hz,
+            load_dof,
+            n,
+        };
+        // a poisoned lock only means another sweep panicked: rebuild
+        let mut slot = self.slot.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((k, rom)) = slot.as_ref() {
+            if *k == key {
+                return Ok(rom.clone());
+            }
+        }
+        let mut load = vec![0.0; n];
+        load[load_dof] = 1.0;
+        let rom = std::sync::Arc::new(ReducedModel::new(mats, &load, shift_hz, key.size)?);
+        *slot = Some((key, rom.clone()));
+        Ok(rom)
+    }
+
+    /// Drop the cached model.
+    pub fn clear(&self) {
+        *self.slot.lock().unwrap_or_else(|e| e.into_inner()) = None;
     }
 }

@@ -23,15 +23,15 @@ use crate::eigen::{lowest_modes, LanczosOptions, Mode};
 use crate::elasticity::ElasticMaterial;
 use crate::error::check_positive;
 use crate::harmonic::HarmonicSystem;
-use crate::model::{fem, AssembledModel, StructuralModel};
-use std::sync::{Arc, Mutex};
+use crate::model::{AssembledModel, StructuralModel};
+use std::sync::Arc;
 
 use crate::receptance::ReceptanceTable;
-use crate::rom::ReducedModel;
+use crate::rom::{KrylovCache, ReducedModel};
 use crate::{StructureError, SweepStore};
 
 fn mesh_err(e: railnoise_mesh::MeshError) -> StructureError {
-    StructureError::Fem(format!("mesh: {e}"))
+    StructureError::Mesh(e.to_string())
 }
 
 fn element_of(ct: CellType) -> Result<ElementType, StructureError> {
@@ -42,10 +42,12 @@ fn element_of(ct: CellType) -> Result<ElementType, StructureError> {
         CellType::Quad4 => ElementType::Quad4,
         CellType::Tri3 => ElementType::Tri3,
         other => {
-            return Err(StructureError::Fem(format!(
-                "cell type {} not accepted here: give linear cells, the structure elevates them",
-                other.name()
-            )))
+            return Err(StructureError::Fem(
+                railnoise_fem::FemError::UnsupportedElement {
+                    element_type: other.name().into(),
+                    reason: "give linear cells, the structure elevates them".into(),
+                },
+            ))
         }
     })
 }
@@ -53,23 +55,19 @@ fn element_of(ct: CellType) -> Result<ElementType, StructureError> {
 /// A fem space (3 components) from a linear mesh: its regions and face sets,
 /// elevated to quadratic cells when `quadratic`.
 pub fn space_from_mesh(mesh: &Mesh, quadratic: bool) -> Result<FeSpace, StructureError> {
-    let mut space = FeSpace::new(mesh.nodes.clone(), 3).map_err(fem)?;
+    let mut space = FeSpace::new(mesh.nodes.clone(), 3)?;
     for r in &mesh.regions {
         for b in &r.blocks {
-            space
-                .add_cells(&r.name, element_of(b.cell_type)?, b.connectivity.clone())
-                .map_err(fem)?;
+            space.add_cells(&r.name, element_of(b.cell_type)?, b.connectivity.clone())?;
         }
     }
     for f in &mesh.face_sets {
         for b in &f.blocks {
-            space
-                .add_faces(&f.name, element_of(b.cell_type)?, b.connectivity.clone())
-                .map_err(fem)?;
+            space.add_faces(&f.name, element_of(b.cell_type)?, b.connectivity.clone())?;
         }
     }
     if quadratic {
-        space = space.to_quadratic(false).map_err(fem)?;
+        space = space.to_quadratic(false)?;
     }
     Ok(space)
 }
@@ -204,18 +202,18 @@ fn merge_spaces(a: &FeSpace, b: &FeSpace) -> Result<(FeSpace, usize), StructureE
     let off = a.n_nodes();
     let mut nodes = a.nodes().to_vec();
     nodes.extend_from_slice(b.nodes());
-    let mut s = FeSpace::new(nodes, 3).map_err(fem)?;
+    let mut s = FeSpace::new(nodes, 3)?;
     for (sp, shift) in [(a, 0), (b, off)] {
         for blk in sp.blocks() {
             let c = blk.connectivity().iter().map(|n| n + shift).collect();
-            s.add_cells(blk.region(), blk.element(), c).map_err(fem)?;
+            s.add_cells(blk.region(), blk.element(), c)?;
         }
         for f in sp.face_blocks() {
             let c = (0..f.len())
                 .flat_map(|k| f.nodes(k).to_vec())
                 .map(|n| n + shift)
                 .collect();
-            s.add_faces(f.name(), f.element(), c).map_err(fem)?;
+            s.add_faces(f.name(), f.element(), c)?;
         }
     }
     Ok((s, off))
@@ -544,7 +542,100 @@ pub struct TrackParameters {
     pub slab_element_size: f64,
 }
 
-/// One of the seed's structures, assembled and ready for sweeps.
+/// One of the seed's structural models before assembly: the model (mesh as
+/// fem space, materials, springs, constraints) and where it is loaded and
+/// radiates. [`SeedStructure::from_model`] assembles it.
+pub struct SeedModel {
+    /// "rail", "track" or "wheel".
+    pub name: String,
+    /// The model (space, materials, springs, constraints).
+    pub model: StructuralModel,
+    /// Full DOF of the vertical displacement at the contact point.
+    pub contact_dof: usize,
+    /// Full DOF of the vertical axle (unsprung mass) motion, for the wheel.
+    pub axle_dof: Option<usize>,
+    /// Face sets that radiate sound.
+    pub radiating: Vec<String>,
+}
+
+impl SeedModel {
+    /// The CHN60 track model of [`SeedStructure::track_with_layout`].
+    pub fn track_with_layout(
+        params: &TrackParameters,
+        layout: FastenerLayout,
+    ) -> Result<Self, StructureError> {
+        if params.spans < 2 || !params.spans.is_multiple_of(2) || params.spans > 64 {
+            return Err(StructureError::OutOfRange {
+                field: "slab_track.spans".into(),
+                value: params.spans as f64,
+                allowed: "even, [2, 64]".into(),
+            });
+        }
+        let mut t = track_model(params, layout)?;
+        // symmetric rail (and slab) ends
+        let ends_q: Vec<usize> = {
+            let half = 0.5 * t.length;
+            t.model
+                .space
+                .nodes_where(|x| (x[0].abs() - half).abs() < 1e-9)
+        };
+        t.model.fix_nodes(&ends_q, &[0])?; // rail and slab ends alike
+        Ok(Self {
+            name: if t.slab { "track" } else { "rail" }.into(),
+            model: t.model,
+            contact_dof: t.contact_dof,
+            axle_dof: None,
+            radiating: t.radiating,
+        })
+    }
+
+    /// The wheel model of [`SeedStructure::wheel`].
+    pub fn wheel(
+        steel: ElasticMaterial,
+        unsprung_mass: f64,
+        element_size: f64,
+        n_theta: usize,
+    ) -> Result<Self, StructureError> {
+        steel.validate("wheel")?;
+        check_positive("wheel.unsprung_mass", unsprung_mass)?;
+        crate::error::check_range("element_size", element_size, 0.005, 0.2)?;
+        if !(8..=720).contains(&n_theta) {
+            return Err(StructureError::OutOfRange {
+                field: "wheel cells around".into(),
+                value: n_theta as f64,
+                allowed: "[8, 720]".into(),
+            });
+        }
+        let rail_y = railnoise_mesh::TrackSpec::default().rail_y;
+        let mut mesh =
+            railnoise_mesh::wheel_mesh(rail_y, element_size, n_theta, false).map_err(mesh_err)?;
+        // the axle node: appended, carries the unsprung mass
+        let axle = mesh.n_nodes();
+        mesh.nodes.push([
+            0.0,
+            rail_y,
+            railnoise_mesh::profile::wheel_dims::ROLLING_RADIUS,
+        ]);
+        let space = space_from_mesh(&mesh, true)?;
+        let mut model = StructuralModel::new(space, vec![("wheel".into(), steel)])?;
+        let bore = model.space.face_set_nodes("wheel_bore")?;
+        model.tie_nodes(axle, &bore, &[0, 1, 2])?;
+        model.add_point_mass(axle, unsprung_mass)?;
+        let contact = mesh.node_set("wheel_contact").map_err(mesh_err)?.nodes[0];
+        Ok(Self {
+            name: "wheel".into(),
+            contact_dof: model.dof(contact, 2),
+            axle_dof: Some(model.dof(axle, 2)),
+            model,
+            radiating: vec!["wheel_surface".into()],
+        })
+    }
+}
+
+/// One of the seed's structures, assembled and ready for sweeps: a
+/// [`SeedModel`]'s parts next to its reduced matrices ([`AssembledModel`]),
+/// the harmonic solver ([`HarmonicSystem`]) and the Krylov model cache
+/// ([`KrylovCache`]), each usable on its own.
 pub struct SeedStructure {
     /// "rail", "track" or "wheel".
     pub name: String,
@@ -564,16 +655,7 @@ pub struct SeedStructure {
     pub method: SweepMethod,
     /// The Krylov model of the last [`SweepMethod::Krylov`] sweep, reused
     /// while the method and the load DOF stay the same.
-    rom_cache: Mutex<Option<(RomKey, Arc<ReducedModel>)>>,
-}
-
-/// What a cached Krylov model was built for.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct RomKey {
-    size: usize,
-    shift_hz: f64,
-    load_dof: usize,
-    n: usize,
+    krylov: KrylovCache,
 }
 
 /// How a [`SeedStructure`] solves a frequency sweep.
@@ -615,24 +697,7 @@ impl SeedStructure {
         params: &TrackParameters,
         layout: FastenerLayout,
     ) -> Result<Self, StructureError> {
-        if params.spans < 2 || !params.spans.is_multiple_of(2) || params.spans > 64 {
-            return Err(StructureError::OutOfRange {
-                field: "slab_track.spans".into(),
-                value: params.spans as f64,
-                allowed: "even, [2, 64]".into(),
-            });
-        }
-        let mut t = track_model(params, layout)?;
-        // symmetric rail (and slab) ends
-        let ends_q: Vec<usize> = {
-            let half = 0.5 * t.length;
-            t.model
-                .space
-                .nodes_where(|x| (x[0].abs() - half).abs() < 1e-9)
-        };
-        t.model.fix_nodes(&ends_q, &[0])?; // rail and slab ends alike
-        let name = if t.slab { "track" } else { "rail" };
-        Self::finish(name, t.model, t.contact_dof, None, t.radiating)
+        Self::from_model(SeedModel::track_with_layout(params, layout)?)
     }
 
     /// The 920 mm wheel with `unsprung_mass` (kg) on its axle node.
@@ -642,62 +707,28 @@ impl SeedStructure {
         element_size: f64,
         n_theta: usize,
     ) -> Result<Self, StructureError> {
-        steel.validate("wheel")?;
-        check_positive("wheel.unsprung_mass", unsprung_mass)?;
-        crate::error::check_range("element_size", element_size, 0.005, 0.2)?;
-        if !(8..=720).contains(&n_theta) {
-            return Err(StructureError::OutOfRange {
-                field: "wheel cells around".into(),
-                value: n_theta as f64,
-                allowed: "[8, 720]".into(),
-            });
-        }
-        let rail_y = railnoise_mesh::TrackSpec::default().rail_y;
-        let mut mesh =
-            railnoise_mesh::wheel_mesh(rail_y, element_size, n_theta, false).map_err(mesh_err)?;
-        // the axle node: appended, carries the unsprung mass
-        let axle = mesh.n_nodes();
-        mesh.nodes.push([
-            0.0,
-            rail_y,
-            railnoise_mesh::profile::wheel_dims::ROLLING_RADIUS,
-        ]);
-        let space = space_from_mesh(&mesh, true)?;
-        let mut model = StructuralModel::new(space, vec![("wheel".into(), steel)])?;
-        let bore = model.space.face_set_nodes("wheel_bore").map_err(fem)?;
-        model.tie_nodes(axle, &bore, &[0, 1, 2])?;
-        model.add_point_mass(axle, unsprung_mass)?;
-        let contact = mesh.node_set("wheel_contact").map_err(mesh_err)?.nodes[0];
-        let contact_dof = model.dof(contact, 2);
-        let axle_dof = Some(model.dof(axle, 2));
-        Self::finish(
-            "wheel",
-            model,
-            contact_dof,
-            axle_dof,
-            vec!["wheel_surface".into()],
-        )
+        Self::from_model(SeedModel::wheel(
+            steel,
+            unsprung_mass,
+            element_size,
+            n_theta,
+        )?)
     }
 
-    fn finish(
-        name: &str,
-        model: StructuralModel,
-        contact_dof: usize,
-        axle_dof: Option<usize>,
-        radiating: Vec<String>,
-    ) -> Result<Self, StructureError> {
-        let assembled = model.assemble()?;
+    /// Assemble a seed model and analyse its harmonic system.
+    pub fn from_model(seed: SeedModel) -> Result<Self, StructureError> {
+        let assembled = seed.model.assemble()?;
         let system = HarmonicSystem::new(&assembled.matrices)?;
         Ok(Self {
-            name: name.into(),
-            model,
+            name: seed.name,
+            model: seed.model,
             assembled,
             system,
-            contact_dof,
-            axle_dof,
-            radiating,
+            contact_dof: seed.contact_dof,
+            axle_dof: seed.axle_dof,
+            radiating: seed.radiating,
             method: SweepMethod::default(),
-            rom_cache: Mutex::new(None),
+            krylov: KrylovCache::new(),
         })
     }
 
@@ -715,34 +746,19 @@ impl SeedStructure {
         let SweepMethod::Krylov { size, shift_hz } = self.method else {
             return Ok(None);
         };
-        let key = RomKey {
-            size: size.min(self.n_dofs()),
-            shift_hz,
-            load_dof: self.contact_dof,
-            n: self.n_dofs(),
-        };
-        // a poisoned lock only means another sweep panicked: rebuild
-        let mut slot = self.rom_cache.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((k, rom)) = slot.as_ref() {
-            if *k == key {
-                return Ok(Some(rom.clone()));
-            }
-        }
-        let load: Vec<f64> = self.unit_load()?.iter().map(|v| v.re).collect();
-        let rom = Arc::new(ReducedModel::new(
+        let rom = self.krylov.get_or_build(
             &self.assembled.matrices,
-            &load,
+            self.contact_reduced_dof()?,
+            size,
             shift_hz,
-            key.size,
-        )?);
-        *slot = Some((key, rom.clone()));
+        )?;
         Ok(Some(rom))
     }
 
     /// Drop the cached Krylov model (the next Krylov sweep rebuilds it);
     /// needed only after changing `assembled` by hand.
     pub fn clear_krylov_model(&self) {
-        *self.rom_cache.lock().unwrap_or_else(|e| e.into_inner()) = None;
+        self.krylov.clear();
     }
 
     /// Reduced index of the contact DOF (the row of the unit load).
@@ -809,9 +825,13 @@ impl SeedStructure {
                     .sweep(&todo, &f, |_, u| extract(u), |_, fr, v| done(fr, v))?
             }
             SweepMethod::Krylov { .. } if !todo.is_empty() => {
-                let rom = self.krylov_model()?.ok_or_else(|| {
-                    StructureError::Fem("Krylov method without a Krylov model".into())
-                })?;
+                let rom = self
+                    .krylov_model()?
+                    .ok_or_else(|| StructureError::MissingName {
+                        what: "sweep model".into(),
+                        name: "Krylov".into(),
+                        available: "none: the Krylov model was not built".into(),
+                    })?;
                 use rayon::prelude::*;
                 todo.par_iter()
                     .map(|&fr| {
@@ -885,8 +905,8 @@ impl SeedStructure {
         let mut ask = count + 6;
         loop {
             let all = lowest_modes(
-                m.stiffness.as_ref(),
-                m.mass.as_ref(),
+                &m.stiffness,
+                &m.mass,
                 ask.min(n),
                 LanczosOptions {
                     shift,
@@ -925,7 +945,7 @@ impl SeedStructure {
                 file: path,
                 message,
             },
-            other => fem(other),
+            other => other.into(),
         };
         let m = &self.assembled.matrices;
         let files = [
@@ -948,8 +968,7 @@ impl SeedStructure {
         ];
         let mut listing = serde_json::Map::new();
         for (name, a, what) in files {
-            let a = crate::linalg::to_fem(a.as_ref())?;
-            railnoise_fem::write_matrix_market(&dir.join(name), &a).map_err(fem_io)?;
+            railnoise_fem::write_matrix_market(&dir.join(name), a).map_err(fem_io)?;
             listing.insert(name.into(), what.into());
         }
         let f: Vec<f64> = self.unit_load()?.iter().map(|v| v.re).collect();
@@ -1048,7 +1067,7 @@ pub(crate) fn face_normal_velocities(
     }
     let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * frequency_hz);
     let mut out = Vec::new();
-    for fb in space.face_set(set).map_err(fem)? {
+    for fb in space.face_set(set)? {
         let nv = fb.element().n_vertices();
         for k in 0..fb.len() {
             let nodes = fb.nodes(k);

@@ -27,7 +27,7 @@ fn fixed_chain_spectrum() {
         from_triplets(n, &kt).unwrap(),
         from_triplets(n, &mt).unwrap(),
     );
-    let modes = lowest_modes(kk.as_ref(), mm.as_ref(), 8, LanczosOptions::default()).unwrap();
+    let modes = lowest_modes(&kk, &mm, 8, LanczosOptions::default()).unwrap();
     for (j, mode) in modes.iter().enumerate() {
         let w2 = 4.0 * k / m
             * (((j + 1) as f64) * PI / (2.0 * (n + 1) as f64))
@@ -48,7 +48,7 @@ fn free_chain_with_rigid_mode() {
         from_triplets(n, &kt).unwrap(),
         from_triplets(n, &mt).unwrap(),
     );
-    let modes = lowest_modes(kk.as_ref(), mm.as_ref(), 6, LanczosOptions::default()).unwrap();
+    let modes = lowest_modes(&kk, &mm, 6, LanczosOptions::default()).unwrap();
     assert!(
         modes[0].frequency_hz < 1e-3,
         "rigid mode {}",
@@ -76,7 +76,7 @@ fn interior_shift_finds_the_modes_around_it() {
         shift: sigma,
         ..Default::default()
     };
-    let modes = lowest_modes(kk.as_ref(), mm.as_ref(), 4, opts).unwrap();
+    let modes = lowest_modes(&kk, &mm, 4, opts).unwrap();
     let got: Vec<f64> = modes.iter().map(|m| m.omega_squared).collect();
     for (g, e) in got.iter().zip(&exact[48..52]) {
         assert_relative_eq!(*g, *e, max_relative = 1e-8);

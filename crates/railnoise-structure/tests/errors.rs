@@ -15,9 +15,9 @@ fn newmark_rejects_bad_parameters() {
     ));
     let one = from_triplets(1, &[(0, 0, 1.0)]).unwrap();
     let r = NewmarkSolver::new(
-        one.as_ref(),
-        one.as_ref(),
-        one.as_ref(),
+        &one,
+        &one,
+        &one,
         NewmarkScheme::default(),
         -1e-3,
         vec![0.0],
@@ -28,9 +28,9 @@ fn newmark_rejects_bad_parameters() {
         matches!(r, Err(StructureError::OutOfRange { ref field, .. }) if field == "newmark.dt")
     );
     let r = NewmarkSolver::new(
-        one.as_ref(),
-        one.as_ref(),
-        one.as_ref(),
+        &one,
+        &one,
+        &one,
         NewmarkScheme::default(),
         1e-3,
         vec![0.0, 1.0],
@@ -39,9 +39,9 @@ fn newmark_rejects_bad_parameters() {
     );
     assert!(matches!(r, Err(StructureError::DimensionMismatch { .. })));
     let r = NewmarkSolver::new(
-        one.as_ref(),
-        one.as_ref(),
-        one.as_ref(),
+        &one,
+        &one,
+        &one,
         NewmarkScheme::default(),
         1e-3,
         vec![f64::NAN],
@@ -57,9 +57,9 @@ fn newmark_names_a_singular_mass() {
     let k = from_triplets(2, &[(0, 0, 1.0), (1, 1, 1.0)]).unwrap();
     let c = from_triplets(2, &[]).unwrap();
     let r = NewmarkSolver::new(
-        m.as_ref(),
-        c.as_ref(),
-        k.as_ref(),
+        &m,
+        &c,
+        &k,
         NewmarkScheme::default(),
         1e-3,
         vec![0.0; 2],

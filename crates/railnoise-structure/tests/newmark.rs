@@ -64,9 +64,9 @@ fn undamped_free_vibration_keeps_its_energy_and_amplitude() {
     let period = 2.0 * std::f64::consts::PI / s.omega0();
     let dt = period / 20.0;
     let mut solver = railnoise_structure::NewmarkSolver::new(
-        m.as_ref(),
-        c.as_ref(),
-        k.as_ref(),
+        &m,
+        &c,
+        &k,
         NewmarkScheme::default(),
         dt,
         vec![s.x0],
@@ -130,9 +130,9 @@ fn multi_dof_matches_modal_superposition() {
     ];
     let dt = 2e-5;
     let mut solver = railnoise_structure::NewmarkSolver::new(
-        m.as_ref(),
-        c.as_ref(),
-        k.as_ref(),
+        &m,
+        &c,
+        &k,
         NewmarkScheme::default(),
         dt,
         u0.clone(),

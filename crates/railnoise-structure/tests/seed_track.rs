@@ -150,7 +150,7 @@ fn vertical_spring_sum(s: &SeedStructure) -> f64 {
             e[r] = 1.0;
         }
     }
-    railnoise_structure::linalg::quad_form(s.assembled.matrices.stiffness.as_ref(), &e, &e)
+    railnoise_structure::linalg::quad_form(&s.assembled.matrices.stiffness, &e, &e)
 }
 
 #[test]

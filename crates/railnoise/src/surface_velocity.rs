@@ -238,10 +238,7 @@ fn radiating_surface(
     let mut n_faces = 0;
     for set in &structure.radiating {
         let mut blocks = Vec::new();
-        for fb in space
-            .face_set(set)
-            .map_err(|e| StructureError::Fem(e.to_string()))?
-        {
+        for fb in space.face_set(set).map_err(StructureError::from)? {
             let Some(ct) = cell_type(fb.element()) else {
                 continue;
             };
