@@ -155,3 +155,28 @@ pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<(), S
 
 // A range check's `OutOfRange` stays this crate's `OutOfRange`; other core errors are kept whole.
 railnoise_core::impl_from_core_error!(StructureError);
+
+/// fem's errors: an inverted element and an unknown region or face-set name
+/// become this crate's own variants (callers match them); every other error
+/// is kept whole as the source of [`StructureError::Fem`].
+impl From<railnoise_fem::FemError> for StructureError {
+    fn from(e: railnoise_fem::FemError) -> Self {
+        use railnoise_fem::FemError as F;
+        match e {
+            F::InvertedElement { element, det, .. } => StructureError::InvertedElement {
+                element,
+                det_j: det,
+            },
+            F::UnknownName {
+                kind,
+                name,
+                available,
+            } => StructureError::MissingName {
+                what: kind,
+                name,
+                available,
+            },
+            other => StructureError::Fem(other),
+        }
+    }
+}
