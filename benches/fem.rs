@@ -19,7 +19,7 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, BenchmarkId, Criterion, Throughput};
 use railnoise_fem::verification::cube_space;
 use railnoise_fem::{
-    c64, Assembler, ElementType, FeSpace, FillOrdering, Laplace, LinearSolver, Mass, SparseLblt,
+    c64, Assembler, CellType, FeSpace, FillOrdering, Laplace, LinearSolver, Mass, SparseLblt,
     SparseLu, SparseMatrix,
 };
 
@@ -27,10 +27,10 @@ fn assembly(c: &mut Criterion) {
     let mut g = c.benchmark_group("fem/assemble stiffness+mass");
     g.sample_size(10).measurement_time(Duration::from_secs(4));
     for (et, n) in [
-        (ElementType::Tet4, 16),
-        (ElementType::Tet10, 10),
-        (ElementType::Hex20, 14),
-        (ElementType::Hex27, 14),
+        (CellType::Tet4, 16),
+        (CellType::Tet10, 10),
+        (CellType::Hex20, 14),
+        (CellType::Hex27, 14),
     ] {
         let space = cube_space(et, n, 0.0).expect("mesh");
         let asm = Assembler::new(&space).expect("pattern");
@@ -58,7 +58,7 @@ fn assembly(c: &mut Criterion) {
 
 /// K, M and the pattern for P2 tets with `n` cubes per side.
 fn helmholtz_system(n: usize) -> (FeSpace, Assembler, SparseMatrix<c64>) {
-    let space = cube_space(ElementType::Tet10, n, 0.0).expect("mesh");
+    let space = cube_space(CellType::Tet10, n, 0.0).expect("mesh");
     let asm = Assembler::new(&space).expect("pattern");
     let k = asm
         .matrix(&space, &Laplace { coefficient: 1.0 })

@@ -28,7 +28,7 @@
 use railnoise_core::c64;
 use railnoise_fem::{AcousticSource, FaceValues, FeSpace, FemError, QuadratureRule, MAX_NODES};
 use railnoise_helmholtz::model::AcousticModel;
-use railnoise_mesh::{CellBlock, CellType, Mesh, Transfer};
+use railnoise_mesh::{CellBlock, Mesh, Transfer};
 
 use crate::error::{check_range, CouplingError};
 
@@ -142,7 +142,7 @@ pub(crate) fn face_set_mesh(space: &FeSpace, set: &str) -> Result<Mesh, Coupling
     mesh.nodes = space.nodes().to_vec();
     let mut blocks: Vec<CellBlock> = Vec::new();
     for fb in space.face_set(set)? {
-        let ct = CellType::from(fb.element());
+        let ct = fb.element();
         let mut conn = Vec::with_capacity(fb.len() * fb.element().n_nodes());
         for f in 0..fb.len() {
             conn.extend_from_slice(fb.nodes(f));
@@ -192,7 +192,7 @@ fn face_points(space: &FeSpace, set: &str, extra: usize) -> Result<FacePoints, C
     for fb in space.face_set(set)? {
         let et = fb.element();
         let nn = et.n_nodes();
-        let nv = et.n_vertices();
+        let nv = et.n_corners();
         let mut fv = FaceValues::new(et, QuadratureRule::for_element(et, extra)?)?;
         let mut xs = [[0.0; 3]; MAX_NODES];
         for f in 0..fb.len() {

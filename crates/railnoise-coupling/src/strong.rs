@@ -304,11 +304,7 @@ impl StrongCoupling {
 
     /// A sparse LU with the monolithic pattern analysed (reuse it across frequencies).
     pub fn analysed_solver(&self, par: Par) -> Result<SparseLu<c64>, CouplingError> {
-        let mut s = SparseLu::<c64>::new()
-            .with_parallelism(par)
-            .with_probe(None);
-        s.analyse(&self.pattern)?;
-        Ok(s)
+        Ok(SolverBackend::analysed_faer_lu(par, &self.pattern)?)
     }
 
     /// A solver of the configured `backend` (faer's LU by default, MUMPS with
@@ -319,9 +315,7 @@ impl StrongCoupling {
         par: Par,
         backend: &SolverBackend,
     ) -> Result<Box<dyn LinearSolver<c64>>, CouplingError> {
-        let mut s = backend.complex_solver(par)?;
-        s.analyse(&self.pattern)?;
-        Ok(s)
+        Ok(backend.analysed(par, &self.pattern)?)
     }
 
     /// The monolithic matrix at `frequency_hz`.

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use crate::constraints::Constraints;
-use crate::element::{ElementType, MAX_NODES};
+use crate::element::{CellType, MAX_NODES};
 use crate::error::FemError;
 use crate::quadrature::QuadratureRule;
 use crate::space::FeSpace;
@@ -30,7 +30,7 @@ pub struct Cell<'a> {
     /// Region name of the block.
     pub region: &'a str,
     /// Element type.
-    pub element: ElementType,
+    pub element: CellType,
     /// Node indices.
     pub nodes: &'a [usize],
     /// Node coordinates.
@@ -47,7 +47,7 @@ pub struct Face<'a> {
     /// Face set name.
     pub set: &'a str,
     /// Face element type.
-    pub element: ElementType,
+    pub element: CellType,
     /// Node indices.
     pub nodes: &'a [usize],
     /// Node coordinates.
@@ -62,7 +62,7 @@ pub struct Face<'a> {
 pub trait CellKernel<T: Scalar>: Sync {
     /// Quadrature for `element` (default: degree 2p, exact for a mass
     /// matrix on affine cells).
-    fn quadrature(&self, element: ElementType) -> Result<QuadratureRule, FemError> {
+    fn quadrature(&self, element: CellType) -> Result<QuadratureRule, FemError> {
         QuadratureRule::for_element(element, 0)
     }
     /// Whether cells of `region` contribute (default: all).
@@ -77,7 +77,7 @@ pub trait CellKernel<T: Scalar>: Sync {
 /// An element vector (load) on cells; `fe` arrives zeroed.
 pub trait CellLoad<T: Scalar>: Sync {
     /// Quadrature for `element` (default: degree 2p + 2).
-    fn quadrature(&self, element: ElementType) -> Result<QuadratureRule, FemError> {
+    fn quadrature(&self, element: CellType) -> Result<QuadratureRule, FemError> {
         QuadratureRule::for_element(element, 2)
     }
     /// Whether cells of `region` contribute (default: all).
@@ -92,7 +92,7 @@ pub trait CellLoad<T: Scalar>: Sync {
 /// An element matrix on boundary faces (impedance, Robin, coupling terms).
 pub trait FaceKernel<T: Scalar>: Sync {
     /// Quadrature for the face element (default: degree 2p).
-    fn quadrature(&self, element: ElementType) -> Result<QuadratureRule, FemError> {
+    fn quadrature(&self, element: CellType) -> Result<QuadratureRule, FemError> {
         QuadratureRule::for_element(element, 0)
     }
     /// Add the face matrix into `ke` (column-major, zeroed).
@@ -102,7 +102,7 @@ pub trait FaceKernel<T: Scalar>: Sync {
 /// An element vector on boundary faces (Neumann data, normal velocity).
 pub trait FaceLoad<T: Scalar>: Sync {
     /// Quadrature for the face element (default: degree 2p + 2).
-    fn quadrature(&self, element: ElementType) -> Result<QuadratureRule, FemError> {
+    fn quadrature(&self, element: CellType) -> Result<QuadratureRule, FemError> {
         QuadratureRule::for_element(element, 2)
     }
     /// Add the face vector into `fe` (zeroed).
@@ -207,47 +207,18 @@ impl Assembler {
         out: &mut SparseMatrix<T>,
     ) -> Result<(), FemError> {
         self.check_out(out)?;
-        let nc = space.components();
-        let items = cell_items(space, |r| kernel.includes(r));
-        let rules = block_rules(space, |et| kernel.quadrature(et))?;
         let pattern = &self.pattern;
-        let acc = parallel_sum(pattern.nnz(), &items, |chunk, acc| {
-            let mut fvs: Vec<Option<FeValues>> = vec![None; space.blocks().len()];
-            let mut coords = [[0.0; 3]; MAX_NODES];
-            let mut dofs = vec![0usize; MAX_NODES * nc];
-            let mut ke = vec![T::zero(); (MAX_NODES * nc).pow(2)];
-            for &(b, e) in chunk {
-                let block = &space.blocks()[b];
-                let et = block.element();
-                let nodes = block.nodes(e);
-                let nn = nodes.len();
-                let nl = nn * nc;
-                let index = block.first_index() + e;
-                space.gather_coords(nodes, &mut coords[..nn]);
-                space.gather_dofs(nodes, &mut dofs[..nl]);
-                if fvs[b].is_none() {
-                    fvs[b] = Some(FeValues::new(et, rules[b].clone())?);
-                }
-                let Some(fv) = fvs[b].as_mut() else {
-                    continue;
-                };
-                fv.reinit(index, &coords[..nn])?;
-                let cell = Cell {
-                    index,
-                    block: b,
-                    region: block.region(),
-                    element: et,
-                    nodes,
-                    coords: &coords[..nn],
-                    components: nc,
-                };
-                let ke = &mut ke[..nl * nl];
-                ke.iter_mut().for_each(|v| *v = T::zero());
-                kernel.matrix(&cell, fv, ke)?;
-                scatter_matrix(pattern, &dofs[..nl], ke, acc)?;
-            }
-            Ok(())
-        })?;
+        let acc = for_each_cell(
+            space,
+            |r| kernel.includes(r),
+            |et| kernel.quadrature(et),
+            pattern.nnz(),
+            Local::Matrix,
+            |cell, fv, dofs, ke, acc| {
+                kernel.matrix(cell, fv, ke)?;
+                scatter_matrix(pattern, dofs, ke, acc)
+            },
+        )?;
         add_into(out.values_mut(), &acc);
         Ok(())
     }
@@ -271,48 +242,18 @@ impl Assembler {
         out: &mut [T],
     ) -> Result<(), FemError> {
         self.check_len(out.len())?;
-        let nc = space.components();
-        let items = cell_items(space, |r| load.includes(r));
-        let rules = block_rules(space, |et| load.quadrature(et))?;
-        let acc = parallel_sum(self.n_dofs, &items, |chunk, acc| {
-            let mut fvs: Vec<Option<FeValues>> = vec![None; space.blocks().len()];
-            let mut coords = [[0.0; 3]; MAX_NODES];
-            let mut dofs = vec![0usize; MAX_NODES * nc];
-            let mut fe = vec![T::zero(); MAX_NODES * nc];
-            for &(b, e) in chunk {
-                let block = &space.blocks()[b];
-                let et = block.element();
-                let nodes = block.nodes(e);
-                let nn = nodes.len();
-                let nl = nn * nc;
-                let index = block.first_index() + e;
-                space.gather_coords(nodes, &mut coords[..nn]);
-                space.gather_dofs(nodes, &mut dofs[..nl]);
-                if fvs[b].is_none() {
-                    fvs[b] = Some(FeValues::new(et, rules[b].clone())?);
-                }
-                let Some(fv) = fvs[b].as_mut() else {
-                    continue;
-                };
-                fv.reinit(index, &coords[..nn])?;
-                let cell = Cell {
-                    index,
-                    block: b,
-                    region: block.region(),
-                    element: et,
-                    nodes,
-                    coords: &coords[..nn],
-                    components: nc,
-                };
-                let fe = &mut fe[..nl];
-                fe.iter_mut().for_each(|v| *v = T::zero());
-                load.vector(&cell, fv, fe)?;
-                for (k, &d) in dofs[..nl].iter().enumerate() {
-                    acc[d] += fe[k];
-                }
-            }
-            Ok(())
-        })?;
+        let acc = for_each_cell(
+            space,
+            |r| load.includes(r),
+            |et| load.quadrature(et),
+            self.n_dofs,
+            Local::Vector,
+            |cell, fv, dofs, fe, acc| {
+                load.vector(cell, fv, fe)?;
+                scatter_vector(dofs, fe, acc);
+                Ok(())
+            },
+        )?;
         add_into(out, &acc);
         Ok(())
     }
@@ -326,38 +267,18 @@ impl Assembler {
         out: &mut SparseMatrix<T>,
     ) -> Result<(), FemError> {
         self.check_out(out)?;
-        let nc = space.components();
-        let blocks = space.face_set(set)?;
-        let mut index = 0;
-        let mut coords = [[0.0; 3]; MAX_NODES];
-        let mut dofs = vec![0usize; MAX_NODES * nc];
-        let mut ke = vec![T::zero(); (MAX_NODES * nc).pow(2)];
-        for fb in blocks {
-            let et = fb.element();
-            let mut fv = FaceValues::new(et, kernel.quadrature(et)?)?;
-            for f in 0..fb.len() {
-                let nodes = fb.nodes(f);
-                let nn = nodes.len();
-                let nl = nn * nc;
-                space.gather_coords(nodes, &mut coords[..nn]);
-                space.gather_dofs(nodes, &mut dofs[..nl]);
-                fv.reinit(index, &coords[..nn])?;
-                let face = Face {
-                    index,
-                    set,
-                    element: et,
-                    nodes,
-                    coords: &coords[..nn],
-                    components: nc,
-                };
-                let ke = &mut ke[..nl * nl];
-                ke.iter_mut().for_each(|v| *v = T::zero());
-                kernel.matrix(&face, &fv, ke)?;
-                scatter_matrix(&self.pattern, &dofs[..nl], ke, out.values_mut())?;
-                index += 1;
-            }
-        }
-        Ok(())
+        let pattern = &self.pattern;
+        let values = out.values_mut();
+        for_each_face(
+            space,
+            set,
+            |et| kernel.quadrature(et),
+            Local::Matrix,
+            |face, fv, dofs, ke| {
+                kernel.matrix(face, fv, ke)?;
+                scatter_matrix(pattern, dofs, ke, values)
+            },
+        )
     }
 
     /// Add Σ_faces of face set `set` of the load into `out`.
@@ -369,40 +290,17 @@ impl Assembler {
         out: &mut [T],
     ) -> Result<(), FemError> {
         self.check_len(out.len())?;
-        let nc = space.components();
-        let blocks = space.face_set(set)?;
-        let mut index = 0;
-        let mut coords = [[0.0; 3]; MAX_NODES];
-        let mut dofs = vec![0usize; MAX_NODES * nc];
-        let mut fe = vec![T::zero(); MAX_NODES * nc];
-        for fb in blocks {
-            let et = fb.element();
-            let mut fv = FaceValues::new(et, load.quadrature(et)?)?;
-            for f in 0..fb.len() {
-                let nodes = fb.nodes(f);
-                let nn = nodes.len();
-                let nl = nn * nc;
-                space.gather_coords(nodes, &mut coords[..nn]);
-                space.gather_dofs(nodes, &mut dofs[..nl]);
-                fv.reinit(index, &coords[..nn])?;
-                let face = Face {
-                    index,
-                    set,
-                    element: et,
-                    nodes,
-                    coords: &coords[..nn],
-                    components: nc,
-                };
-                let fe = &mut fe[..nl];
-                fe.iter_mut().for_each(|v| *v = T::zero());
-                load.vector(&face, &fv, fe)?;
-                for (k, &d) in dofs[..nl].iter().enumerate() {
-                    out[d] += fe[k];
-                }
-                index += 1;
-            }
-        }
-        Ok(())
+        for_each_face(
+            space,
+            set,
+            |et| load.quadrature(et),
+            Local::Vector,
+            |face, fv, dofs, fe| {
+                load.vector(face, fv, fe)?;
+                scatter_vector(dofs, fe, out);
+                Ok(())
+            },
+        )
     }
 
     /// Add general element matrices given by DOF lists (infinite elements,
@@ -453,6 +351,129 @@ impl Assembler {
     }
 }
 
+/// The local array an element fills: a column-major matrix (nl²) or a vector (nl).
+#[derive(Clone, Copy)]
+enum Local {
+    Matrix,
+    Vector,
+}
+
+impl Local {
+    fn len(self, nl: usize) -> usize {
+        match self {
+            Local::Matrix => nl * nl,
+            Local::Vector => nl,
+        }
+    }
+}
+
+/// The cell loop of the assembler: the cells of the regions `include` accepts,
+/// one contiguous range per rayon thread (see [`parallel_sum`]). Per cell it
+/// gathers coordinates and DOFs, re-initialises the block's [`FeValues`] (quadrature
+/// `rule`), zeroes the local array and calls `visit(cell, values, dofs, local, acc)`,
+/// which adds into the thread's accumulator of length `len`. Returns the sum of
+/// the accumulators. No allocation per cell.
+fn for_each_cell<T: Scalar>(
+    space: &FeSpace,
+    include: impl Fn(&str) -> bool,
+    rule: impl Fn(CellType) -> Result<QuadratureRule, FemError>,
+    len: usize,
+    local: Local,
+    visit: impl Fn(&Cell<'_>, &FeValues, &[usize], &mut [T], &mut [T]) -> Result<(), FemError> + Sync,
+) -> Result<Vec<T>, FemError> {
+    let nc = space.components();
+    let items = cell_items(space, include);
+    let rules = block_rules(space, rule)?;
+    parallel_sum(len, &items, |chunk, acc| {
+        let mut fvs: Vec<Option<FeValues>> = vec![None; space.blocks().len()];
+        let mut coords = [[0.0; 3]; MAX_NODES];
+        let mut dofs = vec![0usize; MAX_NODES * nc];
+        let mut buf = vec![T::zero(); local.len(MAX_NODES * nc)];
+        for &(b, e) in chunk {
+            let block = &space.blocks()[b];
+            let et = block.element();
+            let nodes = block.nodes(e);
+            let nn = nodes.len();
+            let nl = nn * nc;
+            let index = block.first_index() + e;
+            space.gather_coords(nodes, &mut coords[..nn]);
+            space.gather_dofs(nodes, &mut dofs[..nl]);
+            if fvs[b].is_none() {
+                fvs[b] = Some(FeValues::new(et, rules[b].clone())?);
+            }
+            let Some(fv) = fvs[b].as_mut() else {
+                continue;
+            };
+            fv.reinit(index, &coords[..nn])?;
+            let cell = Cell {
+                index,
+                block: b,
+                region: block.region(),
+                element: et,
+                nodes,
+                coords: &coords[..nn],
+                components: nc,
+            };
+            let buf = &mut buf[..local.len(nl)];
+            buf.iter_mut().for_each(|v| *v = T::zero());
+            visit(&cell, fv, &dofs[..nl], buf, acc)?;
+        }
+        Ok(())
+    })
+}
+
+/// The face loop of the assembler over face set `set` (in order, sequential):
+/// per face it gathers coordinates and DOFs, re-initialises the block's
+/// [`FaceValues`] (quadrature `rule`), zeroes the local array and calls
+/// `visit(face, values, dofs, local)`.
+fn for_each_face<T: Scalar>(
+    space: &FeSpace,
+    set: &str,
+    rule: impl Fn(CellType) -> Result<QuadratureRule, FemError>,
+    local: Local,
+    mut visit: impl FnMut(&Face<'_>, &FaceValues, &[usize], &mut [T]) -> Result<(), FemError>,
+) -> Result<(), FemError> {
+    let nc = space.components();
+    let blocks = space.face_set(set)?;
+    let mut index = 0;
+    let mut coords = [[0.0; 3]; MAX_NODES];
+    let mut dofs = vec![0usize; MAX_NODES * nc];
+    let mut buf = vec![T::zero(); local.len(MAX_NODES * nc)];
+    for fb in blocks {
+        let et = fb.element();
+        let mut fv = FaceValues::new(et, rule(et)?)?;
+        for f in 0..fb.len() {
+            let nodes = fb.nodes(f);
+            let nn = nodes.len();
+            let nl = nn * nc;
+            space.gather_coords(nodes, &mut coords[..nn]);
+            space.gather_dofs(nodes, &mut dofs[..nl]);
+            fv.reinit(index, &coords[..nn])?;
+            let face = Face {
+                index,
+                set,
+                element: et,
+                nodes,
+                coords: &coords[..nn],
+                components: nc,
+            };
+            let buf = &mut buf[..local.len(nl)];
+            buf.iter_mut().for_each(|v| *v = T::zero());
+            visit(&face, &fv, &dofs[..nl], buf)?;
+            index += 1;
+        }
+    }
+    Ok(())
+}
+
+/// Add a local vector into the global one.
+#[inline]
+fn scatter_vector<T: Scalar>(dofs: &[usize], fe: &[T], out: &mut [T]) {
+    for (k, &d) in dofs.iter().enumerate() {
+        out[d] += fe[k];
+    }
+}
+
 fn cell_items(space: &FeSpace, include: impl Fn(&str) -> bool) -> Vec<(usize, usize)> {
     let mut items = Vec::with_capacity(space.n_cells());
     for (b, block) in space.blocks().iter().enumerate() {
@@ -465,7 +486,7 @@ fn cell_items(space: &FeSpace, include: impl Fn(&str) -> bool) -> Vec<(usize, us
 
 fn block_rules(
     space: &FeSpace,
-    rule: impl Fn(ElementType) -> Result<QuadratureRule, FemError>,
+    rule: impl Fn(CellType) -> Result<QuadratureRule, FemError>,
 ) -> Result<Vec<QuadratureRule>, FemError> {
     space.blocks().iter().map(|b| rule(b.element())).collect()
 }

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::FemError;
 use crate::solver::{LinearSolver, Par, SparseLu};
+use crate::sparse::SparsityPattern;
 use railnoise_core::c64;
 
 /// Which MPI ranks share one MUMPS system.
@@ -75,16 +76,43 @@ impl SolverBackend {
         })
     }
 
+    /// faer's complex LU as the model solves use it: parallelism `par`, no
+    /// conditioning probe (the models check their solutions themselves).
+    pub fn faer_lu(par: Par) -> SparseLu<c64> {
+        SparseLu::<c64>::new()
+            .with_parallelism(par)
+            .with_probe(None)
+    }
+
+    /// [`SolverBackend::faer_lu`] with the symbolic analysis of `pattern` done (reuse it
+    /// across frequencies).
+    pub fn analysed_faer_lu(
+        par: Par,
+        pattern: &SparsityPattern,
+    ) -> Result<SparseLu<c64>, FemError> {
+        let mut s = Self::faer_lu(par);
+        s.analyse(pattern)?;
+        Ok(s)
+    }
+
+    /// A solver of this backend with the symbolic analysis of `pattern` done; pass it to
+    /// the solves like the faer one.
+    pub fn analysed(
+        &self,
+        par: Par,
+        pattern: &SparsityPattern,
+    ) -> Result<Box<dyn LinearSolver<c64>>, FemError> {
+        let mut s = self.complex_solver(par)?;
+        s.analyse(pattern)?;
+        Ok(s)
+    }
+
     /// A complex solver of this backend, not yet analysed: faer's LU with `par`
     /// and no conditioning probe (as the model solves use it), or MUMPS.
     pub fn complex_solver(&self, par: Par) -> Result<Box<dyn LinearSolver<c64>>, FemError> {
         self.check_available()?;
         match *self {
-            SolverBackend::FaerLu => Ok(Box::new(
-                SparseLu::<c64>::new()
-                    .with_parallelism(par)
-                    .with_probe(None),
-            )),
+            SolverBackend::FaerLu => Ok(Box::new(Self::faer_lu(par))),
             #[cfg(feature = "mumps")]
             SolverBackend::Mumps { out_of_core, ranks } => Ok(Box::new(
                 crate::mumps::MumpsLu::<c64>::with_options(crate::mumps::MumpsOptions {

@@ -15,7 +15,7 @@ pub struct Laplace<T> {
 }
 
 impl<T: Scalar> CellKernel<T> for Laplace<T> {
-    fn quadrature(&self, element: crate::ElementType) -> Result<crate::QuadratureRule, FemError> {
+    fn quadrature(&self, element: crate::CellType) -> Result<crate::QuadratureRule, FemError> {
         // 2(p−1) suffices on affine cells; 2p covers mildly curved ones.
         crate::QuadratureRule::for_element(element, 0)
     }
@@ -81,7 +81,7 @@ pub struct BodyLoad<F> {
 }
 
 impl<T: Scalar, F: Fn([f64; 3]) -> T + Sync> CellLoad<T> for BodyLoad<F> {
-    fn quadrature(&self, element: crate::ElementType) -> Result<crate::QuadratureRule, FemError> {
+    fn quadrature(&self, element: crate::CellType) -> Result<crate::QuadratureRule, FemError> {
         crate::QuadratureRule::for_element(element, self.extra_degree)
     }
     fn vector(&self, cell: &Cell<'_>, fv: &FeValues, fe: &mut [T]) -> Result<(), FemError> {
@@ -142,7 +142,7 @@ pub struct FaceFluxLoad<G> {
 }
 
 impl<T: Scalar, G: Fn([f64; 3], [f64; 3]) -> T + Sync> FaceLoad<T> for FaceFluxLoad<G> {
-    fn quadrature(&self, element: crate::ElementType) -> Result<crate::QuadratureRule, FemError> {
+    fn quadrature(&self, element: crate::CellType) -> Result<crate::QuadratureRule, FemError> {
         crate::QuadratureRule::for_element(element, self.extra_degree)
     }
     fn vector(&self, face: &Face<'_>, fv: &FaceValues, fe: &mut [T]) -> Result<(), FemError> {

@@ -10,14 +10,14 @@
 //!
 //! ## Elements and conventions
 //!
-//! * [`ElementType`]: line2/3, tri3/6, quad4/8/9, tet4/10, hex8/20/27,
+//! * [`CellType`]: line2/3, tri3/6, quad4/8/9, tet4/10, hex8/20/27,
 //!   wedge6/15 (quad8, hex20 and wedge15 are serendipity; quad9, hex27 full
-//!   Lagrange). **Node order = the mesh crate's** (`railnoise_mesh::CellType`:
-//!   VTK's, wedges Gmsh-oriented); a test checks the reference nodes, edges
-//!   and faces agree node for node. Reference domains: unit simplex for
+//!   Lagrange): the mesh crate's `railnoise_mesh::CellType`, re-exported, so
+//!   geometry and solution share one reference element and one Lagrange basis
+//!   (node order VTK's, wedges Gmsh-oriented). Reference domains: unit simplex for
 //!   triangles/tetrahedra, [−1, 1]^d for tensor cells, unit triangle × [−1, 1]
 //!   for wedges. Shape functions and reference gradients:
-//!   [`ElementType::shape_values`], [`ElementType::shape_gradients`].
+//!   [`CellType::shape_values`], [`CellType::shape_gradients`].
 //! * Isoparametric map x(ξ) = Σ x_i N_i(ξ), Jacobian J_ab = ∂x_a/∂ξ_b
 //!   ([`Jacobian`]); physical gradients ∇N = J⁻ᵀ ∇_ξ N. det J ≤ 0 (or NaN) at
 //!   any quadrature point is [`FemError::InvertedElement`] naming the global
@@ -324,7 +324,7 @@ pub mod verification;
 pub use assembly::{Assembler, Cell, CellKernel, CellLoad, Face, FaceKernel, FaceLoad};
 pub use backend::{MumpsRanks, SolverBackend};
 pub use constraints::Constraints;
-pub use element::{ElementType, Shape, MAX_NODES};
+pub use element::{CellType, Shape, MAX_NODES};
 pub use error::FemError;
 pub use kernels::{BodyLoad, FaceFluxLoad, FaceMass, Laplace, Mass};
 pub use mtx::{

@@ -24,7 +24,7 @@
 //! integrates every monomial whose degree in *each* coordinate is ≤ d; a
 //! wedge rule is exact for total degree ≤ d in (ξ, η) times degree ≤ d in ζ.
 
-use crate::element::{ElementType, Shape};
+use crate::element::{CellType, Shape};
 use crate::error::FemError;
 
 /// Highest degree a [`QuadratureRule`] may be asked for.
@@ -123,7 +123,7 @@ impl QuadratureRule {
 
     /// The default rule for a mass-type integrand (∫ N_i N_j) on `element`
     /// plus `extra` degrees (for coefficients or source terms).
-    pub fn for_element(element: ElementType, extra: usize) -> Result<QuadratureRule, FemError> {
+    pub fn for_element(element: CellType, extra: usize) -> Result<QuadratureRule, FemError> {
         Self::new(element.shape(), 2 * element.order() + extra)
     }
 
@@ -327,10 +327,10 @@ impl QuadratureRule {
     /// coordinates of `element`. Weights stay those of the face reference
     /// element; multiply by the surface Jacobian of the physical face.
     pub fn on_face(
-        element: ElementType,
+        element: CellType,
         face: usize,
         degree: usize,
-    ) -> Result<(ElementType, QuadratureRule), FemError> {
+    ) -> Result<(CellType, QuadratureRule), FemError> {
         let face_type = element
             .face_type(face)
             .ok_or_else(|| FemError::OutOfRange {

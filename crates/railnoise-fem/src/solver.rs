@@ -331,127 +331,215 @@ impl CustomLu {
     }
 }
 
+/// What every direct solver here is configured with.
+#[derive(Debug, Clone, Copy)]
+struct SolverOptions {
+    /// faer's parallelism.
+    par: Par,
+    /// Relative error bound of the conditioning probe (`None`: no probe).
+    probe_tol: Option<f64>,
+    /// Fill-reducing ordering of the symbolic analysis.
+    ordering: FillOrdering,
+}
+
+/// The factor storage of one direct method: its symbolic analysis, numeric
+/// factorisation and solve. [`SolverCore`] does the rest (pattern checks,
+/// timing, the conditioning probe, the state and the stats) for all of them.
+trait Factors<T: Scalar>: Clone + Send + Sync {
+    /// Symbolic analysis of `pattern`; returns the stored entries of the factor
+    /// (after checking that it fits in memory).
+    fn analyse(&mut self, o: &SolverOptions, pattern: &SparsityPattern) -> Result<usize, FemError>;
+    /// Numeric factorisation of `a` (its pattern already checked).
+    fn factorise(&mut self, o: &SolverOptions, a: &SparseMatrix<T>) -> Result<(), FemError>;
+    /// Solve with the `n_rhs` columns of `b` (sizes already checked).
+    fn solve(&self, o: &SolverOptions, n: usize, b: &mut [T], n_rhs: usize)
+        -> Result<(), FemError>;
+    /// Backend name under `ordering`.
+    fn name(ordering: FillOrdering) -> &'static str;
+}
+
+/// The part that LU, Cholesky and LBLᵀ share: options, the analysed pattern,
+/// the factorised flag and the stats, around the method's [`Factors`].
+#[derive(Clone)]
+struct SolverCore<F> {
+    options: SolverOptions,
+    pattern: Option<Arc<SparsityPattern>>,
+    factorised: bool,
+    stats: SolverStats,
+    factors: F,
+}
+
+impl<F> SolverCore<F> {
+    fn new(factors: F) -> SolverCore<F> {
+        SolverCore {
+            options: SolverOptions {
+                par: faer::get_global_parallelism(),
+                probe_tol: Some(DEFAULT_PROBE_TOLERANCE),
+                ordering: FillOrdering::default(),
+            },
+            pattern: None,
+            factorised: false,
+            stats: SolverStats::default(),
+            factors,
+        }
+    }
+
+    fn analyse<T: Scalar>(&mut self, pattern: &SparsityPattern) -> Result<(), FemError>
+    where
+        F: Factors<T>,
+    {
+        let t = Instant::now();
+        self.factorised = false;
+        let fill = self.factors.analyse(&self.options, pattern)?;
+        self.pattern = Some(Arc::new(pattern.clone()));
+        self.stats = SolverStats {
+            n: pattern.n(),
+            nnz_a: pattern.nnz(),
+            nnz_factor: Some(fill),
+            analyse_s: t.elapsed().as_secs_f64(),
+            factorise_s: 0.0,
+        };
+        Ok(())
+    }
+
+    fn factorise<T: Scalar>(&mut self, a: &SparseMatrix<T>) -> Result<(), FemError>
+    where
+        F: Factors<T>,
+    {
+        check_pattern(&self.pattern, a)?;
+        let t = Instant::now();
+        self.factorised = false;
+        self.factors.factorise(&self.options, a)?;
+        self.factorised = true;
+        self.stats.factorise_s = t.elapsed().as_secs_f64();
+        if let Some(tol) = self.options.probe_tol {
+            let r = probe(a, tol, |b| self.solve_raw(b, 1));
+            if r.is_err() {
+                self.factorised = false;
+            }
+            r?;
+        }
+        Ok(())
+    }
+
+    fn solve_raw<T: Scalar>(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError>
+    where
+        F: Factors<T>,
+    {
+        if !self.factorised {
+            return Err(FemError::NotFactorised);
+        }
+        let n = self.stats.n;
+        check_rhs(n, b.len(), n_rhs)?;
+        self.factors.solve(&self.options, n, b, n_rhs)
+    }
+
+    fn solve<T: Scalar>(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError>
+    where
+        F: Factors<T>,
+    {
+        self.solve_raw(b, n_rhs)?;
+        finite_solution(b, self.stats.n)
+    }
+}
+
+/// The constructor, the `with_*` builders and [`LinearSolver`] of a solver
+/// `$solver<T>(SolverCore<$factors<T>>)`, written once for the three.
+macro_rules! direct_solver {
+    ($solver:ident, $factors:ident) => {
+        impl<T: Scalar> Default for $solver<T> {
+            fn default() -> Self {
+                Self::new()
+            }
+        }
+
+        impl<T: Scalar> $solver<T> {
+            /// With faer's global parallelism, the conditioning probe on and
+            /// the default ordering ([`FillOrdering::Faer`]).
+            pub fn new() -> $solver<T> {
+                $solver(SolverCore::new($factors::default()))
+            }
+            /// Set faer's parallelism (use [`Par::Seq`] inside a parallel sweep).
+            pub fn with_parallelism(mut self, par: Par) -> Self {
+                self.0.options.par = par;
+                self
+            }
+            /// After each factorisation, solve with a known solution and fail with
+            /// [`FemError::SingularSystem`] if the relative error exceeds `tol`
+            /// (`None` switches the probe off; it costs one solve and one product).
+            pub fn with_probe(mut self, tol: Option<f64>) -> Self {
+                self.0.options.probe_tol = tol;
+                self
+            }
+            /// The fill-reducing ordering computed by `analyse` (the type's docs
+            /// say what [`FillOrdering::Faer`] is for this method).
+            pub fn with_ordering(mut self, ordering: FillOrdering) -> Self {
+                self.0.options.ordering = ordering;
+                self
+            }
+        }
+
+        impl<T: Scalar> LinearSolver<T> for $solver<T> {
+            fn analyse(&mut self, pattern: &SparsityPattern) -> Result<(), FemError> {
+                self.0.analyse(pattern)
+            }
+            fn factorise(&mut self, a: &SparseMatrix<T>) -> Result<(), FemError> {
+                self.0.factorise(a)
+            }
+            fn solve_many_in_place(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
+                self.0.solve(b, n_rhs)
+            }
+            fn n(&self) -> usize {
+                self.0.stats.n
+            }
+            fn stats(&self) -> SolverStats {
+                self.0.stats
+            }
+            fn name(&self) -> &'static str {
+                <$factors<T> as Factors<T>>::name(self.0.options.ordering)
+            }
+        }
+    };
+}
+
 /// Sparse LU with partial pivoting (faer): general, unsymmetric and
 /// complex-symmetric systems, real or complex. Column ordering by
-/// [`FillOrdering`] ([`SparseLu::with_ordering`]).
-pub struct SparseLu<T: Scalar> {
-    par: Par,
-    probe_tol: Option<f64>,
-    ordering: FillOrdering,
-    pattern: Option<Arc<SparsityPattern>>,
+/// [`FillOrdering`] ([`SparseLu::with_ordering`]): [`FillOrdering::Faer`] is
+/// faer's COLAMD; the others go through faer's lower-level supernodal LU with
+/// our permutation.
+#[derive(Clone)]
+pub struct SparseLu<T: Scalar>(SolverCore<LuFactors<T>>);
+
+direct_solver!(SparseLu, LuFactors);
+
+#[derive(Clone)]
+struct LuFactors<T: Scalar> {
     symbolic: Option<Arc<SymbolicLu<usize>>>,
     numeric: NumericLu<usize, T>,
     custom: Option<Arc<CustomLu>>,
     sn: SupernodalLu<usize, T>,
     row_fwd: Vec<usize>,
     row_inv: Vec<usize>,
-    factorised: bool,
-    stats: SolverStats,
 }
 
-impl<T: Scalar> Clone for SparseLu<T> {
-    fn clone(&self) -> Self {
-        SparseLu {
-            par: self.par,
-            probe_tol: self.probe_tol,
-            ordering: self.ordering,
-            pattern: self.pattern.clone(),
-            symbolic: self.symbolic.clone(),
-            numeric: self.numeric.clone(),
-            custom: self.custom.clone(),
-            sn: self.sn.clone(),
-            row_fwd: self.row_fwd.clone(),
-            row_inv: self.row_inv.clone(),
-            factorised: self.factorised,
-            stats: self.stats,
-        }
-    }
-}
-
-impl<T: Scalar> Default for SparseLu<T> {
+impl<T: Scalar> Default for LuFactors<T> {
     fn default() -> Self {
-        Self::new()
-    }
-}
-
-impl<T: Scalar> SparseLu<T> {
-    /// With faer's global parallelism and the conditioning probe on.
-    pub fn new() -> SparseLu<T> {
-        SparseLu {
-            par: faer::get_global_parallelism(),
-            probe_tol: Some(DEFAULT_PROBE_TOLERANCE),
-            ordering: FillOrdering::default(),
-            pattern: None,
+        LuFactors {
             symbolic: None,
             numeric: NumericLu::new(),
             custom: None,
             sn: SupernodalLu::new(),
             row_fwd: Vec::new(),
             row_inv: Vec::new(),
-            factorised: false,
-            stats: SolverStats::default(),
         }
-    }
-    /// The fill-reducing column ordering computed by `analyse`
-    /// ([`FillOrdering::Faer`] = faer's COLAMD; the others go through
-    /// faer's lower-level supernodal LU with our permutation).
-    pub fn with_ordering(mut self, ordering: FillOrdering) -> Self {
-        self.ordering = ordering;
-        self
-    }
-    /// Set faer's parallelism (use [`Par::Seq`] inside a parallel sweep).
-    pub fn with_parallelism(mut self, par: Par) -> Self {
-        self.par = par;
-        self
-    }
-    /// After each factorisation, solve with a known solution and fail with
-    /// [`FemError::SingularSystem`] if the relative error exceeds `tol`
-    /// (`None` switches the probe off; it costs one solve and one product).
-    pub fn with_probe(mut self, tol: Option<f64>) -> Self {
-        self.probe_tol = tol;
-        self
-    }
-    fn solve_raw(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
-        if !self.factorised {
-            return Err(FemError::NotFactorised);
-        }
-        let n = self.stats.n;
-        check_rhs(n, b.len(), n_rhs)?;
-        if let Some(c) = &self.custom {
-            use faer::sparse::linalg::lu::supernodal as sn;
-            let mut mem =
-                MemBuffer::try_new(sn::solve_in_place_scratch::<usize, T>(n, n_rhs, self.par))
-                    .map_err(|_| {
-                        FemError::Backend("out of memory for the solve workspace".into())
-                    })?;
-            let rhs = MatMut::from_column_major_slice_mut(b, n, n_rhs);
-            self.sn.solve_in_place_with_conj(
-                PermRef::new_checked(&self.row_fwd, &self.row_inv, n),
-                PermRef::new_checked(&c.col_fwd, &c.col_inv, n),
-                Conj::No,
-                rhs,
-                self.par,
-                MemStack::new(&mut mem),
-            );
-            return Ok(());
-        }
-        let symbolic = self.symbolic.as_ref().ok_or(FemError::NotFactorised)?;
-        let lu = LuRef::<usize, T>::new_unchecked(symbolic, &self.numeric);
-        let mut mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<T>(n_rhs, self.par))
-            .map_err(|_| FemError::Backend("out of memory for the solve workspace".into()))?;
-        let rhs = MatMut::from_column_major_slice_mut(b, n, n_rhs);
-        lu.solve_in_place_with_conj(Conj::No, rhs, self.par, MemStack::new(&mut mem));
-        Ok(())
     }
 }
 
-impl<T: Scalar> LinearSolver<T> for SparseLu<T> {
-    fn analyse(&mut self, pattern: &SparsityPattern) -> Result<(), FemError> {
-        let t = Instant::now();
-        self.factorised = false;
+impl<T: Scalar> Factors<T> for LuFactors<T> {
+    fn analyse(&mut self, o: &SolverOptions, pattern: &SparsityPattern) -> Result<usize, FemError> {
         self.symbolic = None;
         self.custom = None;
-        let fill = match ordering::compute(self.ordering, pattern, true)? {
+        let fill = match ordering::compute(o.ordering, pattern, true)? {
             Some(perm) if pattern.n() > 1 => {
                 let (c, fill) = CustomLu::new(pattern, perm)?;
                 self.custom = Some(Arc::new(c));
@@ -468,21 +556,10 @@ impl<T: Scalar> LinearSolver<T> for SparseLu<T> {
             }
         };
         check_factor_memory("sparse LU", pattern.n(), fill, std::mem::size_of::<T>())?;
-        self.pattern = Some(Arc::new(pattern.clone()));
-        self.stats = SolverStats {
-            n: pattern.n(),
-            nnz_a: pattern.nnz(),
-            nnz_factor: Some(fill),
-            analyse_s: t.elapsed().as_secs_f64(),
-            factorise_s: 0.0,
-        };
-        Ok(())
+        Ok(fill)
     }
 
-    fn factorise(&mut self, a: &SparseMatrix<T>) -> Result<(), FemError> {
-        check_pattern(&self.pattern, a)?;
-        let t = Instant::now();
-        self.factorised = false;
+    fn factorise(&mut self, o: &SolverOptions, a: &SparseMatrix<T>) -> Result<(), FemError> {
         let res = if let Some(c) = self.custom.clone() {
             use faer::sparse::linalg::lu::supernodal as sn;
             let n = a.n();
@@ -505,60 +582,71 @@ impl<T: Scalar> LinearSolver<T> for SparseLu<T> {
                 at.as_ref(),
                 PermRef::new_checked(&c.col_fwd, &c.col_inv, n),
                 &c.symbolic,
-                self.par,
+                o.par,
                 MemStack::new(&mut mem),
                 Default::default(),
             )
         } else {
             let symbolic = self.symbolic.clone().ok_or(FemError::NotFactorised)?;
-            let req = symbolic.factorize_numeric_lu_scratch::<T>(self.par, Default::default());
+            let req = symbolic.factorize_numeric_lu_scratch::<T>(o.par, Default::default());
             let mut mem = MemBuffer::try_new(req)
                 .map_err(|_| FemError::Backend("out of memory for the LU workspace".into()))?;
             symbolic
                 .factorize_numeric_lu::<T>(
                     &mut self.numeric,
                     a.as_faer(),
-                    self.par,
+                    o.par,
                     MemStack::new(&mut mem),
                     Default::default(),
                 )
                 .map(|_| ())
         };
         match res {
-            Ok(_) => {}
-            Err(LuError::SymbolicSingular { index }) => {
-                return Err(FemError::SingularSystem {
-                    n: a.n(),
-                    detail: format!("no non-zero pivot in column {index} (structurally singular)"),
-                })
-            }
-            Err(LuError::Generic(e)) => return Err(FemError::Backend(format!("{e:?}"))),
+            Ok(_) => Ok(()),
+            Err(LuError::SymbolicSingular { index }) => Err(FemError::SingularSystem {
+                n: a.n(),
+                detail: format!("no non-zero pivot in column {index} (structurally singular)"),
+            }),
+            Err(LuError::Generic(e)) => Err(FemError::Backend(format!("{e:?}"))),
         }
-        self.factorised = true;
-        self.stats.factorise_s = t.elapsed().as_secs_f64();
-        if let Some(tol) = self.probe_tol {
-            let r = probe(a, tol, |b| self.solve_raw(b, 1));
-            if r.is_err() {
-                self.factorised = false;
-            }
-            r?;
+    }
+
+    fn solve(
+        &self,
+        o: &SolverOptions,
+        n: usize,
+        b: &mut [T],
+        n_rhs: usize,
+    ) -> Result<(), FemError> {
+        if let Some(c) = &self.custom {
+            use faer::sparse::linalg::lu::supernodal as sn;
+            let mut mem =
+                MemBuffer::try_new(sn::solve_in_place_scratch::<usize, T>(n, n_rhs, o.par))
+                    .map_err(|_| {
+                        FemError::Backend("out of memory for the solve workspace".into())
+                    })?;
+            let rhs = MatMut::from_column_major_slice_mut(b, n, n_rhs);
+            self.sn.solve_in_place_with_conj(
+                PermRef::new_checked(&self.row_fwd, &self.row_inv, n),
+                PermRef::new_checked(&c.col_fwd, &c.col_inv, n),
+                Conj::No,
+                rhs,
+                o.par,
+                MemStack::new(&mut mem),
+            );
+            return Ok(());
         }
+        let symbolic = self.symbolic.as_ref().ok_or(FemError::NotFactorised)?;
+        let lu = LuRef::<usize, T>::new_unchecked(symbolic, &self.numeric);
+        let mut mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<T>(n_rhs, o.par))
+            .map_err(|_| FemError::Backend("out of memory for the solve workspace".into()))?;
+        let rhs = MatMut::from_column_major_slice_mut(b, n, n_rhs);
+        lu.solve_in_place_with_conj(Conj::No, rhs, o.par, MemStack::new(&mut mem));
         Ok(())
     }
 
-    fn solve_many_in_place(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
-        self.solve_raw(b, n_rhs)?;
-        finite_solution(b, self.stats.n)
-    }
-
-    fn n(&self) -> usize {
-        self.stats.n
-    }
-    fn stats(&self) -> SolverStats {
-        self.stats
-    }
-    fn name(&self) -> &'static str {
-        match self.ordering {
+    fn name(ordering: FillOrdering) -> &'static str {
+        match ordering {
             FillOrdering::Faer => "faer sparse LU (COLAMD)",
             FillOrdering::NestedDissection => "faer sparse LU (nested dissection)",
             FillOrdering::Metis => "faer sparse LU (METIS)",
@@ -600,89 +688,32 @@ fn symbolic_cholesky(
         .map_err(|e| FemError::Backend(format!("{e:?}")))
 }
 
-/// Sparse Cholesky LLᴴ (faer, AMD ordering) for symmetric (Hermitian)
-/// positive definite systems. Only the lower triangle of A is read.
-pub struct SparseCholesky<T: Scalar> {
-    par: Par,
-    probe_tol: Option<f64>,
-    ordering: FillOrdering,
-    pattern: Option<Arc<SparsityPattern>>,
+/// Sparse Cholesky LLᴴ (faer) for symmetric (Hermitian) positive definite
+/// systems; [`FillOrdering::Faer`] is faer's AMD. Only the lower triangle of
+/// A is read.
+#[derive(Clone)]
+pub struct SparseCholesky<T: Scalar>(SolverCore<CholeskyFactors<T>>);
+
+direct_solver!(SparseCholesky, CholeskyFactors);
+
+#[derive(Clone)]
+struct CholeskyFactors<T: Scalar> {
     symbolic: Option<Arc<SymbolicCholesky<usize>>>,
     values: Vec<T>,
-    factorised: bool,
-    stats: SolverStats,
 }
 
-impl<T: Scalar> Clone for SparseCholesky<T> {
-    fn clone(&self) -> Self {
-        SparseCholesky {
-            par: self.par,
-            probe_tol: self.probe_tol,
-            ordering: self.ordering,
-            pattern: self.pattern.clone(),
-            symbolic: self.symbolic.clone(),
-            values: self.values.clone(),
-            factorised: self.factorised,
-            stats: self.stats,
-        }
-    }
-}
-
-impl<T: Scalar> Default for SparseCholesky<T> {
+impl<T: Scalar> Default for CholeskyFactors<T> {
     fn default() -> Self {
-        Self::new()
-    }
-}
-
-impl<T: Scalar> SparseCholesky<T> {
-    /// With faer's global parallelism and the conditioning probe on.
-    pub fn new() -> SparseCholesky<T> {
-        SparseCholesky {
-            par: faer::get_global_parallelism(),
-            probe_tol: Some(DEFAULT_PROBE_TOLERANCE),
-            ordering: FillOrdering::default(),
-            pattern: None,
+        CholeskyFactors {
             symbolic: None,
             values: Vec::new(),
-            factorised: false,
-            stats: SolverStats::default(),
         }
-    }
-    /// Set faer's parallelism.
-    pub fn with_parallelism(mut self, par: Par) -> Self {
-        self.par = par;
-        self
-    }
-    /// See [`SparseLu::with_probe`].
-    pub fn with_probe(mut self, tol: Option<f64>) -> Self {
-        self.probe_tol = tol;
-        self
-    }
-    /// The fill-reducing ordering ([`FillOrdering::Faer`] = faer's AMD).
-    pub fn with_ordering(mut self, ordering: FillOrdering) -> Self {
-        self.ordering = ordering;
-        self
-    }
-    fn solve_raw(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
-        let symbolic = self.symbolic.as_ref().ok_or(FemError::NotFactorised)?;
-        if !self.factorised {
-            return Err(FemError::NotFactorised);
-        }
-        let n = self.stats.n;
-        check_rhs(n, b.len(), n_rhs)?;
-        let llt = LltRef::<usize, T>::new(symbolic, &self.values);
-        let mut mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<T>(n_rhs, self.par))
-            .map_err(|_| FemError::Backend("out of memory for the solve workspace".into()))?;
-        let rhs = MatMut::from_column_major_slice_mut(b, n, n_rhs);
-        llt.solve_in_place_with_conj(Conj::No, rhs, self.par, MemStack::new(&mut mem));
-        Ok(())
     }
 }
 
-impl<T: Scalar> LinearSolver<T> for SparseCholesky<T> {
-    fn analyse(&mut self, pattern: &SparsityPattern) -> Result<(), FemError> {
-        let t = Instant::now();
-        let perm = ordering::compute(self.ordering, pattern, false)?;
+impl<T: Scalar> Factors<T> for CholeskyFactors<T> {
+    fn analyse(&mut self, o: &SolverOptions, pattern: &SparsityPattern) -> Result<usize, FemError> {
+        let perm = ordering::compute(o.ordering, pattern, false)?;
         let symbolic = symbolic_cholesky(pattern.symbolic(), perm)?;
         let len = symbolic.len_val();
         check_factor_memory(
@@ -693,24 +724,12 @@ impl<T: Scalar> LinearSolver<T> for SparseCholesky<T> {
         )?;
         self.values = vec![T::zero(); len];
         self.symbolic = Some(Arc::new(symbolic));
-        self.pattern = Some(Arc::new(pattern.clone()));
-        self.factorised = false;
-        self.stats = SolverStats {
-            n: pattern.n(),
-            nnz_a: pattern.nnz(),
-            nnz_factor: Some(len),
-            analyse_s: t.elapsed().as_secs_f64(),
-            factorise_s: 0.0,
-        };
-        Ok(())
+        Ok(len)
     }
 
-    fn factorise(&mut self, a: &SparseMatrix<T>) -> Result<(), FemError> {
-        check_pattern(&self.pattern, a)?;
+    fn factorise(&mut self, o: &SolverOptions, a: &SparseMatrix<T>) -> Result<(), FemError> {
         let symbolic = self.symbolic.clone().ok_or(FemError::NotFactorised)?;
-        let t = Instant::now();
-        self.factorised = false;
-        let req = symbolic.factorize_numeric_llt_scratch::<T>(self.par, Default::default());
+        let req = symbolic.factorize_numeric_llt_scratch::<T>(o.par, Default::default());
         let mut mem = MemBuffer::try_new(req)
             .map_err(|_| FemError::Backend("out of memory for the Cholesky workspace".into()))?;
         let res = symbolic.factorize_numeric_llt::<T>(
@@ -718,41 +737,36 @@ impl<T: Scalar> LinearSolver<T> for SparseCholesky<T> {
             a.as_faer(),
             Side::Lower,
             LltRegularization::default(),
-            self.par,
+            o.par,
             MemStack::new(&mut mem),
             Default::default(),
         );
         match res {
-            Ok(_) => {}
+            Ok(_) => Ok(()),
             Err(LltError::NonPositivePivot { index }) => {
-                return Err(FemError::NotPositiveDefinite { pivot: index })
+                Err(FemError::NotPositiveDefinite { pivot: index })
             }
         }
-        self.factorised = true;
-        self.stats.factorise_s = t.elapsed().as_secs_f64();
-        if let Some(tol) = self.probe_tol {
-            let r = probe(a, tol, |b| self.solve_raw(b, 1));
-            if r.is_err() {
-                self.factorised = false;
-            }
-            r?;
-        }
+    }
+
+    fn solve(
+        &self,
+        o: &SolverOptions,
+        n: usize,
+        b: &mut [T],
+        n_rhs: usize,
+    ) -> Result<(), FemError> {
+        let symbolic = self.symbolic.as_ref().ok_or(FemError::NotFactorised)?;
+        let llt = LltRef::<usize, T>::new(symbolic, &self.values);
+        let mut mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<T>(n_rhs, o.par))
+            .map_err(|_| FemError::Backend("out of memory for the solve workspace".into()))?;
+        let rhs = MatMut::from_column_major_slice_mut(b, n, n_rhs);
+        llt.solve_in_place_with_conj(Conj::No, rhs, o.par, MemStack::new(&mut mem));
         Ok(())
     }
 
-    fn solve_many_in_place(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
-        self.solve_raw(b, n_rhs)?;
-        finite_solution(b, self.stats.n)
-    }
-
-    fn n(&self) -> usize {
-        self.stats.n
-    }
-    fn stats(&self) -> SolverStats {
-        self.stats
-    }
-    fn name(&self) -> &'static str {
-        match self.ordering {
+    fn name(ordering: FillOrdering) -> &'static str {
+        match ordering {
             FillOrdering::Faer => "faer sparse Cholesky (AMD)",
             FillOrdering::NestedDissection => "faer sparse Cholesky (nested dissection)",
             FillOrdering::Metis => "faer sparse Cholesky (METIS)",
@@ -761,7 +775,7 @@ impl<T: Scalar> LinearSolver<T> for SparseCholesky<T> {
 }
 
 /// Sparse symmetric-indefinite LBLᵀ (faer's supernodal Cholesky structure
-/// with intranode Bunch–Kaufman pivoting, AMD ordering) for **symmetric**
+/// with intranode Bunch–Kaufman pivoting) for **symmetric**
 /// systems Aᵀ = A: real symmetric indefinite ones directly, and
 /// complex-symmetric (non-Hermitian) ones such as the damped Helmholtz
 /// matrix K − k²M through the real equivalent
@@ -770,12 +784,16 @@ impl<T: Scalar> LinearSolver<T> for SparseCholesky<T> {
 /// in the column-pivoted LU), which is what makes it cheaper on FE
 /// matrices; pivoting stays inside supernodes, so the conditioning probe
 /// is the safeguard. Only the lower triangle of A is read: the caller
-/// guarantees symmetry.
-pub struct SparseLblt<T: Scalar> {
-    par: Par,
-    probe_tol: Option<f64>,
-    ordering: FillOrdering,
-    pattern: Option<Arc<SparsityPattern>>,
+/// guarantees symmetry. [`FillOrdering::Faer`] is faer's AMD on the
+/// real-equivalent pattern; the others order the DOF graph and keep each
+/// DOF's real and imaginary rows together.
+#[derive(Clone)]
+pub struct SparseLblt<T: Scalar>(SolverCore<LbltFactors<T>>);
+
+direct_solver!(SparseLblt, LbltFactors);
+
+#[derive(Clone)]
+struct LbltFactors<T: Scalar> {
     symbolic: Option<Arc<SymbolicCholesky<usize>>>,
     s_col_ptr: Arc<Vec<usize>>,
     s_row_idx: Arc<Vec<usize>>,
@@ -784,47 +802,12 @@ pub struct SparseLblt<T: Scalar> {
     subdiag: Vec<f64>,
     perm_fwd: Vec<usize>,
     perm_inv: Vec<usize>,
-    factorised: bool,
-    stats: SolverStats,
     _t: std::marker::PhantomData<T>,
 }
 
-impl<T: Scalar> Clone for SparseLblt<T> {
-    fn clone(&self) -> Self {
-        SparseLblt {
-            par: self.par,
-            probe_tol: self.probe_tol,
-            ordering: self.ordering,
-            pattern: self.pattern.clone(),
-            symbolic: self.symbolic.clone(),
-            s_col_ptr: self.s_col_ptr.clone(),
-            s_row_idx: self.s_row_idx.clone(),
-            s_values: self.s_values.clone(),
-            values: self.values.clone(),
-            subdiag: self.subdiag.clone(),
-            perm_fwd: self.perm_fwd.clone(),
-            perm_inv: self.perm_inv.clone(),
-            factorised: self.factorised,
-            stats: self.stats,
-            _t: std::marker::PhantomData,
-        }
-    }
-}
-
-impl<T: Scalar> Default for SparseLblt<T> {
+impl<T: Scalar> Default for LbltFactors<T> {
     fn default() -> Self {
-        Self::new()
-    }
-}
-
-impl<T: Scalar> SparseLblt<T> {
-    /// With faer's global parallelism and the conditioning probe on.
-    pub fn new() -> SparseLblt<T> {
-        SparseLblt {
-            par: faer::get_global_parallelism(),
-            probe_tol: Some(DEFAULT_PROBE_TOLERANCE),
-            ordering: FillOrdering::default(),
-            pattern: None,
+        LbltFactors {
             symbolic: None,
             s_col_ptr: Arc::new(Vec::new()),
             s_row_idx: Arc::new(Vec::new()),
@@ -833,28 +816,13 @@ impl<T: Scalar> SparseLblt<T> {
             subdiag: Vec::new(),
             perm_fwd: Vec::new(),
             perm_inv: Vec::new(),
-            factorised: false,
-            stats: SolverStats::default(),
             _t: std::marker::PhantomData,
         }
     }
-    /// Set faer's parallelism.
-    pub fn with_parallelism(mut self, par: Par) -> Self {
-        self.par = par;
-        self
-    }
-    /// See [`SparseLu::with_probe`].
-    pub fn with_probe(mut self, tol: Option<f64>) -> Self {
-        self.probe_tol = tol;
-        self
-    }
-    /// The fill-reducing ordering ([`FillOrdering::Faer`] = faer's AMD on
-    /// the real-equivalent pattern; the others order the DOF graph and keep
-    /// each DOF's real and imaginary rows together).
-    pub fn with_ordering(mut self, ordering: FillOrdering) -> Self {
-        self.ordering = ordering;
-        self
-    }
+}
+
+impl<T: Scalar> LbltFactors<T> {
+    /// Real unknowns per DOF of the real-equivalent system.
     fn width() -> usize {
         if T::IS_COMPLEX {
             2
@@ -862,54 +830,10 @@ impl<T: Scalar> SparseLblt<T> {
             1
         }
     }
-    fn solve_raw(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
-        let symbolic = self.symbolic.as_ref().ok_or(FemError::NotFactorised)?;
-        if !self.factorised {
-            return Err(FemError::NotFactorised);
-        }
-        let n = self.stats.n;
-        check_rhs(n, b.len(), n_rhs)?;
-        let w = Self::width();
-        let ns = n * w;
-        let mut r = vec![0.0; ns * n_rhs];
-        for k in 0..n_rhs {
-            for i in 0..n {
-                let v = b[k * n + i].to_c64();
-                r[k * ns + w * i] = v.re;
-                if w == 2 {
-                    r[k * ns + 2 * i + 1] = v.im;
-                }
-            }
-        }
-        let perm = faer::perm::PermRef::new_checked(&self.perm_fwd, &self.perm_inv, ns);
-        let lblt = faer::sparse::linalg::cholesky::IntranodeLbltRef::<usize, f64>::new(
-            symbolic,
-            &self.values,
-            &self.subdiag,
-            perm,
-        );
-        let req = symbolic.solve_in_place_scratch::<f64>(n_rhs, self.par);
-        let mut mem = MemBuffer::try_new(req.and(req))
-            .map_err(|_| FemError::Backend("out of memory for the solve workspace".into()))?;
-        let rhs = MatMut::from_column_major_slice_mut(&mut r, ns, n_rhs);
-        lblt.solve_in_place_with_conj(Conj::No, rhs, self.par, MemStack::new(&mut mem));
-        for k in 0..n_rhs {
-            for i in 0..n {
-                let z = if w == 2 {
-                    railnoise_core::c64::new(r[k * ns + 2 * i], -r[k * ns + 2 * i + 1])
-                } else {
-                    railnoise_core::c64::new(r[k * ns + i], 0.0)
-                };
-                b[k * n + i] = T::from_c64(z).unwrap_or_default();
-            }
-        }
-        Ok(())
-    }
 }
 
-impl<T: Scalar> LinearSolver<T> for SparseLblt<T> {
-    fn analyse(&mut self, pattern: &SparsityPattern) -> Result<(), FemError> {
-        let t = Instant::now();
+impl<T: Scalar> Factors<T> for LbltFactors<T> {
+    fn analyse(&mut self, o: &SolverOptions, pattern: &SparsityPattern) -> Result<usize, FemError> {
         let n = pattern.n();
         let w = Self::width();
         let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
@@ -928,7 +852,7 @@ impl<T: Scalar> LinearSolver<T> for SparseLblt<T> {
         }
         let ns = n * w;
         let sym = faer::sparse::SymbolicSparseColMatRef::new_checked(ns, ns, &s_cp, None, &s_ri);
-        let perm = ordering::compute(self.ordering, pattern, false)?.map(|p| {
+        let perm = ordering::compute(o.ordering, pattern, false)?.map(|p| {
             p.iter()
                 .flat_map(|&i| (0..w).map(move |a| w * i + a))
                 .collect::<Vec<usize>>()
@@ -944,23 +868,11 @@ impl<T: Scalar> LinearSolver<T> for SparseLblt<T> {
         self.s_col_ptr = Arc::new(s_cp);
         self.s_row_idx = Arc::new(s_ri);
         self.symbolic = Some(Arc::new(symbolic));
-        self.pattern = Some(Arc::new(pattern.clone()));
-        self.factorised = false;
-        self.stats = SolverStats {
-            n,
-            nnz_a: pattern.nnz(),
-            nnz_factor: Some(len),
-            analyse_s: t.elapsed().as_secs_f64(),
-            factorise_s: 0.0,
-        };
-        Ok(())
+        Ok(len)
     }
 
-    fn factorise(&mut self, a: &SparseMatrix<T>) -> Result<(), FemError> {
-        check_pattern(&self.pattern, a)?;
+    fn factorise(&mut self, o: &SolverOptions, a: &SparseMatrix<T>) -> Result<(), FemError> {
         let symbolic = self.symbolic.clone().ok_or(FemError::NotFactorised)?;
-        let t = Instant::now();
-        self.factorised = false;
         let w = Self::width();
         let n = a.n();
         {
@@ -982,7 +894,7 @@ impl<T: Scalar> LinearSolver<T> for SparseLblt<T> {
             }
         }
         let req =
-            symbolic.factorize_numeric_intranode_lblt_scratch::<f64>(self.par, Default::default());
+            symbolic.factorize_numeric_intranode_lblt_scratch::<f64>(o.par, Default::default());
         let mut mem = MemBuffer::try_new(req)
             .map_err(|_| FemError::Backend("out of memory for the LBLT workspace".into()))?;
         let s_cp = self.s_col_ptr.clone();
@@ -999,7 +911,7 @@ impl<T: Scalar> LinearSolver<T> for SparseLblt<T> {
             &mut self.perm_inv,
             s,
             Side::Lower,
-            self.par,
+            o.par,
             MemStack::new(&mut mem),
             Default::default(),
         );
@@ -1009,31 +921,56 @@ impl<T: Scalar> LinearSolver<T> for SparseLblt<T> {
                 detail: format!("a zero pivot made factor entry {i} non-finite"),
             });
         }
-        self.factorised = true;
-        self.stats.factorise_s = t.elapsed().as_secs_f64();
-        if let Some(tol) = self.probe_tol {
-            let r = probe(a, tol, |b| self.solve_raw(b, 1));
-            if r.is_err() {
-                self.factorised = false;
+        Ok(())
+    }
+
+    fn solve(
+        &self,
+        o: &SolverOptions,
+        n: usize,
+        b: &mut [T],
+        n_rhs: usize,
+    ) -> Result<(), FemError> {
+        let symbolic = self.symbolic.as_ref().ok_or(FemError::NotFactorised)?;
+        let w = Self::width();
+        let ns = n * w;
+        let mut r = vec![0.0; ns * n_rhs];
+        for k in 0..n_rhs {
+            for i in 0..n {
+                let v = b[k * n + i].to_c64();
+                r[k * ns + w * i] = v.re;
+                if w == 2 {
+                    r[k * ns + 2 * i + 1] = v.im;
+                }
             }
-            r?;
+        }
+        let perm = faer::perm::PermRef::new_checked(&self.perm_fwd, &self.perm_inv, ns);
+        let lblt = faer::sparse::linalg::cholesky::IntranodeLbltRef::<usize, f64>::new(
+            symbolic,
+            &self.values,
+            &self.subdiag,
+            perm,
+        );
+        let req = symbolic.solve_in_place_scratch::<f64>(n_rhs, o.par);
+        let mut mem = MemBuffer::try_new(req.and(req))
+            .map_err(|_| FemError::Backend("out of memory for the solve workspace".into()))?;
+        let rhs = MatMut::from_column_major_slice_mut(&mut r, ns, n_rhs);
+        lblt.solve_in_place_with_conj(Conj::No, rhs, o.par, MemStack::new(&mut mem));
+        for k in 0..n_rhs {
+            for i in 0..n {
+                let z = if w == 2 {
+                    railnoise_core::c64::new(r[k * ns + 2 * i], -r[k * ns + 2 * i + 1])
+                } else {
+                    railnoise_core::c64::new(r[k * ns + i], 0.0)
+                };
+                b[k * n + i] = T::from_c64(z).unwrap_or_default();
+            }
         }
         Ok(())
     }
 
-    fn solve_many_in_place(&self, b: &mut [T], n_rhs: usize) -> Result<(), FemError> {
-        self.solve_raw(b, n_rhs)?;
-        finite_solution(b, self.stats.n)
-    }
-
-    fn n(&self) -> usize {
-        self.stats.n
-    }
-    fn stats(&self) -> SolverStats {
-        self.stats
-    }
-    fn name(&self) -> &'static str {
-        match self.ordering {
+    fn name(ordering: FillOrdering) -> &'static str {
+        match ordering {
             FillOrdering::Faer => "faer sparse LBLT (AMD, intranode Bunch-Kaufman)",
             FillOrdering::NestedDissection => {
                 "faer sparse LBLT (nested dissection, intranode Bunch-Kaufman)"

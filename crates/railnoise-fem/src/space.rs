@@ -8,15 +8,15 @@
 
 use std::collections::HashMap;
 
-use railnoise_mesh::{CellType, Mesh};
+use railnoise_mesh::Mesh;
 
-use crate::element::{ElementType, Shape};
+use crate::element::{CellType, Shape};
 use crate::error::FemError;
 
 /// Cells of one element type in one named region.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CellBlock {
-    element: ElementType,
+    element: CellType,
     region: String,
     connectivity: Vec<usize>,
     first: usize,
@@ -24,7 +24,7 @@ pub struct CellBlock {
 
 impl CellBlock {
     /// Element type of every cell in the block.
-    pub fn element(&self) -> ElementType {
+    pub fn element(&self) -> CellType {
         self.element
     }
     /// Region name.
@@ -60,7 +60,7 @@ impl CellBlock {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FaceBlock {
     name: String,
-    element: ElementType,
+    element: CellType,
     connectivity: Vec<usize>,
 }
 
@@ -70,7 +70,7 @@ impl FaceBlock {
         &self.name
     }
     /// Face element type (line, triangle or quadrilateral).
-    pub fn element(&self) -> ElementType {
+    pub fn element(&self) -> CellType {
         self.element
     }
     /// Number of faces.
@@ -137,26 +137,18 @@ impl FeSpace {
         let mut s = FeSpace::new(mesh.nodes.clone(), components)?;
         for r in &mesh.regions {
             for b in &r.blocks {
-                s.add_cells(
-                    &r.name,
-                    ElementType::from(b.cell_type),
-                    b.connectivity.clone(),
-                )?;
+                s.add_cells(&r.name, b.cell_type, b.connectivity.clone())?;
             }
         }
         for f in &mesh.face_sets {
             for b in &f.blocks {
-                s.add_faces(
-                    &f.name,
-                    ElementType::from(b.cell_type),
-                    b.connectivity.clone(),
-                )?;
+                s.add_faces(&f.name, b.cell_type, b.connectivity.clone())?;
             }
         }
         Ok(s)
     }
 
-    fn check_connectivity(&self, element: ElementType, conn: &[usize]) -> Result<(), FemError> {
+    fn check_connectivity(&self, element: CellType, conn: &[usize]) -> Result<(), FemError> {
         let nn = element.n_nodes();
         if !conn.len().is_multiple_of(nn) {
             return Err(FemError::SizeMismatch {
@@ -180,7 +172,7 @@ impl FeSpace {
     pub fn add_cells(
         &mut self,
         region: &str,
-        element: ElementType,
+        element: CellType,
         connectivity: Vec<usize>,
     ) -> Result<(), FemError> {
         self.check_connectivity(element, &connectivity)?;
@@ -197,11 +189,11 @@ impl FeSpace {
 
     /// Add boundary faces to the face set `name`. Their node order sets the
     /// normal by the right-hand rule (outward for faces taken from
-    /// [`ElementType::face_nodes`]).
+    /// [`CellType::face_nodes`]).
     pub fn add_faces(
         &mut self,
         name: &str,
-        element: ElementType,
+        element: CellType,
         connectivity: Vec<usize>,
     ) -> Result<(), FemError> {
         if element.dim() == 3 {
@@ -348,7 +340,7 @@ impl FeSpace {
             faces: Vec::new(),
             n_cells: 0,
         };
-        let mut elevate = |et: ElementType, conn: &[usize]| -> (ElementType, Vec<usize>) {
+        let mut elevate = |et: CellType, conn: &[usize]| -> (CellType, Vec<usize>) {
             let target = quadratic_of(et, full_q2);
             if et.order() == 2 {
                 return (et, conn.to_vec());
@@ -366,8 +358,8 @@ impl FeSpace {
                     });
                     new_conn.push(id);
                 }
-                if matches!(target, ElementType::Quad9 | ElementType::Hex27) {
-                    for f in et.quad_faces() {
+                if matches!(target, CellType::Quad9 | CellType::Hex27) {
+                    for f in centre_quads(et) {
                         let mut key = [cell[f[0]], cell[f[1]], cell[f[2]], cell[f[3]]];
                         key.sort_unstable();
                         let id = *face_nodes.entry(key).or_insert_with(|| {
@@ -378,7 +370,7 @@ impl FeSpace {
                         new_conn.push(id);
                     }
                 }
-                if target == ElementType::Hex27 {
+                if target == CellType::Hex27 {
                     let pts: Vec<[f64; 3]> = cell.iter().map(|&k| nodes[k]).collect();
                     nodes.push(mean(&pts));
                     new_conn.push(nodes.len() - 1);
@@ -409,8 +401,8 @@ impl FeSpace {
     /// Faces of the cells that belong to exactly one cell (the boundary),
     /// with outward node order, as (face type, nodes). Faces are matched by
     /// their vertex sets.
-    pub fn boundary_faces(&self) -> Vec<(ElementType, Vec<usize>)> {
-        let mut count: HashMap<Vec<usize>, (usize, ElementType, Vec<usize>)> = HashMap::new();
+    pub fn boundary_faces(&self) -> Vec<(CellType, Vec<usize>)> {
+        let mut count: HashMap<Vec<usize>, (usize, CellType, Vec<usize>)> = HashMap::new();
         for b in &self.blocks {
             let et = b.element;
             for e in 0..b.len() {
@@ -420,7 +412,7 @@ impl FeSpace {
                         continue;
                     };
                     let nodes: Vec<usize> = local.iter().map(|&k| cell[k]).collect();
-                    let mut key = nodes[..ft.n_vertices()].to_vec();
+                    let mut key = nodes[..ft.n_corners()].to_vec();
                     key.sort_unstable();
                     count
                         .entry(key)
@@ -429,7 +421,7 @@ impl FeSpace {
                 }
             }
         }
-        let mut out: Vec<(ElementType, Vec<usize>)> = count
+        let mut out: Vec<(CellType, Vec<usize>)> = count
             .into_values()
             .filter(|c| c.0 == 1)
             .map(|c| (c.1, c.2))
@@ -445,10 +437,10 @@ impl FeSpace {
         name: &str,
         pred: impl Fn([f64; 3]) -> bool,
     ) -> Result<usize, FemError> {
-        let mut by_type: Vec<(ElementType, Vec<usize>)> = Vec::new();
+        let mut by_type: Vec<(CellType, Vec<usize>)> = Vec::new();
         let mut added = 0;
         for (ft, nodes) in self.boundary_faces() {
-            let pts: Vec<[f64; 3]> = nodes[..ft.n_vertices()]
+            let pts: Vec<[f64; 3]> = nodes[..ft.n_corners()]
                 .iter()
                 .map(|&k| self.nodes[k])
                 .collect();
@@ -488,60 +480,28 @@ fn mean(p: &[[f64; 3]]) -> [f64; 3] {
 }
 
 /// The quadratic element of the same shape.
-pub fn quadratic_of(et: ElementType, full_q2: bool) -> ElementType {
+pub fn quadratic_of(et: CellType, full_q2: bool) -> CellType {
     if et.order() == 2 {
         return et;
     }
     match et.shape() {
-        Shape::Line => ElementType::Line3,
-        Shape::Triangle => ElementType::Tri6,
-        Shape::Quadrilateral if full_q2 => ElementType::Quad9,
-        Shape::Quadrilateral => ElementType::Quad8,
-        Shape::Tetrahedron => ElementType::Tet10,
-        Shape::Hexahedron if full_q2 => ElementType::Hex27,
-        Shape::Hexahedron => ElementType::Hex20,
-        Shape::Wedge => ElementType::Wedge15,
+        Shape::Line => CellType::Line3,
+        Shape::Triangle => CellType::Tri6,
+        Shape::Quadrilateral if full_q2 => CellType::Quad9,
+        Shape::Quadrilateral => CellType::Quad8,
+        Shape::Tetrahedron => CellType::Tet10,
+        Shape::Hexahedron if full_q2 => CellType::Hex27,
+        Shape::Hexahedron => CellType::Hex20,
+        Shape::Wedge => CellType::Wedge15,
     }
 }
 
-impl From<CellType> for ElementType {
-    fn from(c: CellType) -> ElementType {
-        match c {
-            CellType::Line2 => ElementType::Line2,
-            CellType::Line3 => ElementType::Line3,
-            CellType::Tri3 => ElementType::Tri3,
-            CellType::Tri6 => ElementType::Tri6,
-            CellType::Quad4 => ElementType::Quad4,
-            CellType::Quad8 => ElementType::Quad8,
-            CellType::Quad9 => ElementType::Quad9,
-            CellType::Tet4 => ElementType::Tet4,
-            CellType::Tet10 => ElementType::Tet10,
-            CellType::Hex8 => ElementType::Hex8,
-            CellType::Hex20 => ElementType::Hex20,
-            CellType::Hex27 => ElementType::Hex27,
-            CellType::Wedge6 => ElementType::Wedge6,
-            CellType::Wedge15 => ElementType::Wedge15,
-        }
-    }
-}
-
-impl From<ElementType> for CellType {
-    fn from(e: ElementType) -> CellType {
-        match e {
-            ElementType::Line2 => CellType::Line2,
-            ElementType::Line3 => CellType::Line3,
-            ElementType::Tri3 => CellType::Tri3,
-            ElementType::Tri6 => CellType::Tri6,
-            ElementType::Quad4 => CellType::Quad4,
-            ElementType::Quad8 => CellType::Quad8,
-            ElementType::Quad9 => CellType::Quad9,
-            ElementType::Tet4 => CellType::Tet4,
-            ElementType::Tet10 => CellType::Tet10,
-            ElementType::Hex8 => CellType::Hex8,
-            ElementType::Hex20 => CellType::Hex20,
-            ElementType::Hex27 => CellType::Hex27,
-            ElementType::Wedge6 => CellType::Wedge6,
-            ElementType::Wedge15 => CellType::Wedge15,
-        }
+/// The quadrilaterals whose centres are nodes of the full Q2 element: quad9's cell,
+/// hex27's faces (in the order of its face-centre nodes).
+fn centre_quads(et: CellType) -> &'static [&'static [usize]] {
+    match et.shape() {
+        Shape::Quadrilateral => &[&[0, 1, 2, 3]],
+        Shape::Hexahedron => et.face_corners(),
+        _ => &[],
     }
 }

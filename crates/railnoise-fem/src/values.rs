@@ -2,7 +2,7 @@
 //! elements (the deal.II `FEValues` idea): tabulate on the reference element
 //! once, then [`FeValues::reinit`] per element without allocating.
 
-use crate::element::{ElementType, MAX_NODES};
+use crate::element::{CellType, MAX_NODES};
 use crate::error::FemError;
 use crate::quadrature::QuadratureRule;
 
@@ -39,7 +39,7 @@ impl Jacobian {
     }
 
     /// The Jacobian of `element` with nodes `coords` at reference point `xi`.
-    pub fn at(element: ElementType, coords: &[[f64; 3]], xi: [f64; 3]) -> Jacobian {
+    pub fn at(element: CellType, coords: &[[f64; 3]], xi: [f64; 3]) -> Jacobian {
         let mut dn = [[0.0; 3]; MAX_NODES];
         element.shape_gradients(xi, &mut dn);
         Jacobian::from_gradients(element.dim(), coords, &dn[..element.n_nodes()])
@@ -85,7 +85,7 @@ fn invert(dim: usize, j: &[[f64; 3]; 3]) -> (f64, [[f64; 3]; 3]) {
 }
 
 /// Physical position of reference point `xi` of `element` with nodes `coords`.
-pub fn map_point(element: ElementType, coords: &[[f64; 3]], xi: [f64; 3]) -> [f64; 3] {
+pub fn map_point(element: CellType, coords: &[[f64; 3]], xi: [f64; 3]) -> [f64; 3] {
     let mut n = [0.0; MAX_NODES];
     element.shape_values(xi, &mut n);
     let mut x = [0.0; 3];
@@ -102,7 +102,7 @@ pub fn map_point(element: ElementType, coords: &[[f64; 3]], xi: [f64; 3]) -> [f6
 /// space, 2-D elements in the xy plane, lines on the x axis).
 #[derive(Debug, Clone)]
 pub struct FeValues {
-    element: ElementType,
+    element: CellType,
     rule: QuadratureRule,
     nn: usize,
     ref_values: Vec<f64>,
@@ -114,7 +114,7 @@ pub struct FeValues {
 
 impl FeValues {
     /// Tabulate `element` on `rule` (which must be on the element's shape).
-    pub fn new(element: ElementType, rule: QuadratureRule) -> Result<FeValues, FemError> {
+    pub fn new(element: CellType, rule: QuadratureRule) -> Result<FeValues, FemError> {
         if rule.shape() != element.shape() {
             return Err(FemError::UnsupportedElement {
                 element_type: element.name().into(),
@@ -142,7 +142,7 @@ impl FeValues {
     }
 
     /// With the default rule for `element` (degree 2p + `extra`).
-    pub fn with_degree(element: ElementType, extra: usize) -> Result<FeValues, FemError> {
+    pub fn with_degree(element: CellType, extra: usize) -> Result<FeValues, FemError> {
         FeValues::new(element, QuadratureRule::for_element(element, extra)?)
     }
 
@@ -195,7 +195,7 @@ impl FeValues {
     }
 
     /// The element type.
-    pub fn element(&self) -> ElementType {
+    pub fn element(&self) -> CellType {
         self.element
     }
     /// The quadrature rule.
@@ -246,7 +246,7 @@ impl FeValues {
 /// (a triangle or quadrilateral in 3-D space, or a line in the xy plane).
 #[derive(Debug, Clone)]
 pub struct FaceValues {
-    element: ElementType,
+    element: CellType,
     rule: QuadratureRule,
     nn: usize,
     ref_values: Vec<f64>,
@@ -258,7 +258,7 @@ pub struct FaceValues {
 
 impl FaceValues {
     /// Tabulate the surface element `element` (dimension 1 or 2) on `rule`.
-    pub fn new(element: ElementType, rule: QuadratureRule) -> Result<FaceValues, FemError> {
+    pub fn new(element: CellType, rule: QuadratureRule) -> Result<FaceValues, FemError> {
         if rule.shape() != element.shape() || element.dim() == 3 {
             return Err(FemError::UnsupportedElement {
                 element_type: element.name().into(),
@@ -287,13 +287,13 @@ impl FaceValues {
     }
 
     /// With the default rule for `element` (degree 2p + `extra`).
-    pub fn with_degree(element: ElementType, extra: usize) -> Result<FaceValues, FemError> {
+    pub fn with_degree(element: CellType, extra: usize) -> Result<FaceValues, FemError> {
         FaceValues::new(element, QuadratureRule::for_element(element, extra)?)
     }
 
     /// Compute normals, points and J×w for the face with nodes `coords`.
     /// The normal follows the right-hand rule of the node order (outward for
-    /// faces produced by [`ElementType::face_nodes`]); for lines it is the
+    /// faces produced by [`CellType::face_nodes`]); for lines it is the
     /// tangent turned clockwise in the xy plane. A face of zero area is an
     /// error naming `index`.
     pub fn reinit(&mut self, index: usize, coords: &[[f64; 3]]) -> Result<(), FemError> {
@@ -344,7 +344,7 @@ impl FaceValues {
     }
 
     /// The face element type.
-    pub fn element(&self) -> ElementType {
+    pub fn element(&self) -> CellType {
         self.element
     }
     /// Number of quadrature points.

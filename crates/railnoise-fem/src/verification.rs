@@ -13,7 +13,7 @@ use crate::norms::{error_norms, ErrorNorms};
 use crate::solver::{LinearSolver, SolverStats, SparseLu};
 use crate::space::FeSpace;
 use crate::sparse::Scalar;
-use crate::{ElementType, Jacobian};
+use crate::{CellType, Jacobian};
 
 /// Linear cell families of [`unit_cube`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,9 +51,9 @@ pub fn unit_cube(n: usize, family: Family, components: usize) -> Result<FeSpace,
     }
     let mut conn = Vec::new();
     let et = match family {
-        Family::Hex => ElementType::Hex8,
-        Family::Tet => ElementType::Tet4,
-        Family::Wedge => ElementType::Wedge6,
+        Family::Hex => CellType::Hex8,
+        Family::Tet => CellType::Tet4,
+        Family::Wedge => CellType::Wedge6,
     };
     for k in 0..n {
         for j in 0..n {
@@ -281,7 +281,7 @@ pub fn solve_model_problem<T: Scalar>(
 /// The unit-cube space of `element` (any 3-D type) with `n` cells per side
 /// (before the Kuhn/wedge split), optionally distorted by [`distort`] with
 /// amplitude `distortion` after the quadratic nodes are placed.
-pub fn cube_space(element: ElementType, n: usize, distortion: f64) -> Result<FeSpace, FemError> {
+pub fn cube_space(element: CellType, n: usize, distortion: f64) -> Result<FeSpace, FemError> {
     let family = match element.shape() {
         crate::Shape::Tetrahedron => Family::Tet,
         crate::Shape::Hexahedron => Family::Hex,
@@ -295,7 +295,7 @@ pub fn cube_space(element: ElementType, n: usize, distortion: f64) -> Result<FeS
     };
     let s = unit_cube(n, family, 1)?;
     let mut s = if element.order() == 2 {
-        s.to_quadratic(matches!(element, ElementType::Hex27))?
+        s.to_quadratic(matches!(element, CellType::Hex27))?
     } else {
         s
     };

@@ -4,7 +4,7 @@ mod common;
 
 use common::{unit_cube, Family};
 use railnoise_fem::{
-    Assembler, BodyLoad, ElementType, FaceValues, FeSpace, FeValues, FemError, Laplace,
+    Assembler, BodyLoad, CellType, FaceValues, FeSpace, FeValues, FemError, Laplace,
     QuadratureRule, Shape, MAX_DEGREE,
 };
 
@@ -16,7 +16,7 @@ fn an_inverted_element_names_its_index_and_jacobian() {
     let mut bad = conn.clone();
     bad.swap(5 * 8, 5 * 8 + 6);
     let mut s = FeSpace::new(space.nodes().to_vec(), 1).unwrap();
-    s.add_cells("cube", ElementType::Hex8, bad).unwrap();
+    s.add_cells("cube", CellType::Hex8, bad).unwrap();
     let asm = Assembler::new(&s).unwrap();
     match asm.matrix(&s, &Laplace { coefficient: 1.0 }) {
         Err(FemError::InvertedElement {
@@ -32,7 +32,7 @@ fn an_inverted_element_names_its_index_and_jacobian() {
         other => panic!("expected InvertedElement, got {other:?}"),
     }
     // A collapsed (degenerate) tet: all four nodes in a plane.
-    let mut fv = FeValues::with_degree(ElementType::Tet4, 0).unwrap();
+    let mut fv = FeValues::with_degree(CellType::Tet4, 0).unwrap();
     let flat = [
         [0.0, 0.0, 0.0],
         [1.0, 0.0, 0.0],
@@ -66,7 +66,7 @@ fn an_inverted_element_names_its_index_and_jacobian() {
         Err(FemError::SizeMismatch { .. })
     ));
     // A zero-area face.
-    let mut ff = FaceValues::with_degree(ElementType::Tri3, 0).unwrap();
+    let mut ff = FaceValues::with_degree(CellType::Tri3, 0).unwrap();
     let line = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]];
     assert!(matches!(
         ff.reinit(3, &line),
@@ -89,19 +89,18 @@ fn bad_space_input_is_rejected() {
     ));
     let mut s = FeSpace::new(nodes, 1).unwrap();
     assert!(matches!(
-        s.add_cells("r", ElementType::Tet4, vec![0, 1, 2]),
+        s.add_cells("r", CellType::Tet4, vec![0, 1, 2]),
         Err(FemError::SizeMismatch { .. })
     ));
     assert!(matches!(
-        s.add_cells("r", ElementType::Tet4, vec![0, 1, 2, 9]),
+        s.add_cells("r", CellType::Tet4, vec![0, 1, 2, 9]),
         Err(FemError::IndexOutOfRange { index: 9, .. })
     ));
     assert!(matches!(
-        s.add_faces("f", ElementType::Tet4, vec![0, 1, 2, 3]),
+        s.add_faces("f", CellType::Tet4, vec![0, 1, 2, 3]),
         Err(FemError::UnsupportedElement { .. })
     ));
-    s.add_cells("r", ElementType::Tet4, vec![0, 1, 2, 3])
-        .unwrap();
+    s.add_cells("r", CellType::Tet4, vec![0, 1, 2, 3]).unwrap();
     match s.face_set("nope") {
         Err(FemError::UnknownName { name, .. }) => assert_eq!(name, "nope"),
         other => panic!("{other:?}"),
@@ -138,17 +137,17 @@ fn quadrature_and_element_queries_out_of_range() {
         Err(FemError::OutOfRange { .. })
     ));
     assert!(matches!(
-        QuadratureRule::on_face(ElementType::Hex8, 6, 2),
+        QuadratureRule::on_face(CellType::Hex8, 6, 2),
         Err(FemError::OutOfRange { .. })
     ));
-    assert!(ElementType::Tet4.face_nodes(4).is_none());
+    assert!(CellType::Tet4.face_nodes(4).is_none());
     let tri_rule = QuadratureRule::new(Shape::Triangle, 2).unwrap();
     assert!(matches!(
-        FeValues::new(ElementType::Tet4, tri_rule.clone()),
+        FeValues::new(CellType::Tet4, tri_rule.clone()),
         Err(FemError::UnsupportedElement { .. })
     ));
     assert!(matches!(
-        FaceValues::new(ElementType::Quad4, tri_rule),
+        FaceValues::new(CellType::Quad4, tri_rule),
         Err(FemError::UnsupportedElement { .. })
     ));
 }

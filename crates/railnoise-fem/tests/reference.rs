@@ -3,7 +3,7 @@
 
 use approx::assert_relative_eq;
 use railnoise_fem::{
-    gauss_legendre, map_point, ElementType, FeValues, Jacobian, QuadratureRule, Shape, MAX_NODES,
+    gauss_legendre, map_point, CellType, FeValues, Jacobian, QuadratureRule, Shape, MAX_NODES,
 };
 
 fn factorial(n: u32) -> f64 {
@@ -147,7 +147,7 @@ fn tabulated_simplex_rules_are_the_cited_ones() {
 
 #[test]
 fn shape_functions_are_nodal_a_partition_of_unity_and_reproduce_polynomials() {
-    for e in ElementType::ALL {
+    for e in CellType::ALL {
         let nn = e.n_nodes();
         let refs = e.reference_nodes();
         let mut n = [0.0; MAX_NODES];
@@ -194,7 +194,7 @@ fn shape_functions_are_nodal_a_partition_of_unity_and_reproduce_polynomials() {
 #[test]
 fn gradients_match_finite_differences() {
     let h = 1e-6;
-    for e in ElementType::ALL {
+    for e in CellType::ALL {
         let nn = e.n_nodes();
         let rule = QuadratureRule::new(e.shape(), 3).unwrap();
         let mut dn = [[0.0; 3]; MAX_NODES];
@@ -231,9 +231,9 @@ fn gradients_match_finite_differences() {
 
 #[test]
 fn faces_are_outward_and_carry_their_nodes() {
-    for e in ElementType::ALL.into_iter().filter(|e| e.dim() >= 2) {
+    for e in CellType::ALL.into_iter().filter(|e| e.dim() >= 2) {
         let refs = e.reference_nodes();
-        let nv = e.n_vertices();
+        let nv = e.n_corners();
         let mut centre = [0.0; 3];
         for r in &refs[..nv] {
             for d in 0..3 {
@@ -247,7 +247,7 @@ fn faces_are_outward_and_carry_their_nodes() {
             let coords: Vec<[f64; 3]> = nodes.iter().map(|&i| refs[i]).collect();
             // Face nodes sit where the face type's own reference nodes map.
             for (k, r) in ft.reference_nodes().iter().enumerate() {
-                let x = map_point(ft.linear(), &coords[..ft.n_vertices()], *r);
+                let x = map_point(ft.linear(), &coords[..ft.n_corners()], *r);
                 for d in 0..3 {
                     assert!((x[d] - coords[k][d]).abs() < 1e-14, "{e} face {f} node {k}");
                 }
@@ -276,7 +276,7 @@ fn element_measure_from_jacobians_on_an_affinely_distorted_element() {
     let det_a = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
         - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
         + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-    for e in ElementType::ALL.into_iter().filter(|e| e.dim() == 3) {
+    for e in CellType::ALL.into_iter().filter(|e| e.dim() == 3) {
         let coords: Vec<[f64; 3]> = e
             .reference_nodes()
             .iter()
@@ -324,10 +324,10 @@ fn element_measure_from_jacobians_on_an_affinely_distorted_element() {
 #[test]
 fn face_rules_map_into_the_element_and_sum_to_the_face_measure() {
     for e in [
-        ElementType::Tet10,
-        ElementType::Hex27,
-        ElementType::Wedge15,
-        ElementType::Hex8,
+        CellType::Tet10,
+        CellType::Hex27,
+        CellType::Wedge15,
+        CellType::Hex8,
     ] {
         for f in 0..e.n_faces() {
             let (ft, rule) = QuadratureRule::on_face(e, f, 4).unwrap();

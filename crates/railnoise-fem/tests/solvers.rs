@@ -364,7 +364,7 @@ fn symmetric_lblt_matches_lu_on_complex_symmetric_and_real_indefinite_systems() 
 
 use railnoise_fem::verification::cube_space;
 use railnoise_fem::{
-    check_permutation, nested_dissection, ElementType, FillOrdering, SparsityPattern,
+    check_permutation, nested_dissection, CellType, FillOrdering, SparsityPattern,
 };
 
 fn orderings() -> Vec<FillOrdering> {
@@ -476,7 +476,7 @@ fn every_ordering_solves_a_one_by_one_and_a_disconnected_system() {
 
 /// K − (100 − i)M on P2 tets, the 3-D complex-symmetric Helmholtz matrix.
 fn helmholtz_cube(n: usize) -> (Assembler, SparseMatrix<c64>, Vec<c64>) {
-    let space = cube_space(ElementType::Tet10, n, 0.0).unwrap();
+    let space = cube_space(CellType::Tet10, n, 0.0).unwrap();
     let asm = Assembler::new(&space).unwrap();
     let k = asm.matrix(&space, &Laplace { coefficient: 1.0 }).unwrap();
     let m = asm.matrix(&space, &Mass { coefficient: 1.0 }).unwrap();
@@ -526,7 +526,7 @@ fn every_ordering_gives_the_same_helmholtz_solution() {
 fn nested_dissection_has_less_fill_than_amd_on_a_3d_grid() {
     // P1 tets on a 24³ cube (15 625 DOFs): the asymptotic regime where
     // dissection wins (measured ratio 0.72)
-    let space = cube_space(ElementType::Tet4, 24, 0.0).unwrap();
+    let space = cube_space(CellType::Tet4, 24, 0.0).unwrap();
     let asm = Assembler::new(&space).unwrap();
     let fill = |o: FillOrdering| {
         let mut s = SparseCholesky::<f64>::new().with_ordering(o);

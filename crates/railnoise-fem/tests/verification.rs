@@ -7,18 +7,18 @@ mod common;
 use railnoise_core::ExactSolution;
 use railnoise_fem::verification::{cube_space, solve_model_problem, ExpSinCos};
 use railnoise_fem::{
-    c64, rate, Assembler, Constraints, ElementType, FaceFluxLoad, FeSpace, Laplace, LinearSolver,
+    c64, rate, Assembler, CellType, Constraints, FaceFluxLoad, FeSpace, Laplace, LinearSolver,
     SparseLu,
 };
 
-const SOLIDS: [ElementType; 7] = [
-    ElementType::Tet4,
-    ElementType::Tet10,
-    ElementType::Hex8,
-    ElementType::Hex20,
-    ElementType::Hex27,
-    ElementType::Wedge6,
-    ElementType::Wedge15,
+const SOLIDS: [CellType; 7] = [
+    CellType::Tet4,
+    CellType::Tet10,
+    CellType::Hex8,
+    CellType::Hex20,
+    CellType::Hex27,
+    CellType::Wedge6,
+    CellType::Wedge15,
 ];
 
 fn slow() -> bool {
@@ -150,7 +150,7 @@ fn helmholtz_k2() -> c64 {
     c64::new(3.5 * 3.5, 0.4)
 }
 
-fn cycles(et: ElementType) -> Vec<usize> {
+fn cycles(et: CellType) -> Vec<usize> {
     let mut v = if et.order() == 1 {
         vec![4, 8, 16]
     } else {
@@ -162,7 +162,7 @@ fn cycles(et: ElementType) -> Vec<usize> {
     v
 }
 
-fn check_rates(et: ElementType, what: &str, rows: &[(f64, f64, f64)]) {
+fn check_rates(et: CellType, what: &str, rows: &[(f64, f64, f64)]) {
     let p = et.order() as f64;
     let n = rows.len();
     let (h0, l0, g0) = rows[n - 2];

@@ -9,7 +9,6 @@
 
 use railnoise_core::c64;
 use railnoise_fem::{FeSpace, Jacobian, MAX_NODES};
-use railnoise_mesh::CellType;
 
 use crate::error::HelmholtzError;
 
@@ -32,7 +31,7 @@ impl PointLocator {
         let mut cells = Vec::new();
         let mut index = Vec::new();
         for (bi, b) in space.blocks().iter().enumerate() {
-            let ct = CellType::from(b.element());
+            let ct = b.element();
             if ct.dim() != 3 {
                 continue;
             }

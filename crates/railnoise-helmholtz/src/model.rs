@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use railnoise_core::{c64, Air};
 use railnoise_fem::{
-    AcousticSource, Assembler, ElementType, FaceMass, FeSpace, Laplace, LinearSolver, Mass, Par,
+    AcousticSource, Assembler, CellType, FaceMass, FeSpace, Laplace, LinearSolver, Mass, Par,
     QuadratureRule, SolverBackend, SparseLu, SparseMatrix, SparsityPattern,
 };
 use railnoise_mesh::Mesh;
@@ -81,12 +81,12 @@ pub struct AcousticModel {
 
 /// Adapter: a fem surface element type as an infinite-element base face.
 struct FemFace {
-    element: ElementType,
+    element: CellType,
     rule: Vec<([f64; 2], f64)>,
 }
 
 impl FemFace {
-    fn new(element: ElementType) -> Result<Self, HelmholtzError> {
+    fn new(element: CellType) -> Result<Self, HelmholtzError> {
         let rule = QuadratureRule::new(element.shape(), 2 * element.order() + 2)?;
         let rule = rule
             .points()
@@ -116,13 +116,13 @@ impl FaceInterpolation for FemFace {
         self.rule.clone()
     }
     fn contains(&self, xi: [f64; 2], tol: f64) -> bool {
-        match self.element.n_vertices() {
+        match self.element.n_corners() {
             3 => xi[0] >= -tol && xi[1] >= -tol && xi[0] + xi[1] <= 1.0 + tol,
             _ => xi[0].abs() <= 1.0 + tol && xi[1].abs() <= 1.0 + tol,
         }
     }
     fn centre(&self) -> [f64; 2] {
-        match self.element.n_vertices() {
+        match self.element.n_corners() {
             3 => [1.0 / 3.0, 1.0 / 3.0],
             _ => [0.0, 0.0],
         }
@@ -331,11 +331,7 @@ impl AcousticModel {
 
     /// A solver with the symbolic factorisation of the model's pattern done.
     pub fn analysed_solver(&self, par: Par) -> Result<SparseLu<c64>, HelmholtzError> {
-        let mut s = SparseLu::<c64>::new()
-            .with_parallelism(par)
-            .with_probe(None);
-        s.analyse(&self.pattern)?;
-        Ok(s)
+        Ok(SolverBackend::analysed_faer_lu(par, &self.pattern)?)
     }
 
     /// A solver of the configured `backend` (faer's LU by default, MUMPS with
@@ -346,9 +342,7 @@ impl AcousticModel {
         par: Par,
         backend: &SolverBackend,
     ) -> Result<Box<dyn LinearSolver<c64>>, HelmholtzError> {
-        let mut s = backend.complex_solver(par)?;
-        s.analyse(&self.pattern)?;
-        Ok(s)
+        Ok(backend.analysed(par, &self.pattern)?)
     }
 
     /// Solve at `frequency_hz` for the sum of `sources`, reusing `solver`'s

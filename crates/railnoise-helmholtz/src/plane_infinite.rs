@@ -25,7 +25,7 @@
 use std::collections::HashMap;
 
 use railnoise_core::c64;
-use railnoise_fem::{ElementType, MAX_NODES};
+use railnoise_fem::{CellType, MAX_NODES};
 
 use crate::error::HelmholtzError;
 use crate::infinite::{RadialBasis, MAX_RADIAL_ORDER};
@@ -64,7 +64,7 @@ pub struct PlaneInfiniteElements {
     pole: [f64; 2],
     basis: RadialBasis,
     measure: PlaneMeasure,
-    element: ElementType,
+    element: CellType,
     faces: Vec<usize>,
     coords: Vec<[f64; 2]>,
     base_dof: Vec<usize>,
@@ -84,7 +84,7 @@ impl PlaneInfiniteElements {
         pole: [f64; 2],
         order: usize,
         measure: PlaneMeasure,
-        element: ElementType,
+        element: CellType,
         faces: &[usize],
         nodes: &[[f64; 3]],
         node_dof: &[usize],
@@ -95,7 +95,7 @@ impl PlaneInfiniteElements {
             PlaneMeasure::Axisymmetric => 1.0,
         };
         let basis = RadialBasis::new(order, gamma)?;
-        if !matches!(element, ElementType::Line2 | ElementType::Line3) {
+        if !matches!(element, CellType::Line2 | CellType::Line3) {
             return Err(HelmholtzError::OutOfRange {
                 field: format!("plane infinite-element face type {element}"),
                 value: element.n_nodes() as f64,

@@ -23,7 +23,7 @@ use std::time::Instant;
 
 use railnoise_core::{c64, Air};
 use railnoise_fem::{
-    Assembler, Cell, CellKernel, Constraints, ElementType, FeSpace, FeValues, FemError, Laplace,
+    Assembler, Cell, CellKernel, CellType, Constraints, FeSpace, FeValues, FemError, Laplace,
     LinearSolver, Mass, Par, QuadratureRule, SolverBackend, SparseLu, SparseMatrix,
 };
 use railnoise_mesh::profile::{triangulate, TriangulateOptions};
@@ -80,7 +80,7 @@ enum AxiTerm {
 }
 
 impl CellKernel<f64> for Axisymmetric {
-    fn quadrature(&self, element: ElementType) -> Result<QuadratureRule, FemError> {
+    fn quadrature(&self, element: CellType) -> Result<QuadratureRule, FemError> {
         // one degree more for r; the 1/r term is not polynomial near the axis
         QuadratureRule::for_element(
             element,
@@ -297,11 +297,7 @@ impl ReducedModel {
 
     /// A solver with the symbolic analysis of the model's pattern done.
     pub fn analysed_solver(&self, par: Par) -> Result<SparseLu<c64>, HelmholtzError> {
-        let mut s = SparseLu::<c64>::new()
-            .with_parallelism(par)
-            .with_probe(None);
-        s.analyse(self.k.pattern())?;
-        Ok(s)
+        Ok(SolverBackend::analysed_faer_lu(par, self.k.pattern())?)
     }
 
     /// A solver of the configured `backend` (faer's LU by default, MUMPS with
@@ -312,9 +308,7 @@ impl ReducedModel {
         par: Par,
         backend: &SolverBackend,
     ) -> Result<Box<dyn LinearSolver<c64>>, HelmholtzError> {
-        let mut s = backend.complex_solver(par)?;
-        s.analyse(self.k.pattern())?;
-        Ok(s)
+        Ok(backend.analysed(par, self.k.pattern())?)
     }
 
     /// A = K + n²K_n + ikC − k²M into `a` (the model's pattern).

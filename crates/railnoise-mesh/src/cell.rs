@@ -47,7 +47,47 @@ pub enum CellType {
     Wedge15,
 }
 
-/// Every cell type, for tables and tests.
+/// The geometric family of a cell: its reference domain.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Shape {
+    /// Segment [−1, 1].
+    Line,
+    /// Unit triangle.
+    Triangle,
+    /// Square [−1, 1]².
+    Quadrilateral,
+    /// Unit tetrahedron.
+    Tetrahedron,
+    /// Cube [−1, 1]³.
+    Hexahedron,
+    /// Unit triangle × [−1, 1] (a prism).
+    Wedge,
+}
+
+impl Shape {
+    /// Topological dimension.
+    pub fn dim(self) -> usize {
+        match self {
+            Shape::Line => 1,
+            Shape::Triangle | Shape::Quadrilateral => 2,
+            _ => 3,
+        }
+    }
+
+    /// Measure (length, area, volume) of the reference domain.
+    pub fn reference_measure(self) -> f64 {
+        match self {
+            Shape::Line => 2.0,
+            Shape::Triangle => 0.5,
+            Shape::Quadrilateral => 4.0,
+            Shape::Tetrahedron => 1.0 / 6.0,
+            Shape::Hexahedron => 8.0,
+            Shape::Wedge => 1.0,
+        }
+    }
+}
+
+/// Every cell type, for tables and tests (also [`CellType::ALL`]).
 pub const ALL_CELL_TYPES: [CellType; 14] = [
     CellType::Line2,
     CellType::Line3,
@@ -116,7 +156,93 @@ const TRI_FACES: &[&[usize]] = &[&[0, 1], &[1, 2], &[2, 0]];
 const QUAD_FACES: &[&[usize]] = &[&[0, 1], &[1, 2], &[2, 3], &[3, 0]];
 const LINE_FACES: &[&[usize]] = &[&[0], &[1]];
 
+// Reference node coordinates. The quadratic tables extend the linear ones (corners
+// first), so a linear type is a prefix of its quadratic one: mid-edge node
+// `n_corners + e` is the middle of edge `e`, then (hex27) the face centres in the
+// order of `HEX_FACES`, then the centre.
+const LINE3: [[f64; 3]; 3] = [[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]];
+const TRI6: [[f64; 3]; 6] = [
+    [0.0, 0.0, 0.0],
+    [1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.5, 0.0, 0.0],
+    [0.5, 0.5, 0.0],
+    [0.0, 0.5, 0.0],
+];
+const QUAD9: [[f64; 3]; 9] = [
+    [-1.0, -1.0, 0.0],
+    [1.0, -1.0, 0.0],
+    [1.0, 1.0, 0.0],
+    [-1.0, 1.0, 0.0],
+    [0.0, -1.0, 0.0],
+    [1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [-1.0, 0.0, 0.0],
+    [0.0, 0.0, 0.0],
+];
+const TET10: [[f64; 3]; 10] = [
+    [0.0, 0.0, 0.0],
+    [1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, 0.0, 1.0],
+    [0.5, 0.0, 0.0],
+    [0.5, 0.5, 0.0],
+    [0.0, 0.5, 0.0],
+    [0.0, 0.0, 0.5],
+    [0.5, 0.0, 0.5],
+    [0.0, 0.5, 0.5],
+];
+const HEX27: [[f64; 3]; 27] = [
+    [-1.0, -1.0, -1.0],
+    [1.0, -1.0, -1.0],
+    [1.0, 1.0, -1.0],
+    [-1.0, 1.0, -1.0],
+    [-1.0, -1.0, 1.0],
+    [1.0, -1.0, 1.0],
+    [1.0, 1.0, 1.0],
+    [-1.0, 1.0, 1.0],
+    [0.0, -1.0, -1.0],
+    [1.0, 0.0, -1.0],
+    [0.0, 1.0, -1.0],
+    [-1.0, 0.0, -1.0],
+    [0.0, -1.0, 1.0],
+    [1.0, 0.0, 1.0],
+    [0.0, 1.0, 1.0],
+    [-1.0, 0.0, 1.0],
+    [-1.0, -1.0, 0.0],
+    [1.0, -1.0, 0.0],
+    [1.0, 1.0, 0.0],
+    [-1.0, 1.0, 0.0],
+    [-1.0, 0.0, 0.0],
+    [1.0, 0.0, 0.0],
+    [0.0, -1.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, 0.0, -1.0],
+    [0.0, 0.0, 1.0],
+    [0.0, 0.0, 0.0],
+];
+const WEDGE15: [[f64; 3]; 15] = [
+    [0.0, 0.0, -1.0],
+    [1.0, 0.0, -1.0],
+    [0.0, 1.0, -1.0],
+    [0.0, 0.0, 1.0],
+    [1.0, 0.0, 1.0],
+    [0.0, 1.0, 1.0],
+    [0.5, 0.0, -1.0],
+    [0.5, 0.5, -1.0],
+    [0.0, 0.5, -1.0],
+    [0.5, 0.0, 1.0],
+    [0.5, 0.5, 1.0],
+    [0.0, 0.5, 1.0],
+    [0.0, 0.0, 0.0],
+    [1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+];
+
 impl CellType {
+    /// Every cell type, for tables and tests.
+    pub const ALL: [CellType; 14] = ALL_CELL_TYPES;
+
     /// Nodes per cell.
     pub fn n_nodes(self) -> usize {
         use CellType::*;
@@ -172,6 +298,19 @@ impl CellType {
             Tet4 | Tet10 => Tet4,
             Hex8 | Hex20 | Hex27 => Hex8,
             Wedge6 | Wedge15 => Wedge6,
+        }
+    }
+
+    /// The geometric family (reference domain).
+    pub fn shape(self) -> Shape {
+        use CellType::*;
+        match self.linear() {
+            Line2 => Shape::Line,
+            Tri3 => Shape::Triangle,
+            Quad4 => Shape::Quadrilateral,
+            Tet4 => Shape::Tetrahedron,
+            Hex8 => Shape::Hexahedron,
+            _ => Shape::Wedge,
         }
     }
 
@@ -281,7 +420,13 @@ impl CellType {
         }
     }
 
-    /// The cell type of face `f` (same order as this cell).
+    /// Number of faces (edges of 2-D cells, end points of lines).
+    pub fn n_faces(self) -> usize {
+        self.face_corners().len()
+    }
+
+    /// The cell type of face `f` (same order as this cell), or `None` for the end
+    /// points of a line or an out-of-range index.
     pub fn face_type(self, f: usize) -> Option<CellType> {
         use CellType::*;
         let corners = self.face_corners().get(f)?.len();
@@ -305,11 +450,11 @@ impl CellType {
     }
 
     /// Local node indices of face `f` in the face type's own ordering
-    /// (corners, mid-edges, centre), outward-oriented.
-    pub fn face_nodes(self, f: usize) -> Vec<usize> {
-        let Some(corners) = self.face_corners().get(f) else {
-            return Vec::new();
-        };
+    /// (corners, mid-edges, centre), outward-oriented; `None` if `f` is out of
+    /// range or the cell is a line.
+    pub fn face_nodes(self, f: usize) -> Option<Vec<usize>> {
+        self.face_type(f)?;
+        let corners = self.face_corners().get(f)?;
         let mut out: Vec<usize> = corners.to_vec();
         if self.order() == 2 && self.dim() >= 2 {
             let nc = self.n_corners();
@@ -330,64 +475,28 @@ impl CellType {
                 out.push(20 + f);
             }
         }
-        out
+        Some(out)
     }
 
     /// Reference coordinates of the nodes (unused components are 0).
-    pub fn reference_nodes(self) -> Vec<[f64; 3]> {
+    pub fn reference_nodes(self) -> &'static [[f64; 3]] {
         use CellType::*;
-        let corners: &[[f64; 3]] = match self.linear() {
-            Line2 => &[[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]],
-            Tri3 => &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
-            Quad4 => &[
-                [-1.0, -1.0, 0.0],
-                [1.0, -1.0, 0.0],
-                [1.0, 1.0, 0.0],
-                [-1.0, 1.0, 0.0],
-            ],
-            Tet4 => &[
-                [0.0, 0.0, 0.0],
-                [1.0, 0.0, 0.0],
-                [0.0, 1.0, 0.0],
-                [0.0, 0.0, 1.0],
-            ],
-            Hex8 => &[
-                [-1.0, -1.0, -1.0],
-                [1.0, -1.0, -1.0],
-                [1.0, 1.0, -1.0],
-                [-1.0, 1.0, -1.0],
-                [-1.0, -1.0, 1.0],
-                [1.0, -1.0, 1.0],
-                [1.0, 1.0, 1.0],
-                [-1.0, 1.0, 1.0],
-            ],
-            _ => &[
-                [0.0, 0.0, -1.0],
-                [1.0, 0.0, -1.0],
-                [0.0, 1.0, -1.0],
-                [0.0, 0.0, 1.0],
-                [1.0, 0.0, 1.0],
-                [0.0, 1.0, 1.0],
-            ],
-        };
-        let mut out = corners.to_vec();
-        if self.order() == 2 {
-            for &[a, b] in self.edges() {
-                out.push(mid(&[corners[a], corners[b]]));
-            }
-        }
         match self {
-            Quad9 => out.push([0.0; 3]),
-            Hex27 => {
-                for face in HEX_FACES {
-                    let pts: Vec<[f64; 3]> = face.iter().map(|&i| corners[i]).collect();
-                    out.push(mid(&pts));
-                }
-                out.push([0.0; 3]);
-            }
-            _ => {}
+            Line2 => &LINE3[..2],
+            Line3 => &LINE3,
+            Tri3 => &TRI6[..3],
+            Tri6 => &TRI6,
+            Quad4 => &QUAD9[..4],
+            Quad8 => &QUAD9[..8],
+            Quad9 => &QUAD9,
+            Tet4 => &TET10[..4],
+            Tet10 => &TET10,
+            Hex8 => &HEX27[..8],
+            Hex20 => &HEX27[..20],
+            Hex27 => &HEX27,
+            Wedge6 => &WEDGE15[..6],
+            Wedge15 => &WEDGE15,
         }
-        out
     }
 
     /// Permutation from this crate's ordering to VTK's: VTK node `i` is our node `p[i]`.
@@ -415,17 +524,6 @@ impl CellType {
             _ => None,
         }
     }
-}
-
-fn mid(points: &[[f64; 3]]) -> [f64; 3] {
-    let n = points.len() as f64;
-    let mut m = [0.0; 3];
-    for p in points {
-        for k in 0..3 {
-            m[k] += p[k] / n;
-        }
-    }
-    m
 }
 
 impl std::fmt::Display for CellType {

@@ -33,8 +33,10 @@
 //! Gmsh's orientation (the triangle (0,1,2) turns counter-clockwise seen from (3,4,5)),
 //! since VTK's linear wedge is the mirror image of every other format's.
 //! Reference coordinates: [−1, 1]^d for lines, quads and hexes; the unit simplex for
-//! triangles and tetrahedra; unit triangle × [−1, 1] for wedges. [`shape`] has the
-//! geometric shape functions, Jacobians and quadrature.
+//! triangles and tetrahedra; unit triangle × [−1, 1] for wedges ([`Shape`]). [`shape`] has
+//! the Lagrange basis ([`CellType::shape_functions`]), Jacobians and quadrature; railnoise-fem
+//! uses `CellType` as its element catalogue and this basis for the solution, so there is one
+//! reference element and one basis in the workspace.
 //!
 //! ## Validation
 //!
@@ -146,7 +148,7 @@ pub mod surface;
 pub mod track;
 mod vtu;
 
-pub use cell::{CellType, ALL_CELL_TYPES};
+pub use cell::{CellType, Shape, ALL_CELL_TYPES};
 pub use error::MeshError;
 pub use generate::{
     box_mesh, cylindrical_shell, quarter_cylinder_ogrid, spherical_shell, structured_block, Axis,

@@ -348,8 +348,7 @@ fn clamp(ct: CellType, xi: &mut [f64; 3]) {
 fn invert(ct: CellType, coords: &[[f64; 3]], p: [f64; 3], project: bool) -> ([f64; 3], [f64; 3]) {
     let d = ct.dim();
     let mut xi = shape::reference_centre(ct);
-    let refs = ct.reference_nodes();
-    let (mut x, mut j) = shape::map_and_jacobian(ct, &refs, coords, xi);
+    let (mut x, mut j) = shape::map_and_jacobian(ct, coords, xi);
     for _ in 0..30 {
         let r = shape::sub(p, x);
         // normal equations (JᵀJ) δ = Jᵀ r, d ≤ 3
@@ -377,7 +376,7 @@ fn invert(ct: CellType, coords: &[[f64; 3]], p: [f64; 3], project: bool) -> ([f6
         }
         let step: f64 = (0..d).map(|k| (next[k] - xi[k]).abs()).fold(0.0, f64::max);
         xi = next;
-        (x, j) = shape::map_and_jacobian(ct, &refs, coords, xi);
+        (x, j) = shape::map_and_jacobian(ct, coords, xi);
         if step < 1e-13 {
             break;
         }

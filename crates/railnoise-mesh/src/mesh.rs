@@ -657,7 +657,7 @@ pub(crate) fn min_jacobian(
     coords: &[[f64; 3]],
     plane_normal: Option<[f64; 3]>,
 ) -> f64 {
-    let mut pts = ct.reference_nodes();
+    let mut pts = ct.reference_nodes().to_vec();
     pts.push(shape::reference_centre(ct));
     let centre_normal = if ct.dim() == 2 {
         let j = shape::jacobian(ct, coords, shape::reference_centre(ct));

@@ -1,7 +1,8 @@
-//! Geometric shape functions, Jacobians and quadrature of every [`CellType`].
+//! Shape functions, Jacobians and quadrature of every [`CellType`].
 //!
-//! These describe the *geometry* of a cell (isoparametric mapping from the
-//! reference cell of [`crate::cell`]); the FE crate owns the solution bases.
+//! The Lagrange basis here ([`CellType::shape_functions`]) is the one basis of the
+//! workspace: it maps the geometry (isoparametric mapping from the reference cell
+//! of [`crate::cell`]) and, in railnoise-fem, carries the solution.
 
 use crate::cell::CellType;
 
@@ -35,184 +36,206 @@ fn lagrange2(x: f64, node: f64) -> (f64, f64) {
     }
 }
 
-/// Evaluate the shape functions of `ct` at local coordinates `xi`.
-pub fn shape(ct: CellType, xi: [f64; 3]) -> ShapeValues {
-    shape_with(ct, &ct.reference_nodes(), xi)
-}
-
-/// [`shape`] with the reference nodes `refs = ct.reference_nodes()` computed once by the
-/// caller (Newton loops evaluate many points of one cell type).
-pub fn shape_with(ct: CellType, refs: &[[f64; 3]], xi: [f64; 3]) -> ShapeValues {
-    use CellType::*;
-    let mut s = ShapeValues {
-        n: ct.n_nodes(),
-        values: [0.0; MAX_NODES],
-        gradients: [[0.0; 3]; MAX_NODES],
-    };
-    match ct {
-        Line2 | Quad4 | Hex8 | Line3 | Quad9 | Hex27 => {
-            let d = ct.dim();
-            let quad = ct.order() == 2;
-            for (i, node) in refs.iter().enumerate() {
-                let mut v = [1.0; 3];
-                let mut g = [0.0; 3];
-                for k in 0..d {
-                    let (vk, gk) = if quad {
-                        lagrange2(xi[k], node[k])
-                    } else {
-                        lagrange1(xi[k], node[k])
-                    };
-                    v[k] = vk;
-                    g[k] = gk;
-                }
-                let prod: f64 = v[..d].iter().product();
-                s.values[i] = prod;
-                for k in 0..d {
-                    let mut p = g[k];
-                    for m in 0..d {
-                        if m != k {
-                            p *= v[m];
-                        }
-                    }
-                    s.gradients[i][k] = p;
-                }
-            }
-        }
-        Quad8 => {
-            let (x, y) = (xi[0], xi[1]);
-            for (i, n) in refs.iter().enumerate() {
-                let (a, b) = (n[0], n[1]);
-                if i < 4 {
-                    let (p, q) = (1.0 + a * x, 1.0 + b * y);
-                    let r = a * x + b * y - 1.0;
-                    s.values[i] = p * q * r / 4.0;
-                    s.gradients[i][0] = (a * q * r + p * q * a) / 4.0;
-                    s.gradients[i][1] = (p * b * r + p * q * b) / 4.0;
-                } else if a == 0.0 {
-                    s.values[i] = (1.0 - x * x) * (1.0 + b * y) / 2.0;
-                    s.gradients[i][0] = -x * (1.0 + b * y);
-                    s.gradients[i][1] = (1.0 - x * x) * b / 2.0;
-                } else {
-                    s.values[i] = (1.0 + a * x) * (1.0 - y * y) / 2.0;
-                    s.gradients[i][0] = a * (1.0 - y * y) / 2.0;
-                    s.gradients[i][1] = -(1.0 + a * x) * y;
-                }
-            }
-        }
-        Hex20 => {
-            let (x, y, z) = (xi[0], xi[1], xi[2]);
-            for (i, n) in refs.iter().enumerate() {
-                let (a, b, c) = (n[0], n[1], n[2]);
-                if i < 8 {
-                    let (p, q, r) = (1.0 + a * x, 1.0 + b * y, 1.0 + c * z);
-                    let t = a * x + b * y + c * z - 2.0;
-                    s.values[i] = p * q * r * t / 8.0;
-                    s.gradients[i][0] = a * q * r * (t + p) / 8.0;
-                    s.gradients[i][1] = b * p * r * (t + q) / 8.0;
-                    s.gradients[i][2] = c * p * q * (t + r) / 8.0;
-                } else {
-                    // one of a, b, c is zero: that direction is quadratic
-                    let coords = [x, y, z];
-                    let nn = [a, b, c];
-                    let zero = (0..3).find(|&k| nn[k] == 0.0).unwrap_or(0);
-                    let mut f = [0.0; 3];
-                    let mut df = [0.0; 3];
-                    for k in 0..3 {
-                        if k == zero {
-                            f[k] = 1.0 - coords[k] * coords[k];
-                            df[k] = -2.0 * coords[k];
+/// The Lagrange basis of every cell type: the geometry's shape functions here and
+/// the FE crate's solution basis (isoparametric elements) are the same functions.
+impl CellType {
+    /// The shape functions N_i(ξ) into `n[..n_nodes()]` and their reference
+    /// gradients ∂N_i/∂ξ_k into `dn[..n_nodes()]` (components beyond `dim()` are 0).
+    /// Both slices need at least `n_nodes()` entries.
+    pub fn shape_functions(self, xi: [f64; 3], n: &mut [f64], dn: &mut [[f64; 3]]) {
+        use CellType::*;
+        let refs = self.reference_nodes();
+        let nn = refs.len();
+        n[..nn].iter_mut().for_each(|v| *v = 0.0);
+        dn[..nn].iter_mut().for_each(|g| *g = [0.0; 3]);
+        match self {
+            Line2 | Quad4 | Hex8 | Line3 | Quad9 | Hex27 => {
+                let d = self.dim();
+                let quad = self.order() == 2;
+                for (i, node) in refs.iter().enumerate() {
+                    let mut v = [1.0; 3];
+                    let mut g = [0.0; 3];
+                    for k in 0..d {
+                        let (vk, gk) = if quad {
+                            lagrange2(xi[k], node[k])
                         } else {
-                            f[k] = 1.0 + nn[k] * coords[k];
-                            df[k] = nn[k];
+                            lagrange1(xi[k], node[k])
+                        };
+                        v[k] = vk;
+                        g[k] = gk;
+                    }
+                    let prod: f64 = v[..d].iter().product();
+                    n[i] = prod;
+                    for k in 0..d {
+                        let mut p = g[k];
+                        for m in 0..d {
+                            if m != k {
+                                p *= v[m];
+                            }
+                        }
+                        dn[i][k] = p;
+                    }
+                }
+            }
+            Quad8 => {
+                let (x, y) = (xi[0], xi[1]);
+                for (i, r) in refs.iter().enumerate() {
+                    let (a, b) = (r[0], r[1]);
+                    if i < 4 {
+                        let (p, q) = (1.0 + a * x, 1.0 + b * y);
+                        let r = a * x + b * y - 1.0;
+                        n[i] = p * q * r / 4.0;
+                        dn[i][0] = (a * q * r + p * q * a) / 4.0;
+                        dn[i][1] = (p * b * r + p * q * b) / 4.0;
+                    } else if a == 0.0 {
+                        n[i] = (1.0 - x * x) * (1.0 + b * y) / 2.0;
+                        dn[i][0] = -x * (1.0 + b * y);
+                        dn[i][1] = (1.0 - x * x) * b / 2.0;
+                    } else {
+                        n[i] = (1.0 + a * x) * (1.0 - y * y) / 2.0;
+                        dn[i][0] = a * (1.0 - y * y) / 2.0;
+                        dn[i][1] = -(1.0 + a * x) * y;
+                    }
+                }
+            }
+            Hex20 => {
+                let (x, y, z) = (xi[0], xi[1], xi[2]);
+                for (i, r) in refs.iter().enumerate() {
+                    let (a, b, c) = (r[0], r[1], r[2]);
+                    if i < 8 {
+                        let (p, q, r) = (1.0 + a * x, 1.0 + b * y, 1.0 + c * z);
+                        let t = a * x + b * y + c * z - 2.0;
+                        n[i] = p * q * r * t / 8.0;
+                        dn[i][0] = a * q * r * (t + p) / 8.0;
+                        dn[i][1] = b * p * r * (t + q) / 8.0;
+                        dn[i][2] = c * p * q * (t + r) / 8.0;
+                    } else {
+                        // one of a, b, c is zero: that direction is quadratic
+                        let coords = [x, y, z];
+                        let nn = [a, b, c];
+                        let zero = (0..3).find(|&k| nn[k] == 0.0).unwrap_or(0);
+                        let mut f = [0.0; 3];
+                        let mut df = [0.0; 3];
+                        for k in 0..3 {
+                            if k == zero {
+                                f[k] = 1.0 - coords[k] * coords[k];
+                                df[k] = -2.0 * coords[k];
+                            } else {
+                                f[k] = 1.0 + nn[k] * coords[k];
+                                df[k] = nn[k];
+                            }
+                        }
+                        n[i] = f[0] * f[1] * f[2] / 4.0;
+                        dn[i][0] = df[0] * f[1] * f[2] / 4.0;
+                        dn[i][1] = f[0] * df[1] * f[2] / 4.0;
+                        dn[i][2] = f[0] * f[1] * df[2] / 4.0;
+                    }
+                }
+            }
+            Tri3 | Tri6 | Tet4 | Tet10 => {
+                let d = self.dim();
+                // barycentric coordinates L0 = 1 − Σξ, L_k = ξ_{k−1}
+                let mut l = [0.0; 4];
+                let mut dl = [[0.0; 3]; 4];
+                l[0] = 1.0 - xi[..d].iter().sum::<f64>();
+                for k in 0..d {
+                    dl[0][k] = -1.0;
+                    l[k + 1] = xi[k];
+                    dl[k + 1][k] = 1.0;
+                }
+                let nc = d + 1;
+                if self.order() == 1 {
+                    n[..nc].copy_from_slice(&l[..nc]);
+                    dn[..nc].copy_from_slice(&dl[..nc]);
+                } else {
+                    for i in 0..nc {
+                        n[i] = l[i] * (2.0 * l[i] - 1.0);
+                        for k in 0..3 {
+                            dn[i][k] = (4.0 * l[i] - 1.0) * dl[i][k];
                         }
                     }
-                    s.values[i] = f[0] * f[1] * f[2] / 4.0;
-                    s.gradients[i][0] = df[0] * f[1] * f[2] / 4.0;
-                    s.gradients[i][1] = f[0] * df[1] * f[2] / 4.0;
-                    s.gradients[i][2] = f[0] * f[1] * df[2] / 4.0;
-                }
-            }
-        }
-        Tri3 | Tri6 | Tet4 | Tet10 => {
-            let d = ct.dim();
-            // barycentric coordinates L0 = 1 − Σξ, L_k = ξ_{k−1}
-            let mut l = [0.0; 4];
-            let mut dl = [[0.0; 3]; 4];
-            l[0] = 1.0 - xi[..d].iter().sum::<f64>();
-            for k in 0..d {
-                dl[0][k] = -1.0;
-                l[k + 1] = xi[k];
-                dl[k + 1][k] = 1.0;
-            }
-            let nc = d + 1;
-            if ct.order() == 1 {
-                s.values[..nc].copy_from_slice(&l[..nc]);
-                s.gradients[..nc].copy_from_slice(&dl[..nc]);
-            } else {
-                for i in 0..nc {
-                    s.values[i] = l[i] * (2.0 * l[i] - 1.0);
-                    for k in 0..3 {
-                        s.gradients[i][k] = (4.0 * l[i] - 1.0) * dl[i][k];
-                    }
-                }
-                for (e, &[a, b]) in ct.edges().iter().enumerate() {
-                    s.values[nc + e] = 4.0 * l[a] * l[b];
-                    for k in 0..3 {
-                        s.gradients[nc + e][k] = 4.0 * (dl[a][k] * l[b] + l[a] * dl[b][k]);
+                    for (e, &[a, b]) in self.edges().iter().enumerate() {
+                        n[nc + e] = 4.0 * l[a] * l[b];
+                        for k in 0..3 {
+                            dn[nc + e][k] = 4.0 * (dl[a][k] * l[b] + l[a] * dl[b][k]);
+                        }
                     }
                 }
             }
-        }
-        Wedge6 | Wedge15 => {
-            let (r, ss, t) = (xi[0], xi[1], xi[2]);
-            let l = [1.0 - r - ss, r, ss];
-            let dl = [[-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]];
-            if ct == Wedge6 {
-                for i in 0..6 {
-                    let (tri, c) = (i % 3, if i < 3 { -1.0 } else { 1.0 });
-                    let h = (1.0 + c * t) / 2.0;
-                    s.values[i] = l[tri] * h;
-                    s.gradients[i] = [dl[tri][0] * h, dl[tri][1] * h, l[tri] * c / 2.0];
-                }
-            } else {
-                for i in 0..6 {
-                    let (a, c) = (i % 3, if i < 3 { -1.0 } else { 1.0 });
-                    let la = l[a];
-                    // N = L(2L−1)(1+ct)/2 − L(1−t²)/2
-                    let h = (1.0 + c * t) / 2.0;
-                    let q = (1.0 - t * t) / 2.0;
-                    s.values[i] = la * (2.0 * la - 1.0) * h - la * q;
-                    let dldl = (4.0 * la - 1.0) * h - q;
-                    s.gradients[i] = [
-                        dldl * dl[a][0],
-                        dldl * dl[a][1],
-                        la * (2.0 * la - 1.0) * c / 2.0 + la * t,
-                    ];
-                }
-                for (e, &[a, b]) in ct.edges().iter().enumerate() {
-                    let i = 6 + e;
-                    if e < 6 {
-                        // triangle mid-edge in the bottom (e < 3) or top plane
-                        let (ta, tb) = (a % 3, b % 3);
-                        let c = if e < 3 { -1.0 } else { 1.0 };
-                        let h = 1.0 + c * t;
-                        let p = 2.0 * l[ta] * l[tb];
-                        s.values[i] = p * h;
-                        s.gradients[i] = [
-                            2.0 * (dl[ta][0] * l[tb] + l[ta] * dl[tb][0]) * h,
-                            2.0 * (dl[ta][1] * l[tb] + l[ta] * dl[tb][1]) * h,
-                            p * c,
+            Wedge6 | Wedge15 => {
+                let (r, ss, t) = (xi[0], xi[1], xi[2]);
+                let l = [1.0 - r - ss, r, ss];
+                let dl = [[-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]];
+                if self == Wedge6 {
+                    for i in 0..6 {
+                        let (tri, c) = (i % 3, if i < 3 { -1.0 } else { 1.0 });
+                        let h = (1.0 + c * t) / 2.0;
+                        n[i] = l[tri] * h;
+                        dn[i] = [dl[tri][0] * h, dl[tri][1] * h, l[tri] * c / 2.0];
+                    }
+                } else {
+                    for i in 0..6 {
+                        let (a, c) = (i % 3, if i < 3 { -1.0 } else { 1.0 });
+                        let la = l[a];
+                        // N = L(2L−1)(1+ct)/2 − L(1−t²)/2
+                        let h = (1.0 + c * t) / 2.0;
+                        let q = (1.0 - t * t) / 2.0;
+                        n[i] = la * (2.0 * la - 1.0) * h - la * q;
+                        let dldl = (4.0 * la - 1.0) * h - q;
+                        dn[i] = [
+                            dldl * dl[a][0],
+                            dldl * dl[a][1],
+                            la * (2.0 * la - 1.0) * c / 2.0 + la * t,
                         ];
-                    } else {
-                        let ta = a % 3;
-                        let q = 1.0 - t * t;
-                        s.values[i] = l[ta] * q;
-                        s.gradients[i] = [dl[ta][0] * q, dl[ta][1] * q, -2.0 * t * l[ta]];
+                    }
+                    for (e, &[a, b]) in self.edges().iter().enumerate() {
+                        let i = 6 + e;
+                        if e < 6 {
+                            // triangle mid-edge in the bottom (e < 3) or top plane
+                            let (ta, tb) = (a % 3, b % 3);
+                            let c = if e < 3 { -1.0 } else { 1.0 };
+                            let h = 1.0 + c * t;
+                            let p = 2.0 * l[ta] * l[tb];
+                            n[i] = p * h;
+                            dn[i] = [
+                                2.0 * (dl[ta][0] * l[tb] + l[ta] * dl[tb][0]) * h,
+                                2.0 * (dl[ta][1] * l[tb] + l[ta] * dl[tb][1]) * h,
+                                p * c,
+                            ];
+                        } else {
+                            let ta = a % 3;
+                            let q = 1.0 - t * t;
+                            n[i] = l[ta] * q;
+                            dn[i] = [dl[ta][0] * q, dl[ta][1] * q, -2.0 * t * l[ta]];
+                        }
                     }
                 }
             }
         }
     }
+
+    /// The shape functions N_i(ξ) into `n` (`n.len() >= n_nodes()`).
+    pub fn shape_values(self, xi: [f64; 3], n: &mut [f64]) {
+        let mut dn = [[0.0; 3]; MAX_NODES];
+        self.shape_functions(xi, n, &mut dn);
+    }
+
+    /// The reference gradients ∂N_i/∂ξ_k at `xi` into `dn`
+    /// (`dn.len() >= n_nodes()`; components beyond `dim()` are 0).
+    pub fn shape_gradients(self, xi: [f64; 3], dn: &mut [[f64; 3]]) {
+        let mut n = [0.0; MAX_NODES];
+        self.shape_functions(xi, &mut n, dn);
+    }
+}
+
+/// Evaluate the shape functions of `ct` at local coordinates `xi`.
+pub fn shape(ct: CellType, xi: [f64; 3]) -> ShapeValues {
+    let mut s = ShapeValues {
+        n: ct.n_nodes(),
+        values: [0.0; MAX_NODES],
+        gradients: [[0.0; 3]; MAX_NODES],
+    };
+    ct.shape_functions(xi, &mut s.values, &mut s.gradients);
     s
 }
 
@@ -228,15 +251,13 @@ pub fn map_point(ct: CellType, coords: &[[f64; 3]], xi: [f64; 3]) -> [f64; 3] {
     x
 }
 
-/// x(ξ) and the Jacobian columns ∂x/∂ξ_k (k < dim) from one shape evaluation; `refs` is
-/// `ct.reference_nodes()`.
+/// x(ξ) and the Jacobian columns ∂x/∂ξ_k (k < dim) from one shape evaluation.
 pub fn map_and_jacobian(
     ct: CellType,
-    refs: &[[f64; 3]],
     coords: &[[f64; 3]],
     xi: [f64; 3],
 ) -> ([f64; 3], [[f64; 3]; 3]) {
-    let s = shape_with(ct, refs, xi);
+    let s = shape(ct, xi);
     let mut x = [0.0; 3];
     let mut j = [[0.0; 3]; 3];
     for i in 0..s.n.min(coords.len()) {

@@ -58,7 +58,7 @@ fn make_face(
 ) -> Option<BoundaryFace> {
     let &(region, ct, start) = cell_of.get(cell)?;
     let block_nodes = cell_nodes(mesh, region, start, ct)?;
-    let local = ct.face_nodes(f);
+    let local = ct.face_nodes(f)?;
     Some(BoundaryFace {
         cell,
         region,

@@ -66,7 +66,7 @@ fn reference_cells_have_the_right_measure_and_positive_orientation() {
     };
     for ct in ALL_CELL_TYPES {
         let refs = ct.reference_nodes();
-        assert_abs_diff_eq!(cell_measure(ct, &refs), expected(ct), epsilon = 1e-12);
+        assert_abs_diff_eq!(cell_measure(ct, refs), expected(ct), epsilon = 1e-12);
         let w: f64 = quadrature(ct, 3).iter().map(|q| q.1).sum();
         assert_abs_diff_eq!(w, expected(ct), epsilon = 1e-12);
     }
@@ -76,9 +76,9 @@ fn reference_cells_have_the_right_measure_and_positive_orientation() {
 fn faces_point_outward_and_match_their_type() {
     for ct in ALL_CELL_TYPES.into_iter().filter(|c| c.dim() == 3) {
         let refs = ct.reference_nodes();
-        let centre = map_point(ct, &refs, shape::reference_centre(ct));
+        let centre = map_point(ct, refs, shape::reference_centre(ct));
         for f in 0..ct.face_corners().len() {
-            let nodes = ct.face_nodes(f);
+            let nodes = ct.face_nodes(f).unwrap();
             let ft = ct.face_type(f).unwrap();
             assert_eq!(nodes.len(), ft.n_nodes(), "{ct} face {f}");
             let fc: Vec<[f64; 3]> = nodes.iter().map(|&i| refs[i]).collect();

@@ -11,7 +11,7 @@
 //! is a z-bending mode when more than 70 % of its kinetic energy is in `u_z`.
 //! Theory: [`TimoshenkoBeam::rectangular`] (Cowper's κ).
 
-use railnoise_fem::{ElementType, FeSpace};
+use railnoise_fem::{CellType, FeSpace};
 use serde::Serialize;
 
 use crate::eigen::{lowest_modes, LanczosOptions};
@@ -71,9 +71,7 @@ pub fn box_space(
         }
     }
     let mut space = FeSpace::new(nodes, 3).map_err(fem)?;
-    space
-        .add_cells(region, ElementType::Hex8, conn)
-        .map_err(fem)?;
+    space.add_cells(region, CellType::Hex8, conn).map_err(fem)?;
     if quadratic {
         space = space.to_quadratic(false).map_err(fem)?;
     }

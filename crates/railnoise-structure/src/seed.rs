@@ -16,7 +16,7 @@
 //!   unsprung mass; no primary suspension (its resonance is a few Hz).
 
 use railnoise_core::c64;
-use railnoise_fem::{ElementType, FeSpace};
+use railnoise_fem::FeSpace;
 use railnoise_mesh::{CellType, Mesh};
 
 use crate::eigen::{lowest_modes, LanczosOptions, Mode};
@@ -34,20 +34,14 @@ fn mesh_err(e: railnoise_mesh::MeshError) -> StructureError {
     StructureError::Fem(format!("mesh: {e}"))
 }
 
-fn element_of(ct: CellType) -> Result<ElementType, StructureError> {
-    Ok(match ct {
-        CellType::Hex8 => ElementType::Hex8,
-        CellType::Wedge6 => ElementType::Wedge6,
-        CellType::Tet4 => ElementType::Tet4,
-        CellType::Quad4 => ElementType::Quad4,
-        CellType::Tri3 => ElementType::Tri3,
-        other => {
-            return Err(StructureError::Fem(format!(
-                "cell type {} not accepted here: give linear cells, the structure elevates them",
-                other.name()
-            )))
-        }
-    })
+fn element_of(ct: CellType) -> Result<CellType, StructureError> {
+    if ct.order() == 1 && ct.dim() >= 2 {
+        return Ok(ct);
+    }
+    Err(StructureError::Fem(format!(
+        "cell type {} not accepted here: give linear cells, the structure elevates them",
+        ct.name()
+    )))
 }
 
 /// A fem space (3 components) from a linear mesh: its regions and face sets,
@@ -1049,7 +1043,7 @@ pub(crate) fn face_normal_velocities(
     let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * frequency_hz);
     let mut out = Vec::new();
     for fb in space.face_set(set).map_err(fem)? {
-        let nv = fb.element().n_vertices();
+        let nv = fb.element().n_corners();
         for k in 0..fb.len() {
             let nodes = fb.nodes(k);
             let p: Vec<[f64; 3]> = nodes[..nv].iter().map(|&n| space.nodes()[n]).collect();

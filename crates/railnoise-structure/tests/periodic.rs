@@ -268,7 +268,7 @@ fn end_faces_that_do_not_match_are_an_error() {
         .flat_map(|e| (0..8).map(move |k| 4 * e + k))
         .collect();
     space
-        .add_cells("bar", railnoise_fem::ElementType::Hex8, conn)
+        .add_cells("bar", railnoise_fem::CellType::Hex8, conn)
         .unwrap();
     let steel = ElasticMaterial::new("bar", 2.1e11, 0.3, 7850.0, 0.0).unwrap();
     let model = StructuralModel::new(space, vec![("bar".into(), steel)]).unwrap();

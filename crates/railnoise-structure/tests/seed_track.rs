@@ -205,7 +205,7 @@ fn fastener_springs_keep_the_pad_total_and_reject_what_the_footprint_cannot_host
 fn face_nodes(s: &SeedStructure, set: &str, c: [f64; 3]) -> Vec<usize> {
     let space = &s.model.space;
     for fb in space.face_set(set).unwrap() {
-        let nv = fb.element().n_vertices();
+        let nv = fb.element().n_corners();
         for k in 0..fb.len() {
             let nodes = fb.nodes(k);
             let mut m = [0.0; 3];

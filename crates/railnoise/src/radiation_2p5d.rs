@@ -431,7 +431,7 @@ pub fn face_profiles_by(
         for f in 0..fb.len() {
             let nodes = fb.nodes(f);
             // face_normal_velocities skips faces of zero area: match by centroid
-            let nv = fb.element().n_vertices();
+            let nv = fb.element().n_corners();
             let mut c = [0.0; 3];
             for &n in &nodes[..nv] {
                 let p = space.nodes()[n];
@@ -535,9 +535,9 @@ fn component_load(profiles: Vec<FaceProfile>, edges: &[WallEdge]) -> ComponentLo
         };
         kept += e2;
         let et = if ed.dofs.len() == 3 {
-            railnoise_fem::ElementType::Line3
+            railnoise_fem::CellType::Line3
         } else {
-            railnoise_fem::ElementType::Line2
+            railnoise_fem::CellType::Line2
         };
         let mut n = [0.0; MAX_NODES];
         et.shape_values([2.0 * best.2 - 1.0, 0.0, 0.0], &mut n[..ed.dofs.len()]);

@@ -276,9 +276,9 @@ pub fn wheel_pressure_from(
         };
         kept += e2;
         let et = if ed.dofs.len() == 3 {
-            railnoise_fem::ElementType::Line3
+            railnoise_fem::CellType::Line3
         } else {
-            railnoise_fem::ElementType::Line2
+            railnoise_fem::CellType::Line2
         };
         let mut sh = [0.0; MAX_NODES];
         et.shape_values([2.0 * best.2 - 1.0, 0.0, 0.0], &mut sh[..ed.dofs.len()]);

@@ -22,7 +22,7 @@ use std::io::Write as _;
 use std::path::Path;
 
 use railnoise_core::{c64, BandSet, Quantity};
-use railnoise_mesh::{CellBlock, CellType, Mesh, VtuWriter};
+use railnoise_mesh::{CellBlock, Mesh, VtuWriter};
 use railnoise_structure::{SeedStructure, StructureError};
 use serde::{Deserialize, Serialize};
 
@@ -70,18 +70,6 @@ pub fn analytic_force_spectrum(
         .zip(rf.spectrum.energies())
         .map(|(b, r2)| (b.force * r2).sqrt())
         .collect())
-}
-
-pub(crate) fn cell_type(e: railnoise_fem::ElementType) -> Option<CellType> {
-    use railnoise_fem::ElementType as E;
-    Some(match e {
-        E::Tri3 => CellType::Tri3,
-        E::Tri6 => CellType::Tri6,
-        E::Quad4 => CellType::Quad4,
-        E::Quad8 => CellType::Quad8,
-        E::Quad9 => CellType::Quad9,
-        _ => return None,
-    })
 }
 
 /// The surface vibration of `structure` in each band of `bands` for the rms contact forces
@@ -242,9 +230,10 @@ fn radiating_surface(
             .face_set(set)
             .map_err(|e| StructureError::Fem(e.to_string()))?
         {
-            let Some(ct) = cell_type(fb.element()) else {
+            let ct = fb.element();
+            if ct.dim() != 2 {
                 continue;
-            };
+            }
             let mut conn = Vec::with_capacity(fb.len() * fb.element().n_nodes());
             for k in 0..fb.len() {
                 for &n in fb.nodes(k) {

@@ -5,25 +5,25 @@
 
 use railnoise_fem::verification::{cube_space, solve_model_problem, ExpSinCos, ModelSolve};
 use railnoise_fem::{
-    c64, rate, Assembler, ElementType, FillOrdering, Laplace, LinearSolver, Mass, Scalar,
-    SparseLblt, SparseLu,
+    c64, rate, Assembler, CellType, FillOrdering, Laplace, LinearSolver, Mass, Scalar, SparseLblt,
+    SparseLu,
 };
 
 use super::{Comparison, Section, Table};
 
-const SOLIDS: [ElementType; 7] = [
-    ElementType::Tet4,
-    ElementType::Tet10,
-    ElementType::Hex8,
-    ElementType::Hex20,
-    ElementType::Hex27,
-    ElementType::Wedge6,
-    ElementType::Wedge15,
+const SOLIDS: [CellType; 7] = [
+    CellType::Tet4,
+    CellType::Tet10,
+    CellType::Hex8,
+    CellType::Hex20,
+    CellType::Hex27,
+    CellType::Wedge6,
+    CellType::Wedge15,
 ];
 
 fn study<T: Scalar>(
     problem: &str,
-    et: ElementType,
+    et: CellType,
     exact: &ExpSinCos,
     k2: c64,
 ) -> Result<(Table, Vec<Comparison>), String> {
@@ -94,7 +94,7 @@ fn orderings() -> Result<Section, String> {
     let mut rows = Vec::new();
     let mut comparisons = Vec::new();
     for n in [4usize, 6, 8] {
-        let space = cube_space(ElementType::Tet10, n, 0.0).map_err(e)?;
+        let space = cube_space(CellType::Tet10, n, 0.0).map_err(e)?;
         let asm = Assembler::new(&space).map_err(e)?;
         let k = asm
             .matrix(&space, &Laplace { coefficient: 1.0 })

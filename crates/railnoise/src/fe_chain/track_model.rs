@@ -177,9 +177,10 @@ pub fn periodic_surface(
     for set in sets {
         let mut blocks = Vec::new();
         for fb in space.face_set(set)? {
-            let Some(ct) = crate::surface_velocity::cell_type(fb.element()) else {
+            let ct = fb.element();
+            if ct.dim() != 2 {
                 continue;
-            };
+            }
             let conn: Vec<usize> = (0..spans.len())
                 .flat_map(|j| {
                     (0..fb.len())

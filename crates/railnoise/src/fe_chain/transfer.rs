@@ -28,9 +28,10 @@ pub fn structure_surface(space: &FeSpace, sets: &[&str]) -> Result<Mesh, FeChain
     for set in sets {
         let mut blocks = Vec::new();
         for fb in space.face_set(set)? {
-            let Some(ct) = crate::surface_velocity::cell_type(fb.element()) else {
+            let ct = fb.element();
+            if ct.dim() != 2 {
                 continue;
-            };
+            }
             let conn: Vec<usize> = (0..fb.len())
                 .flat_map(|k| fb.nodes(k).iter().copied())
                 .collect();
