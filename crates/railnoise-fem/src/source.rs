@@ -6,12 +6,10 @@
 use railnoise_core::c64;
 use thiserror::Error;
 
-use crate::assembly::{Face, FaceLoad};
-use crate::element::MAX_NODES;
+use crate::assembly::FaceLoad;
 use crate::error::FemError;
 use crate::space::FeSpace;
 use crate::sparse::Scalar;
-use crate::values::FaceValues;
 
 /// Errors of an [`AcousticSource`]'s load vector: the source used outside what it was
 /// built for, or the FE machinery failing while it integrates (kept whole).
@@ -70,40 +68,17 @@ pub fn add_face_vector<T: Scalar, L: FaceLoad<T>>(
             got: rhs.len(),
         });
     }
-    let nc = space.components();
-    let blocks = space.face_set(set)?;
-    let mut index = 0;
-    let mut coords = [[0.0; 3]; MAX_NODES];
-    let mut dofs = vec![0usize; MAX_NODES * nc];
-    let mut fe = vec![T::zero(); MAX_NODES * nc];
-    for fb in blocks {
-        let et = fb.element();
-        let mut fv = FaceValues::new(et, load.quadrature(et)?)?;
-        for f in 0..fb.len() {
-            let nodes = fb.nodes(f);
-            let nn = nodes.len();
-            let nl = nn * nc;
-            space.gather_coords(nodes, &mut coords[..nn]);
-            space.gather_dofs(nodes, &mut dofs[..nl]);
-            fv.reinit(index, &coords[..nn])?;
-            let face = Face {
-                index,
-                set,
-                element: et,
-                nodes,
-                coords: &coords[..nn],
-                components: nc,
-            };
-            let fe = &mut fe[..nl];
-            fe.iter_mut().for_each(|v| *v = T::zero());
-            load.vector(&face, &fv, fe)?;
-            for (k, &d) in dofs[..nl].iter().enumerate() {
-                rhs[d] += fe[k];
-            }
-            index += 1;
-        }
-    }
-    Ok(())
+    crate::assembly::for_each_face(
+        space,
+        set,
+        |et| load.quadrature(et),
+        crate::assembly::Local::Vector,
+        |face, fv, dofs, fe| {
+            load.vector(face, fv, fe)?;
+            crate::assembly::scatter_vector(dofs, fe, rhs);
+            Ok(())
+        },
+    )
 }
 
 /// Adds its contribution to the acoustic right-hand side f at angular

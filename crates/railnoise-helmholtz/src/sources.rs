@@ -14,7 +14,7 @@
 
 use railnoise_core::c64;
 use railnoise_fem::{
-    add_face_vector, AcousticSource, ElementType, Face, FaceLoad, FaceValues, FeSpace, FemError,
+    add_face_vector, AcousticSource, CellType, Face, FaceLoad, FaceValues, FeSpace, FemError,
     Jacobian, QuadratureRule, SourceError,
 };
 
@@ -42,7 +42,7 @@ struct NormalVelocityLoad<'a, F> {
 }
 
 impl<F: Fn([f64; 3], [f64; 3]) -> c64 + Send + Sync> FaceLoad<c64> for NormalVelocityLoad<'_, F> {
-    fn quadrature(&self, element: ElementType) -> Result<QuadratureRule, FemError> {
+    fn quadrature(&self, element: CellType) -> Result<QuadratureRule, FemError> {
         QuadratureRule::for_element(element, 3)
     }
     fn vector(&self, face: &Face<'_>, fv: &FaceValues, fe: &mut [c64]) -> Result<(), FemError> {

@@ -11,7 +11,7 @@
 //! is a z-bending mode when more than 70 % of its kinetic energy is in `u_z`.
 //! Theory: [`TimoshenkoBeam::rectangular`] (Cowper's κ).
 
-use railnoise_fem::{ElementType, FeSpace};
+use railnoise_fem::{CellType, FeSpace};
 use serde::Serialize;
 
 use crate::eigen::{lowest_modes, LanczosOptions};
@@ -71,7 +71,7 @@ pub fn box_space(
         }
     }
     let mut space = FeSpace::new(nodes, 3)?;
-    space.add_cells(region, ElementType::Hex8, conn)?;
+    space.add_cells(region, CellType::Hex8, conn)?;
     if quadratic {
         space = space.to_quadratic(false)?;
     }

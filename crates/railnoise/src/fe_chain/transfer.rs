@@ -14,7 +14,7 @@
 
 use railnoise_core::c64;
 use railnoise_fem::{
-    add_face_vector, AcousticSource, ElementType, Face, FaceLoad, FaceValues, FeSpace, FemError,
+    add_face_vector, AcousticSource, CellType, Face, FaceLoad, FaceValues, FeSpace, FemError,
     QuadratureRule, SourceError, MAX_NODES,
 };
 use railnoise_mesh::{CellBlock, Mesh, Transfer};
@@ -31,9 +31,10 @@ pub fn structure_surface(space: &FeSpace, sets: &[&str]) -> Result<Mesh, FeChain
     for set in sets {
         let mut blocks = Vec::new();
         for fb in space.face_set(set)? {
-            let Some(ct) = crate::surface_velocity::cell_type(fb.element()) else {
+            let ct = fb.element();
+            if ct.dim() != 2 {
                 continue;
-            };
+            }
             let conn: Vec<usize> = (0..fb.len())
                 .flat_map(|k| fb.nodes(k).iter().copied())
                 .collect();
@@ -211,7 +212,7 @@ struct SurfaceVelocityLoad<'a> {
 }
 
 impl FaceLoad<c64> for SurfaceVelocityLoad<'_> {
-    fn quadrature(&self, element: ElementType) -> Result<QuadratureRule, FemError> {
+    fn quadrature(&self, element: CellType) -> Result<QuadratureRule, FemError> {
         QuadratureRule::for_element(element, 4)
     }
     fn vector(&self, face: &Face<'_>, fv: &FaceValues, fe: &mut [c64]) -> Result<(), FemError> {
