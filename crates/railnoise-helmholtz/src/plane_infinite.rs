@@ -385,6 +385,18 @@ impl PlaneInfiniteElements {
     /// The field at plane point `x` of the infinite-element region from the
     /// DOF vector `u` at wavenumber `k`; `None` outside the region.
     pub fn evaluate(&self, u: &[c64], k: c64, x: [f64; 2]) -> Option<c64> {
+        let (weights, mu) = self.functional(x)?;
+        let mut amp = c64::new(0.0, 0.0);
+        for (d, w) in weights {
+            amp += *u.get(d)? * w;
+        }
+        Some(amp * (-I * k * mu).exp())
+    }
+
+    /// The field at plane point `x` as a wavenumber-independent functional: p(x) =
+    /// e^{−ikμ} Σ w_i u_i with the (DOF, w_i) and μ (the distance past the base edge along
+    /// the ray) returned; `None` outside the region. Located once, applied at every k.
+    pub fn functional(&self, x: [f64; 2]) -> Option<(Vec<(usize, f64)>, f64)> {
         let (e, xi, rho) = self.locate(x)?;
         let nf = self.element.n_nodes();
         let mut sh = [0.0; MAX_NODES];
@@ -398,12 +410,12 @@ impl PlaneInfiniteElements {
         let mu = d * (1.0 / rho - 1.0);
         let mut dofs = Vec::with_capacity(nf * self.order());
         self.element_dofs(e, &mut dofs);
-        let mut amp = c64::new(0.0, 0.0);
+        let mut out = Vec::with_capacity(dofs.len());
         for j in 0..self.order() {
             for a in 0..nf {
-                amp += *u.get(dofs[j * nf + a])? * (sh[a] * psi[j]);
+                out.push((*dofs.get(j * nf + a)?, sh[a] * psi[j]));
             }
         }
-        Some(amp * (-I * k * mu).exp())
+        Some((out, mu))
     }
 }

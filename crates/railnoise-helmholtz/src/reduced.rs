@@ -347,7 +347,35 @@ impl ReducedModel {
         n_rhs: usize,
         solver: &mut (impl LinearSolver<c64> + ?Sized),
     ) -> Result<(), HelmholtzError> {
+        let mut a = self.system_workspace();
+        self.solve_many_in(k, order, rhs, n_rhs, solver, &mut a)
+    }
+
+    /// A complex matrix on the model's pattern, the workspace of [`Self::solve_many_in`]
+    /// (one per thread: no allocation per wavenumber).
+    pub fn system_workspace(&self) -> SparseMatrix<c64> {
+        SparseMatrix::<c64>::zeros(self.k.pattern().clone())
+    }
+
+    /// [`Self::solve_many`] with the system assembled into the workspace `a`
+    /// ([`Self::system_workspace`]).
+    pub fn solve_many_in(
+        &self,
+        k: c64,
+        order: usize,
+        rhs: &mut [c64],
+        n_rhs: usize,
+        solver: &mut (impl LinearSolver<c64> + ?Sized),
+        a: &mut SparseMatrix<c64>,
+    ) -> Result<(), HelmholtzError> {
         let n = self.n_dofs();
+        if a.n() != n {
+            return Err(HelmholtzError::Fem(FemError::SizeMismatch {
+                what: "reduced-model system workspace".into(),
+                expected: n,
+                got: a.n(),
+            }));
+        }
         if rhs.len() != n * n_rhs {
             return Err(HelmholtzError::Fem(FemError::SizeMismatch {
                 what: "reduced-model right-hand sides".into(),
@@ -355,8 +383,7 @@ impl ReducedModel {
                 got: rhs.len(),
             }));
         }
-        let mut a = SparseMatrix::<c64>::zeros(self.k.pattern().clone());
-        self.fill_system(k, order, &mut a);
+        self.fill_system(k, order, a);
         let fail = |e: FemError| HelmholtzError::Solve {
             frequency_hz: f64::NAN,
             message: format!("reduced model, wavenumber {k}, order {order}: {e}"),
@@ -368,12 +395,12 @@ impl ReducedModel {
             }
             c.close(n)?;
             let mut cols: Vec<&mut [c64]> = rhs.chunks_exact_mut(n).collect();
-            c.apply(&mut a, &mut cols)?;
+            c.apply(a, &mut cols)?;
             Some(c)
         } else {
             None
         };
-        solver.factorise(&a).map_err(fail)?;
+        solver.factorise(a).map_err(fail)?;
         solver.solve_many_in_place(rhs, n_rhs).map_err(fail)?;
         if let Some(c) = constraints {
             for col in rhs.chunks_exact_mut(n) {
@@ -425,9 +452,57 @@ impl ReducedModel {
             })
     }
 
+    /// The field at plane point `x` as a functional located once and applied at every
+    /// wavenumber ([`PointFunctional::apply`]): the FE interpolation inside the mesh (μ = 0),
+    /// the radial expansion beyond it.
+    pub fn point_functional(&self, x: [f64; 2]) -> Result<PointFunctional, HelmholtzError> {
+        if let Some(loc) = self.locator.locate([x[0], x[1], 0.0]) {
+            return Ok(PointFunctional {
+                weights: self
+                    .locator
+                    .weights(&loc)
+                    .into_iter()
+                    .map(|(n, w)| (self.space.dof(n, 0), w))
+                    .collect(),
+                mu: 0.0,
+            });
+        }
+        let (weights, mu) = self.ie.functional(x).ok_or(HelmholtzError::PointOutside {
+            x: x[0],
+            y: x[1],
+            z: 0.0,
+        })?;
+        Ok(PointFunctional { weights, mu })
+    }
+
     /// The infinite elements.
     pub fn infinite_elements(&self) -> &PlaneInfiniteElements {
         &self.ie
+    }
+}
+
+/// The field at one plane point as a linear functional of the solution: p = e^{−ikμ}
+/// Σ w_i u_i ([`ReducedModel::point_functional`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointFunctional {
+    /// (DOF, weight).
+    pub weights: Vec<(usize, f64)>,
+    /// Distance past the envelope along the infinite element's ray, m (0 inside the mesh).
+    pub mu: f64,
+}
+
+impl PointFunctional {
+    /// The amplitude Σ w_i u_i (the field without its outgoing phase e^{−ikμ}).
+    pub fn amplitude(&self, u: &[c64]) -> c64 {
+        self.weights
+            .iter()
+            .map(|&(d, w)| u.get(d).copied().unwrap_or_default() * w)
+            .sum()
+    }
+
+    /// The field e^{−ikμ} Σ w_i u_i at wavenumber `k`.
+    pub fn apply(&self, u: &[c64], k: c64) -> c64 {
+        self.amplitude(u) * (-I * k * self.mu).exp()
     }
 }
 

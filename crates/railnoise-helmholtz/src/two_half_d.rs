@@ -18,6 +18,12 @@
 //! see the tests). The evanescent tail is cut at κ_max where
 //! √(κ_max² − k²)·s_min = [`EVANESCENT_DECADES`]·ln 10 (s_min: the smallest
 //! source–receiver distance in the cross-section).
+//!
+//! A far receiver's p̂(κ) = a(κ) e^{−ik_eff μ} oscillates in κ with its distance; the
+//! amplitude a does not. [`InterpolatedRule`] solves the 2-D problem on a rule sized by the
+//! envelope and the source, interpolates a (barycentric, on the Gauss nodes in θ) to a rule
+//! sized by the farthest receiver and puts the exact phase back there (measured on the
+//! point over the plane with receivers to 30 m: see `railnoise`'s radiation tests).
 
 use std::time::Instant;
 
@@ -100,8 +106,14 @@ impl WavenumberRule {
     /// κ_max of the evanescent tail for a smallest source–receiver distance
     /// `s_min` in the cross-section.
     pub fn evanescent_cut(k: f64, s_min: f64) -> Result<f64, HelmholtzError> {
+        Self::evanescent_cut_decades(k, s_min, EVANESCENT_DECADES)
+    }
+
+    /// [`Self::evanescent_cut`] at `decades` of decay.
+    pub fn evanescent_cut_decades(k: f64, s_min: f64, decades: f64) -> Result<f64, HelmholtzError> {
         check_positive("smallest source–receiver distance", s_min)?;
-        let q = EVANESCENT_DECADES * std::f64::consts::LN_10 / s_min;
+        check_range("evanescent decades", decades, 1.0, 30.0)?;
+        let q = decades * std::f64::consts::LN_10 / s_min;
         Ok((k * k + q * q).sqrt())
     }
 
@@ -132,6 +144,126 @@ impl WavenumberRule {
         for j in 0..self.len() {
             let e = (-I * self.kappa[j] * x).exp();
             s += (p_plus[j] * e + p_minus[j] * e.conj()) * self.weight[j];
+        }
+        s / (2.0 * std::f64::consts::PI)
+    }
+}
+
+/// A κ rule whose propagating part is solved on fewer nodes than it is integrated on.
+///
+/// A 2-D solution seen at a receiver is p̂(κ) = a(κ) e^{−ik_eff μ} with μ its distance past
+/// the envelope ([`crate::reduced::PointFunctional`]): the fast phase k_eff μ of a far
+/// receiver is known, and the amplitude a(κ) varies only on the scale of the source's extent
+/// and the envelope. The FE is solved at the `solved` rule's nodes; a(κ) is carried to the
+/// `fine` rule's propagating nodes by barycentric Lagrange interpolation on the
+/// Gauss–Legendre nodes in θ (κ = k cos θ), the exact phase put back there, and the
+/// integral taken with the fine rule. The evanescent nodes are the same in both (solved,
+/// not interpolated). The number of 2-D solves then grows with the envelope's size, not
+/// with the farthest receiver's distance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InterpolatedRule {
+    /// The nodes where the 2-D problem is solved.
+    pub solved: WavenumberRule,
+    /// The nodes of the inverse transform (propagating: interpolated; evanescent: `solved`'s).
+    pub fine: WavenumberRule,
+    /// Row-major n_fine_prop × n_solved_prop interpolation weights (empty: fine = solved).
+    interp: Vec<f64>,
+}
+
+impl InterpolatedRule {
+    /// `n_solved` propagating nodes solved, `n_fine` integrated (`n_fine` ≤ `n_solved`: no
+    /// interpolation), `n_evanescent` evanescent nodes up to `kappa_max`.
+    pub fn new(
+        k: f64,
+        n_solved: usize,
+        n_fine: usize,
+        n_evanescent: usize,
+        kappa_max: f64,
+    ) -> Result<Self, HelmholtzError> {
+        let solved = WavenumberRule::new(k, n_solved, n_evanescent, kappa_max)?;
+        if n_fine <= n_solved {
+            return Ok(InterpolatedRule {
+                fine: solved.clone(),
+                solved,
+                interp: Vec::new(),
+            });
+        }
+        let fine = WavenumberRule::new(k, n_fine, n_evanescent, kappa_max)?;
+        let (xs, ws) = railnoise_fem::gauss_legendre(n_solved);
+        let (xf, _) = railnoise_fem::gauss_legendre(n_fine);
+        // barycentric weights of the Gauss–Legendre nodes: (−1)^j √((1 − x_j²) w_j)
+        let lambda: Vec<f64> = xs
+            .iter()
+            .zip(&ws)
+            .enumerate()
+            .map(|(j, (x, w))| {
+                let s = ((1.0 - x * x) * w).sqrt();
+                if j % 2 == 0 {
+                    s
+                } else {
+                    -s
+                }
+            })
+            .collect();
+        let mut interp = vec![0.0; n_fine * n_solved];
+        for (i, &t) in xf.iter().enumerate() {
+            let row = &mut interp[i * n_solved..(i + 1) * n_solved];
+            if let Some(j) = xs.iter().position(|&x| (x - t).abs() < 1e-15) {
+                row[j] = 1.0;
+                continue;
+            }
+            let mut den = 0.0;
+            for (j, (&x, &l)) in xs.iter().zip(&lambda).enumerate() {
+                row[j] = l / (t - x);
+                den += row[j];
+            }
+            row.iter_mut().for_each(|v| *v /= den);
+        }
+        Ok(InterpolatedRule {
+            solved,
+            fine,
+            interp,
+        })
+    }
+
+    /// p(x) = (1/2π)∫ p̂(κ) e^{−iκx} dκ for p̂(±κ) = a(±κ) e^{−ik_eff μ}, from the
+    /// amplitudes `amp_plus`, `amp_minus` at the solved nodes, at wavenumber `k`.
+    pub fn inverse(&self, k: c64, amp_plus: &[c64], amp_minus: &[c64], mu: f64, x: f64) -> c64 {
+        let ns = self.solved.n_propagating;
+        let phase = |kappa: f64| (-I * cross_wavenumber(k, kappa) * mu).exp();
+        let mut s = c64::new(0.0, 0.0);
+        let mut term = |kappa: f64, w: f64, ap: c64, am: c64| {
+            let e = (-I * kappa * x).exp();
+            s += (ap * e + am * e.conj()) * (phase(kappa) * w);
+        };
+        if self.interp.is_empty() {
+            for j in 0..self.solved.len() {
+                term(
+                    self.solved.kappa[j],
+                    self.solved.weight[j],
+                    amp_plus[j],
+                    amp_minus[j],
+                );
+            }
+        } else {
+            let nf = self.fine.n_propagating;
+            for i in 0..nf {
+                let row = &self.interp[i * ns..(i + 1) * ns];
+                let (mut ap, mut am) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
+                for ((r, p), m) in row.iter().zip(amp_plus).zip(amp_minus) {
+                    ap += *p * *r;
+                    am += *m * *r;
+                }
+                term(self.fine.kappa[i], self.fine.weight[i], ap, am);
+            }
+            for j in ns..self.solved.len() {
+                term(
+                    self.solved.kappa[j],
+                    self.solved.weight[j],
+                    amp_plus[j],
+                    amp_minus[j],
+                );
+            }
         }
         s / (2.0 * std::f64::consts::PI)
     }
@@ -172,6 +304,10 @@ pub struct PointOverPlaneOptions {
     pub n_propagating: usize,
     /// κ points on [k, κ_max].
     pub n_evanescent: usize,
+    /// Propagating κ points where the 2-D problem is solved, the amplitudes interpolated to
+    /// the `n_propagating` of the quadrature ([`InterpolatedRule`]); `None`: all solved.
+    #[serde(default)]
+    pub n_propagating_solved: Option<usize>,
     /// Receivers (x, y, z), m (z > 0).
     pub receivers: Vec<[f64; 3]>,
 }
@@ -186,6 +322,7 @@ impl Default for PointOverPlaneOptions {
             ie_order: 6,
             n_propagating: 48,
             n_evanescent: 16,
+            n_propagating_solved: None,
             receivers: vec![
                 [0.0, 2.0, 1.0],
                 [1.0, -1.5, 0.5],
@@ -209,6 +346,9 @@ pub struct PointOverPlaneReport {
     pub ndof: usize,
     /// Number of κ (one factorisation each).
     pub n_kappa: usize,
+    /// Number of κ of the inverse transform (≥ `n_kappa` with interpolation).
+    #[serde(default)]
+    pub n_kappa_quadrature: usize,
     /// Element size, m.
     pub element_size: f64,
     /// Seconds: mesh and assembly.
@@ -272,8 +412,9 @@ pub fn point_over_plane(o: &PointOverPlaneOptions) -> Result<PointOverPlaneRepor
         .iter()
         .map(|r| (r[1] - o.source_yz[0]).hypot(r[2] - o.source_yz[1]))
         .fold(f64::INFINITY, f64::min);
-    let rule = WavenumberRule::new(
+    let rule = InterpolatedRule::new(
         k,
+        o.n_propagating_solved.unwrap_or(o.n_propagating),
         o.n_propagating,
         o.n_evanescent,
         WavenumberRule::evanescent_cut(k, s_min)?,
@@ -282,12 +423,17 @@ pub fn point_over_plane(o: &PointOverPlaneOptions) -> Result<PointOverPlaneRepor
     let t1 = Instant::now();
     let mut solver = model.analysed_solver(Par::Seq)?;
     let nr = o.receivers.len();
-    let mut fe_hat = vec![vec![c64::new(0.0, 0.0); rule.len()]; nr];
-    let mut ex_hat = vec![vec![c64::new(0.0, 0.0); rule.len()]; nr];
+    let functionals: Vec<_> = o
+        .receivers
+        .iter()
+        .map(|r| model.point_functional([r[1], r[2]]))
+        .collect::<Result<_, _>>()?;
+    let ns = rule.solved.len();
+    let mut amp = vec![vec![c64::new(0.0, 0.0); ns]; nr];
     let mut rhs = vec![c64::new(0.0, 0.0); n];
     let mut fe_err = vec![0.0; nr];
     let mut fe_ref = vec![0.0; nr];
-    for (j, &kappa) in rule.kappa.iter().enumerate() {
+    for (j, &kappa) in rule.solved.kappa.iter().enumerate() {
         let ke = cross_wavenumber(medium.k, kappa);
         rhs.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
         let s = I * medium.omega * medium.density * q;
@@ -296,12 +442,12 @@ pub fn point_over_plane(o: &PointOverPlaneOptions) -> Result<PointOverPlaneRepor
         }
         model.solve_many(ke, 0, &mut rhs, 1, &mut solver)?;
         for (i, r) in o.receivers.iter().enumerate() {
-            let ph = model.evaluate(&rhs, ke, [r[1], r[2]])?;
+            let a = functionals[i].amplitude(&rhs);
+            let ph = a * (-I * ke * functionals[i].mu).exp();
             let pe = point_over_plane_hat(&medium, q, o.source_yz, kappa, [r[1], r[2]])?;
-            fe_err[i] += rule.weight[j] * (ph - pe).norm();
-            fe_ref[i] += rule.weight[j] * pe.norm();
-            fe_hat[i][j] = ph;
-            ex_hat[i][j] = pe;
+            fe_err[i] += rule.solved.weight[j] * (ph - pe).norm();
+            fe_ref[i] += rule.solved.weight[j] * pe.norm();
+            amp[i][j] = a;
         }
     }
     let exact = ImageSource::new([0.0, o.source_yz[0], o.source_yz[1]], 0.0, medium, q)?;
@@ -309,8 +455,15 @@ pub fn point_over_plane(o: &PointOverPlaneOptions) -> Result<PointOverPlaneRepor
     let mut rule_err: f64 = 0.0;
     for (i, r) in o.receivers.iter().enumerate() {
         let pe = exact.value(*r);
-        rel = rel.max((rule.inverse_even(&fe_hat[i], r[0]) - pe).norm() / pe.norm());
-        rule_err = rule_err.max((rule.inverse_even(&ex_hat[i], r[0]) - pe).norm() / pe.norm());
+        let p = rule.inverse(medium.k, &amp[i], &amp[i], functionals[i].mu, r[0]);
+        rel = rel.max((p - pe).norm() / pe.norm());
+        let ex_hat: Vec<c64> = rule
+            .fine
+            .kappa
+            .iter()
+            .map(|&kp| point_over_plane_hat(&medium, q, o.source_yz, kp, [r[1], r[2]]))
+            .collect::<Result<_, _>>()?;
+        rule_err = rule_err.max((rule.fine.inverse_even(&ex_hat, r[0]) - pe).norm() / pe.norm());
     }
     Ok(PointOverPlaneReport {
         rel_error: rel,
@@ -321,7 +474,8 @@ pub fn point_over_plane(o: &PointOverPlaneOptions) -> Result<PointOverPlaneRepor
             .map(|(e, r)| e / r)
             .fold(0.0, f64::max),
         ndof: n,
-        n_kappa: rule.len(),
+        n_kappa: rule.solved.len(),
+        n_kappa_quadrature: rule.fine.len(),
         element_size: h,
         assemble_s,
         solve_s: t1.elapsed().as_secs_f64(),
@@ -339,6 +493,26 @@ pub fn kappa_rule_error(
     n_propagating: usize,
     n_evanescent: usize,
 ) -> Result<f64, HelmholtzError> {
+    kappa_rule_error_with(
+        frequency_hz,
+        source_yz,
+        receivers,
+        n_propagating,
+        n_evanescent,
+        EVANESCENT_DECADES,
+    )
+}
+
+/// [`kappa_rule_error`] with the evanescent tail cut at `decades` of decay at the nearest
+/// receiver ([`WavenumberRule::evanescent_cut_decades`]): the truncation error of the cut.
+pub fn kappa_rule_error_with(
+    frequency_hz: f64,
+    source_yz: [f64; 2],
+    receivers: &[[f64; 3]],
+    n_propagating: usize,
+    n_evanescent: usize,
+    decades: f64,
+) -> Result<f64, HelmholtzError> {
     let medium = Harmonic::new(&Air::default(), frequency_hz, 0.0)?;
     let k = medium.k.re;
     let q = c64::new(1e-3, 0.0);
@@ -350,7 +524,7 @@ pub fn kappa_rule_error(
         k,
         n_propagating,
         n_evanescent,
-        WavenumberRule::evanescent_cut(k, s_min)?,
+        WavenumberRule::evanescent_cut_decades(k, s_min, decades)?,
     )?;
     let exact = ImageSource::new([0.0, source_yz[0], source_yz[1]], 0.0, medium, q)?;
     let mut err: f64 = 0.0;

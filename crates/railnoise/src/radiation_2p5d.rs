@@ -16,17 +16,24 @@
 //! 2. each face is placed at the projection of its centroid on the nearest wall edge of the
 //!    same component in the 2-D section (within 3 cm; the rest is counted in
 //!    [`TrackRadiationBand::dropped_fraction`]);
-//! 3. per κ of a [`WavenumberRule`], one LU of the 2-D system (one symbolic analysis for
-//!    all κ, the factorisations parallel over κ with rayon) and four right-hand sides (rail
-//!    and slab at ±κ); the receivers' p̂ from the FE field or the radial IE expansion;
-//! 4. p(x) = (1/2π)Σ_j w_j [p̂(κ_j) e^{−iκ_j x} + p̂(−κ_j) e^{iκ_j x}].
+//! 3. per solved κ of an [`InterpolatedRule`], one LU of the 2-D system (the K, M and
+//!    infinite-element matrices assembled once per band and combined per κ on one symbolic
+//!    analysis; the factorisations parallel over κ with rayon, one solver and matrix
+//!    workspace per thread) and 2·(components) right-hand sides (rail and slab at ±κ), the
+//!    loads one sparse product with e^{iκx} at the faces' shared Gauss points
+//!    (a `WallSource`); the receivers' amplitudes a = Σ w_i u_i from functionals located
+//!    once per band ([`railnoise_helmholtz::reduced::PointFunctional`]);
+//! 4. the amplitudes interpolated to the fine rule, the outgoing phase e^{−ik_eff μ} put
+//!    back, p(x) = (1/2π)Σ_j w_j [p̂(κ_j) e^{−iκ_j x} + p̂(−κ_j) e^{iκ_j x}].
 //!
-//! **κ count and the evanescent cut.** Propagating points: `kappa_per_radian` ×
-//! k(L/2 + s_max) (the integrand's phase: the source's extent along x and the receivers'
-//! distance), at least `min_kappa`; evanescent points on [k, κ_max]: `kappa_per_radian` ×
-//! (κ_max − k)(L/2 + |x|_max). The tail is cut at κ_max where the slowest decay,
-//! e^{−√(κ²−k²) s_min} (s_min: nearest receiver to the rail surface), has fallen by
-//! [`railnoise_helmholtz::two_half_d::EVANESCENT_DECADES`] decades.
+//! **κ count and the evanescent cut.** Quadrature (fine) propagating points:
+//! `kappa_per_radian` × k(L/2 + s_max) (the integrand's phase: the source's extent along
+//! x and the receivers' distance), at least `min_kappa`; solved propagating points:
+//! `kappa_per_radian_solved` × k(L/2 + s_near), s_near the farthest receiver's distance to
+//! the envelope where its phase is taken out (≈ 0.6 m instead of 30.75 m: 6–10× fewer
+//! LUs); evanescent points on [k, κ_max] (solved): `kappa_per_radian` × (κ_max − k)(L/2 +
+//! |x|_max). The tail is cut at κ_max where the slowest decay, e^{−√(κ²−k²) s_min} (s_min:
+//! nearest receiver to the rail surface), has fallen by `evanescent_decades` decades.
 //!
 //! ## The two sections ([`SectionShape`])
 //!
@@ -68,9 +75,10 @@ use std::time::Instant;
 use railnoise_core::c64;
 use railnoise_fem::{Par, MAX_NODES};
 use railnoise_helmholtz::reduced::{
-    arc_points, plane_mesh_graded, PlaneInfiniteBoundary, ReducedModel, ReducedSpec, Reduction,
+    arc_points, plane_mesh_graded, PlaneInfiniteBoundary, PointFunctional, ReducedModel,
+    ReducedSpec, Reduction,
 };
-use railnoise_helmholtz::two_half_d::{cross_wavenumber, WavenumberRule};
+use railnoise_helmholtz::two_half_d::{cross_wavenumber, InterpolatedRule, WavenumberRule};
 use railnoise_helmholtz::HelmholtzError;
 use railnoise_mesh::{chn60_profile, Mesh, TrackSpec};
 use railnoise_structure::SeedStructure;
@@ -126,6 +134,12 @@ pub struct TrackRadiationOptions {
     /// κ points per radian of the integrand's phase: k(L/2 + s_max) on the propagating part,
     /// (κ_max − k)(L/2 + |x|_max) on the evanescent part.
     pub kappa_per_radian: f64,
+    /// Solved propagating κ points per radian of k(L/2 + s_near), s_near the farthest
+    /// receiver's distance to where its outgoing phase e^{−ik_eff μ} is taken out (the
+    /// envelope); the amplitudes are interpolated to the `kappa_per_radian` rule.
+    pub kappa_per_radian_solved: f64,
+    /// Decades of evanescent decay at the nearest receiver where the κ tail is cut.
+    pub evanescent_decades: f64,
     /// Smallest number of propagating κ points (half as many evanescent at least).
     pub min_kappa: usize,
 }
@@ -139,6 +153,8 @@ impl Default for TrackRadiationOptions {
             radius: 0.5,
             ie_order: 6,
             kappa_per_radian: 0.6,
+            kappa_per_radian_solved: 1.0,
+            evanescent_decades: railnoise_helmholtz::two_half_d::EVANESCENT_DECADES,
             min_kappa: 24,
         }
     }
@@ -162,8 +178,12 @@ pub struct TrackRadiationBand {
     pub frequency_hz: f64,
     /// Unknowns of the 2-D problem.
     pub ndof: usize,
-    /// Number of axial wavenumbers (one LU each).
+    /// Number of axial wavenumbers solved (one LU each).
     pub n_kappa: usize,
+    /// Number of axial wavenumbers of the inverse transform (the propagating ones beyond
+    /// `n_kappa` interpolated: [`InterpolatedRule`]).
+    #[serde(default)]
+    pub n_kappa_quadrature: usize,
     /// Element size in the air, m.
     pub element_size: f64,
     /// Propagating κ points (below k).
@@ -580,23 +600,207 @@ pub fn track_pressure_from(
     o: &TrackRadiationOptions,
 ) -> Result<TrackRadiationBand, Radiation2p5dError> {
     let t0 = Instant::now();
-    let air = railnoise_core::Air::default();
-    let omega = 2.0 * std::f64::consts::PI * frequency_hz;
-    let k = omega / air.speed_of_sound;
+    let mut profiles = Vec::new();
+    for (name, set3) in [("rail", "rail_surface"), ("slab", "track_surface")] {
+        if !structure.radiating.iter().any(|s| s == set3) {
+            continue;
+        }
+        profiles.push((
+            name.to_string(),
+            face_profiles(structure, set3, frequency_hz, full)?,
+        ));
+    }
+    let mut band = track_pressure_profiles(track, frequency_hz, profiles, receivers, o)?;
+    band.solve_s = t0.elapsed().as_secs_f64();
+    Ok(band)
+}
+
+/// The sizes one band of the 2.5D track model would have: (DOFs of the 2-D section, κ
+/// solved, κ of the quadrature, element size m). Meshes the section (no assembly, no
+/// solve; μ from the envelope's circle, so the κ count may differ from the run's by a few):
+/// the `--dry-run` listing.
+pub fn track_band_plan(
+    track: &TrackSpec,
+    frequency_hz: f64,
+    receivers: &[[f64; 3]],
+    o: &TrackRadiationOptions,
+) -> Result<(usize, usize, usize, f64), Radiation2p5dError> {
+    let k =
+        2.0 * std::f64::consts::PI * frequency_hz / railnoise_core::Air::default().speed_of_sound;
+    let (mesh, pole, h) = section_mesh(track, k, o)?;
+    // P2 nodes plus the infinite elements' radial DOFs (order − 1 per arc node: the first
+    // radial function is the arc node's own)
+    let arc_nodes = mesh
+        .face_set("arc")
+        .map(|set| {
+            let mut nodes: Vec<usize> = set
+                .blocks
+                .iter()
+                .flat_map(|b| b.connectivity.iter().copied())
+                .collect();
+            nodes.sort_unstable();
+            nodes.dedup();
+            nodes.len()
+        })
+        .unwrap_or(0);
+    let ndof = mesh.n_nodes() + arc_nodes * o.ie_order.saturating_sub(1);
+    let recv = section_receivers(receivers, o.section == SectionShape::Compact);
+    // μ of the envelope's circle (the run takes it from the infinite elements' edges)
+    let mu: Vec<f64> = recv
+        .iter()
+        .map(|r| ((r[0] - pole[0]).hypot(r[1] - pole[1]) - o.radius).max(0.0))
+        .collect();
+    let rule = kappa_rule(track, k, &recv, receivers, &mu, o)?;
+    Ok((ndof, rule.solved.len(), rule.fine.len(), h))
+}
+
+/// The section mesh for wavenumber `k`: (mesh, the infinite elements' pole, element size).
+fn section_mesh(
+    track: &TrackSpec,
+    k: f64,
+    o: &TrackRadiationOptions,
+) -> Result<(Mesh, [f64; 2], f64), HelmholtzError> {
     let h = 2.0 * std::f64::consts::PI / k / o.elements_per_wavelength;
-    let compact = o.section == SectionShape::Compact;
     let h = h.min(o.radius / 6.0);
-    let (mesh, pole) = if compact {
+    Ok(if o.section == SectionShape::Compact {
         (
             compact_section(track, o.radius, h, o.h_rail)?,
             [track.rail_y, track.slab_top()],
+            h,
         )
     } else {
         (
             track_section(track, o.radius, h, o.h_rail)?,
             [0.0, track.ground()],
+            h,
         )
-    };
+    })
+}
+
+/// The receivers in the section, (|y|, z); the compact model adds the mirror rail's
+/// receivers (−|y|, z) after them.
+fn section_receivers(receivers: &[[f64; 3]], compact: bool) -> Vec<[f64; 2]> {
+    let mut recv: Vec<[f64; 2]> = receivers.iter().map(|r| [r[1].abs(), r[2]]).collect();
+    if compact {
+        let mirror: Vec<[f64; 2]> = recv.iter().map(|r| [-r[0], r[1]]).collect();
+        recv.extend(mirror);
+    }
+    recv
+}
+
+/// The κ rule of a band: solved propagating nodes `kappa_per_radian_solved` ×
+/// k(L/2 + s_near) (s_near: the farthest receiver's distance to where its outgoing phase
+/// is taken out, `mu`), integrated on `kappa_per_radian` × k(L/2 + s_max); evanescent
+/// `kappa_per_radian` × (κ_max − k)(L/2 + |x|_max), solved.
+fn kappa_rule(
+    track: &TrackSpec,
+    k: f64,
+    recv: &[[f64; 2]],
+    receivers: &[[f64; 3]],
+    mu: &[f64],
+    o: &TrackRadiationOptions,
+) -> Result<InterpolatedRule, HelmholtzError> {
+    let rail_c = [track.rail_y, -RAIL_BOX[1] / 2.0];
+    let dist = |r: &[f64; 2]| (r[0] - rail_c[0]).hypot(r[1] - rail_c[1]);
+    let s_max = recv.iter().map(dist).fold(0.0, f64::max);
+    let s_near = recv
+        .iter()
+        .zip(mu)
+        .map(|(r, m)| dist(r) - m)
+        .fold(0.0, f64::max);
+    let s_min = recv
+        .iter()
+        .map(|r| (dist(r) - RAIL_BOX[1] / 2.0).max(0.05))
+        .fold(f64::INFINITY, f64::min);
+    let x_max = receivers.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
+    let half = track.length() / 2.0;
+    let n_fine = ((o.kappa_per_radian * k * (half + s_max)).ceil() as usize).max(o.min_kappa);
+    let n_solved = ((o.kappa_per_radian_solved * k * (half + s_near)).ceil() as usize)
+        .max(o.min_kappa)
+        .min(n_fine);
+    let kappa_max = WavenumberRule::evanescent_cut_decades(k, s_min, o.evanescent_decades)?;
+    let n_evan = ((o.kappa_per_radian * (kappa_max - k) * (half + x_max)).ceil() as usize)
+        .max(o.min_kappa.div_ceil(2));
+    InterpolatedRule::new(k, n_solved, n_fine, n_evan, kappa_max)
+}
+
+/// The source of one component on the section's wall: per (wall DOF, x node) the
+/// coefficient c, so the load at κ is f_d(κ) = Σ_u c_du e^{iκx_u} (Gauss–Legendre on the
+/// faces' interpolants, faces sharing an x interval sharing its nodes): built once per band,
+/// applied per κ as one sparse product, no exponential per face.
+struct WallSource {
+    /// (DOF, x-node index, coefficient).
+    entries: Vec<(usize, usize, c64)>,
+}
+
+/// The faces' profiles of every component turned into [`WallSource`]s on one shared list of
+/// x nodes; returns (x nodes, sources).
+fn wall_sources(
+    loads: &[(String, ComponentLoad)],
+    gl: &(Vec<f64>, Vec<f64>),
+    factor: c64,
+) -> (Vec<f64>, Vec<WallSource>) {
+    use std::collections::HashMap;
+    let mut xs: Vec<f64> = Vec::new();
+    let mut index: HashMap<i64, usize> = HashMap::new();
+    let mut out = Vec::with_capacity(loads.len());
+    for (_, l) in loads {
+        let mut acc: HashMap<(usize, usize), c64> = HashMap::new();
+        for (f, w) in l.faces.iter().zip(&l.weights) {
+            let (a, b) = (f.x[0], f.x[f.x.len() - 1]);
+            let (c, hw) = (0.5 * (a + b), 0.5 * (b - a));
+            for (t, gw) in gl.0.iter().zip(&gl.1) {
+                let x = c + hw * t;
+                let mut v = c64::new(0.0, 0.0);
+                for (i, (xi, vi)) in f.x.iter().zip(&f.v).enumerate() {
+                    let mut lag = 1.0;
+                    for (j, xj) in f.x.iter().enumerate() {
+                        if i != j {
+                            lag *= (x - xj) / (xi - xj);
+                        }
+                    }
+                    v += *vi * lag;
+                }
+                let key = (x * 1e9).round() as i64;
+                let u = *index.entry(key).or_insert_with(|| {
+                    xs.push(x);
+                    xs.len() - 1
+                });
+                let amp = factor * v * (gw * hw * f.width);
+                for &(d, nw) in w {
+                    *acc.entry((d, u)).or_default() += amp * nw;
+                }
+            }
+        }
+        let mut entries: Vec<(usize, usize, c64)> =
+            acc.into_iter().map(|((d, u), c)| (d, u, c)).collect();
+        entries.sort_unstable_by_key(|e| (e.0, e.1));
+        out.push(WallSource { entries });
+    }
+    (xs, out)
+}
+
+/// The 2.5D pressure of the faces' x-profiles `profiles` (component name, which is also the
+/// section's wall set: "rail", "slab") at `receivers`, at `frequency_hz`.
+///
+/// Per band: the section meshed and assembled once, the receivers' functionals located
+/// once, the sources reduced to wall sources (`WallSource`); per solved κ (rayon, one
+/// workspace per thread): the system's values combined on one symbolic analysis, one LU, the 2·(number of
+/// components) right-hand sides (±κ), the receivers' amplitudes; then the
+/// [`InterpolatedRule`]'s inverse transform.
+pub fn track_pressure_profiles(
+    track: &TrackSpec,
+    frequency_hz: f64,
+    profiles: Vec<(String, Vec<FaceProfile>)>,
+    receivers: &[[f64; 3]],
+    o: &TrackRadiationOptions,
+) -> Result<TrackRadiationBand, Radiation2p5dError> {
+    let t0 = Instant::now();
+    let air = railnoise_core::Air::default();
+    let omega = 2.0 * std::f64::consts::PI * frequency_hz;
+    let k = omega / air.speed_of_sound;
+    let compact = o.section == SectionShape::Compact;
+    let (mesh, pole, h) = section_mesh(track, k, o)?;
     let model = ReducedModel::new(
         mesh,
         ReducedSpec {
@@ -611,39 +815,19 @@ pub fn track_pressure_from(
     )?;
     let factor = c64::new(0.0, omega * air.density);
     let mut loads = Vec::new();
-    for (name, set3, set2) in [
-        ("rail", "rail_surface", "rail"),
-        ("slab", "track_surface", "slab"),
-    ] {
-        if !structure.radiating.iter().any(|s| s == set3) {
-            continue;
-        }
-        let profiles = face_profiles(structure, set3, frequency_hz, full)?;
-        let edges = wall_edges(&model, set2)?;
-        loads.push((name.to_string(), component_load(profiles, &edges)));
+    for (name, faces) in profiles {
+        let edges = wall_edges(&model, &name)?;
+        let load = component_load(faces, &edges);
+        loads.push((name, load));
     }
-    // the receivers in the section; the compact model adds the mirror rail's field p(−y)
-    let mut recv: Vec<[f64; 2]> = receivers.iter().map(|r| [r[1].abs(), r[2]]).collect();
-    if compact {
-        let mirror: Vec<[f64; 2]> = recv.iter().map(|r| [-r[0], r[1]]).collect();
-        recv.extend(mirror);
-    }
-    let rail_c = [track.rail_y, -RAIL_BOX[1] / 2.0];
-    let s_max = recv
+    let recv = section_receivers(receivers, compact);
+    let functionals: Vec<PointFunctional> = recv
         .iter()
-        .map(|r| (r[0] - rail_c[0]).hypot(r[1] - rail_c[1]))
-        .fold(0.0, f64::max);
-    let s_min = recv
-        .iter()
-        .map(|r| ((r[0] - rail_c[0]).hypot(r[1] - rail_c[1]) - RAIL_BOX[1] / 2.0).max(0.05))
-        .fold(f64::INFINITY, f64::min);
-    let x_max = receivers.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
-    let half = track.length() / 2.0;
-    let n_prop = ((o.kappa_per_radian * k * (half + s_max)).ceil() as usize).max(o.min_kappa);
-    let kappa_max = WavenumberRule::evanescent_cut(k, s_min)?;
-    let n_evan = ((o.kappa_per_radian * (kappa_max - k) * (half + x_max)).ceil() as usize)
-        .max(o.min_kappa.div_ceil(2));
-    let rule = WavenumberRule::new(k, n_prop, n_evan, kappa_max)?;
+        .map(|r| model.point_functional(*r))
+        .collect::<Result<_, _>>()?;
+    let mu: Vec<f64> = functionals.iter().map(|f| f.mu).collect();
+    let rule = kappa_rule(track, k, &recv, receivers, &mu, o)?;
+    let kappa_max = rule.solved.kappa.iter().copied().fold(k, f64::max);
     // Gauss points per face: enough for κ_max·(face length)/2 radians of phase
     let longest = loads
         .iter()
@@ -652,38 +836,47 @@ pub fn track_pressure_from(
     let gl = railnoise_fem::gauss_legendre(
         ((kappa_max * longest / 2.0).ceil() as usize + 6).clamp(6, 64),
     );
+    let (xs, sources) = wall_sources(&loads, &gl, factor);
     let n = model.n_dofs();
     let nc = loads.len();
     let solver0 = model.analysed_solver(Par::Seq)?;
     let nrec = recv.len();
-    // per κ: p̂ at each section receiver for each component at +κ and −κ
+    // per solved κ: the amplitude at each section receiver, per component, at +κ and −κ
     let hats: Vec<Vec<[c64; 2]>> = rule
+        .solved
         .kappa
         .par_iter()
         .map_init(
-            || (solver0.clone(), vec![c64::new(0.0, 0.0); n * 2 * nc]),
-            |(solver, rhs), &kappa| -> Result<Vec<[c64; 2]>, HelmholtzError> {
+            || {
+                (
+                    solver0.clone(),
+                    vec![c64::new(0.0, 0.0); n * 2 * nc],
+                    model.system_workspace(),
+                    vec![c64::new(0.0, 0.0); xs.len()],
+                )
+            },
+            |(solver, rhs, a, e), &kappa| -> Result<Vec<[c64; 2]>, HelmholtzError> {
                 let ke = cross_wavenumber(c64::new(k, 0.0), kappa);
+                for (ei, x) in e.iter_mut().zip(&xs) {
+                    *ei = c64::new(0.0, kappa * x).exp();
+                }
                 rhs.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
-                for (c, (_, l)) in loads.iter().enumerate() {
-                    for sgn in 0..2 {
-                        let s = if sgn == 0 { kappa } else { -kappa };
-                        let col = &mut rhs[(2 * c + sgn) * n..(2 * c + sgn + 1) * n];
-                        for (f, w) in l.faces.iter().zip(&l.weights) {
-                            let v = factor * f.transform(s, &gl);
-                            for &(d, nw) in w {
-                                col[d] += v * nw;
-                            }
-                        }
+                for (c, src) in sources.iter().enumerate() {
+                    let (plus, rest) = rhs[2 * c * n..(2 * c + 2) * n].split_at_mut(n);
+                    for &(d, u, cf) in &src.entries {
+                        plus[d] += cf * e[u];
+                        rest[d] += cf * e[u].conj();
                     }
                 }
-                model.solve_many(ke, 0, rhs, 2 * nc, solver)?;
+                model.solve_many_in(ke, 0, rhs, 2 * nc, solver, a)?;
                 let mut out = Vec::with_capacity(nc * nrec);
                 for c in 0..nc {
-                    for r in &recv {
-                        let p = model.evaluate(&rhs[2 * c * n..(2 * c + 1) * n], ke, *r)?;
-                        let m = model.evaluate(&rhs[(2 * c + 1) * n..(2 * c + 2) * n], ke, *r)?;
-                        out.push([p, m]);
+                    let (plus, minus) = (
+                        &rhs[2 * c * n..(2 * c + 1) * n],
+                        &rhs[(2 * c + 1) * n..(2 * c + 2) * n],
+                    );
+                    for f in &functionals {
+                        out.push([f.amplitude(plus), f.amplitude(minus)]);
                     }
                 }
                 Ok(out)
@@ -691,30 +884,69 @@ pub fn track_pressure_from(
         )
         .collect::<Result<_, _>>()?;
     let nr = receivers.len();
+    let kc = c64::new(k, 0.0);
     let mut components = Vec::new();
     let mut dropped = Vec::new();
     for (c, (name, l)) in loads.iter().enumerate() {
-        let mut p = Vec::with_capacity(nr);
-        for (i, r) in receivers.iter().enumerate() {
-            let mut sum = c64::new(0.0, 0.0);
-            for j in (i..nrec).step_by(nr) {
-                let plus: Vec<c64> = hats.iter().map(|h| h[c * nrec + j][0]).collect();
-                let minus: Vec<c64> = hats.iter().map(|h| h[c * nrec + j][1]).collect();
-                sum += rule.inverse(&plus, &minus, r[0]);
-            }
-            p.push(sum);
-        }
+        let p: Vec<c64> = receivers
+            .par_iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let mut sum = c64::new(0.0, 0.0);
+                for j in (i..nrec).step_by(nr) {
+                    let plus: Vec<c64> = hats.iter().map(|h| h[c * nrec + j][0]).collect();
+                    let minus: Vec<c64> = hats.iter().map(|h| h[c * nrec + j][1]).collect();
+                    sum += rule.inverse(kc, &plus, &minus, mu[j], r[0]);
+                }
+                sum
+            })
+            .collect();
         components.push((name.clone(), p));
         dropped.push(l.dropped);
     }
     Ok(TrackRadiationBand {
         frequency_hz,
         ndof: n,
-        n_kappa: rule.len(),
-        n_propagating: rule.n_propagating,
+        n_kappa: rule.solved.len(),
+        n_kappa_quadrature: rule.fine.len(),
+        n_propagating: rule.solved.n_propagating,
         element_size: h,
         components,
         dropped_fraction: dropped,
         solve_s: t0.elapsed().as_secs_f64(),
     })
 }
+
+/// A synthetic rail source for benchmarks and checks without the FE track: faces on every
+/// edge of the CHN60 section polygon (at `track.rail_y`), elements of length `dx` along the
+/// track's length, the normal velocity v_n(x) = e^{−iβx} (1 m/s; β complex for a decaying
+/// wave) on each face (quadratic interpolation through three layers).
+pub fn rail_wave_profiles(track: &TrackSpec, dx: f64, beta: c64) -> Vec<FaceProfile> {
+    let p = chn60_profile();
+    let half = track.length() / 2.0;
+    let n = ((2.0 * half / dx.max(1e-3)).ceil() as usize).max(1);
+    let step = 2.0 * half / n as f64;
+    let mut out = Vec::with_capacity(n * p.len());
+    for e in 0..p.len() {
+        let (a, b) = (p[e], p[(e + 1) % p.len()]);
+        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        if len <= 0.0 {
+            continue;
+        }
+        let yz = [0.5 * (a[0] + b[0]) + track.rail_y, 0.5 * (a[1] + b[1])];
+        for i in 0..n {
+            let x0 = -half + i as f64 * step;
+            let x = vec![x0, x0 + 0.5 * step, x0 + step];
+            let v = x.iter().map(|&x| (-I * beta * x).exp()).collect();
+            out.push(FaceProfile {
+                yz,
+                x,
+                v,
+                width: len,
+            });
+        }
+    }
+    out
+}
+
+const I: c64 = c64 { re: 0.0, im: 1.0 };

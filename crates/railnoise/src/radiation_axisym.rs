@@ -54,6 +54,7 @@ use railnoise_helmholtz::HelmholtzError;
 use railnoise_mesh::profile::wheel_dims;
 use railnoise_mesh::{crh3_wheel_profile, Mesh, TrackSpec};
 use railnoise_structure::SeedStructure;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::radiation_2p5d::{face_profiles_by, FaceProfile, Radiation2p5dError};
@@ -367,29 +368,58 @@ pub fn wheel_pressure_from(
     }
     let factor = c64::new(0.0, omega * air.density);
     let n = model.n_dofs();
-    let mut solver = model.analysed_solver(Par::Seq)?;
-    let mut pressures = vec![c64::new(0.0, 0.0); receivers.len()];
-    let mut rhs = vec![c64::new(0.0, 0.0); 2 * n];
-    for order in 0..n_orders {
-        rhs.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
-        for ((_, w), cf) in placed.iter().zip(&coef) {
-            for part in 0..2 {
-                let v = factor * cf[order][part] / cn(order);
-                for &(d, s) in w {
-                    rhs[part * n + d] += v * s;
+    let kc = c64::new(k, 0.0);
+    // the evaluation points located once: (functional, angle φ) per receiver
+    let functionals: Vec<Vec<(railnoise_helmholtz::reduced::PointFunctional, f64)>> = points
+        .iter()
+        .map(|pts| {
+            pts.iter()
+                .map(|&(x, phi)| Ok((model.point_functional(x)?, phi)))
+                .collect::<Result<_, HelmholtzError>>()
+        })
+        .collect::<Result<_, _>>()?;
+    let solver0 = model.analysed_solver(Par::Seq)?;
+    // the orders in parallel (rayon), one solver and workspace per thread
+    let per_order: Vec<Vec<c64>> = (0..n_orders)
+        .into_par_iter()
+        .map_init(
+            || {
+                (
+                    solver0.clone(),
+                    vec![c64::new(0.0, 0.0); 2 * n],
+                    model.system_workspace(),
+                )
+            },
+            |(solver, rhs, a), order| -> Result<Vec<c64>, HelmholtzError> {
+                rhs.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
+                for ((_, w), cf) in placed.iter().zip(&coef) {
+                    for part in 0..2 {
+                        let v = factor * cf[order][part] / cn(order);
+                        for &(d, s) in w {
+                            rhs[part * n + d] += v * s;
+                        }
+                    }
                 }
-            }
-        }
-        model.solve_many(c64::new(k, 0.0), order, &mut rhs, 2, &mut solver)?;
-        for (p, pts) in pressures.iter_mut().zip(&points) {
-            for &(x, phi) in pts {
-                let (pc, ps) = (
-                    model.evaluate(&rhs[..n], c64::new(k, 0.0), x)?,
-                    model.evaluate(&rhs[n..], c64::new(k, 0.0), x)?,
-                );
-                let t = order as f64 * phi;
-                *p += pc * t.cos() + ps * t.sin();
-            }
+                model.solve_many_in(kc, order, rhs, 2, solver, a)?;
+                Ok(functionals
+                    .iter()
+                    .map(|pts| {
+                        pts.iter()
+                            .map(|(fx, phi)| {
+                                let t = order as f64 * phi;
+                                fx.apply(&rhs[..n], kc) * t.cos()
+                                    + fx.apply(&rhs[n..], kc) * t.sin()
+                            })
+                            .sum()
+                    })
+                    .collect())
+            },
+        )
+        .collect::<Result<_, _>>()?;
+    let mut pressures = vec![c64::new(0.0, 0.0); receivers.len()];
+    for po in &per_order {
+        for (p, v) in pressures.iter_mut().zip(po) {
+            *p += *v;
         }
     }
     Ok(WheelRadiationBand {

@@ -260,3 +260,155 @@ fn reduced_against_3d_chain_in_the_resolved_bands() {
     assert!(!rows.is_empty(), "no band with 6 P2/λ in the 3-D path");
     assert!(rows.iter().all(|(_, d)| d.iter().all(|x| x.is_finite())));
 }
+
+/// The interpolated κ rule (`InterpolatedRule`): the 2-D problem solved at few propagating
+/// κ, the amplitudes a(κ) = p̂ e^{ik_eff μ} interpolated to the quadrature's 330 nodes, on the
+/// exact point-over-plane case with receivers at 7.5 m and 30 m: the error falls with the
+/// number of solves to the all-solved value.
+#[test]
+fn interpolated_kappa_rule_reaches_far_receivers_with_few_solves() {
+    let base = PointOverPlaneOptions {
+        frequency_hz: 1000.0,
+        source_yz: [0.0, 0.1],
+        radius: 0.3,
+        n_propagating: 330,
+        n_evanescent: 32,
+        receivers: vec![[0.0, 7.5, 0.2], [0.0, 30.0, 0.2], [1.0, 1.0, 0.5]],
+        ..Default::default()
+    };
+    let mut errs = Vec::new();
+    for solved in [6, 12, 24, 48] {
+        let r = point_over_plane(&PointOverPlaneOptions {
+            n_propagating_solved: Some(solved),
+            ..base.clone()
+        })
+        .expect("point over plane");
+        println!(
+            "{solved} solved of {}: rel_error {:.2e} ({} DOFs)",
+            r.n_kappa_quadrature, r.rel_error, r.ndof
+        );
+        errs.push(r.rel_error);
+    }
+    // the interpolation alone on the exact κ-domain field (same rules, Python/mpmath check):
+    // at 30 m 3.7e-2, 1.2e-2, 4.2e-3, 8.1e-4 for 6, 12, 24, 48 solved; 7.5 m 2.4e-2 … 1.6e-3;
+    // the FE floor with all 330 solved is ≈ 1.5e-3 (small_envelope_reaches_far_receivers)
+    // budget: the FE floor 1.5e-3 plus the interpolation's 1.6e-3 (7.5 m) at 48 solved
+    println!("{errs:?}");
+    assert!(errs[3] < 5e-3, "48 solved: {errs:?}");
+    assert!(errs[2] < 1e-2, "24 solved: {errs:?}");
+    assert!(
+        errs[0] > 2.0 * errs[3],
+        "no convergence with the solves: {errs:?}"
+    );
+}
+
+/// The truncation of the evanescent κ tail: the exact κ-domain field through the rule cut at
+/// D decades of decay at the nearest receiver, against the exact image solution.
+#[test]
+fn evanescent_cut_converges_with_the_decades() {
+    use railnoise_helmholtz::two_half_d::kappa_rule_error_with;
+    let rec = [[0.0, 0.3, 0.2], [0.5, 1.0, 0.5]];
+    let e: Vec<f64> = [2.0, 4.0, 6.0, 8.0, 12.0]
+        .iter()
+        .map(|&d| kappa_rule_error_with(1000.0, [0.0, 0.1], &rec, 256, 128, d).expect("rule"))
+        .collect();
+    println!("cut at 2, 4, 6, 8, 12 decades: {e:?}");
+    // the tail alone (mpmath, against a 16-decade cut): 2.7e-3, 6.4e-5 at 2, 4 decades, then
+    // the quadrature's floor
+    assert!(e[0] > 1e-3, "{e:?}");
+    assert!(e[0] > 10.0 * e[2], "{e:?}");
+    assert!(e[3] < 2e-4 && e[4] < 2e-4, "{e:?}");
+}
+
+/// Measurement (RAILNOISE_SLOW_TESTS=1): the compact section's radius, the evanescent cut and
+/// the κ densities on the synthetic rail wave at the seed's receivers, at `RAILNOISE_RAD_F`
+/// Hz (default 500): level changes against the reference options.
+#[test]
+fn compact_options_on_the_rail_wave() {
+    if !slow() {
+        return;
+    }
+    use railnoise::radiation_2p5d::{rail_wave_profiles, track_pressure_profiles};
+    let s = railnoise::Scenario::seed();
+    let spec = seed_track_spec(&s);
+    let rec: Vec<[f64; 3]> = s
+        .receivers
+        .iter()
+        .flat_map(|set| set.receivers.iter().map(|r| r.position()))
+        .collect();
+    let f: f64 = std::env::var("RAILNOISE_RAD_F")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(500.0);
+    let beta = c64::new(10.0 * (f / 1000.0_f64).sqrt(), -0.115);
+    let run = |o: &TrackRadiationOptions| {
+        let src = vec![("rail".to_string(), rail_wave_profiles(&spec, 0.1, beta))];
+        track_pressure_profiles(&spec, f, src, &rec, o).expect("2.5D")
+    };
+    let db = |p: c64| 20.0 * (p.norm() / 2e-5).log10();
+    let reference = run(&TrackRadiationOptions {
+        kappa_per_radian: 1.0,
+        kappa_per_radian_solved: 1.5,
+        ..Default::default()
+    });
+    let cases = [
+        ("default", TrackRadiationOptions::default()),
+        (
+            "radius 0.3",
+            TrackRadiationOptions {
+                radius: 0.3,
+                ..Default::default()
+            },
+        ),
+        (
+            "radius 0.35",
+            TrackRadiationOptions {
+                radius: 0.35,
+                ..Default::default()
+            },
+        ),
+        (
+            "6 decades",
+            TrackRadiationOptions {
+                evanescent_decades: 6.0,
+                ..Default::default()
+            },
+        ),
+        (
+            "4 decades",
+            TrackRadiationOptions {
+                evanescent_decades: 4.0,
+                ..Default::default()
+            },
+        ),
+        (
+            "solved 0.6",
+            TrackRadiationOptions {
+                kappa_per_radian_solved: 0.6,
+                ..Default::default()
+            },
+        ),
+        (
+            "0.45 per radian",
+            TrackRadiationOptions {
+                kappa_per_radian: 0.45,
+                kappa_per_radian_solved: 0.8,
+                ..Default::default()
+            },
+        ),
+    ];
+    println!(
+        "{f} Hz reference: {} DOFs, {} κ solved of {}, {:.1} s",
+        reference.ndof, reference.n_kappa, reference.n_kappa_quadrature, reference.solve_s
+    );
+    for (name, o) in cases {
+        let r = run(&o);
+        let d = (0..rec.len())
+            .map(|i| (db(r.components[0].1[i]) - db(reference.components[0].1[i])).abs())
+            .fold(0.0f64, f64::max);
+        println!(
+            "{name}: {} DOFs, {} κ solved of {}, {:.1} s: largest change {d:.3} dB",
+            r.ndof, r.n_kappa, r.n_kappa_quadrature, r.solve_s
+        );
+    }
+}

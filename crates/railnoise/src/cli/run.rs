@@ -115,6 +115,9 @@ fn run_as(a: &RunArgs, shard: Option<Shard>, quiet: bool) -> CliResult {
     }
     let fe = scenario.model == ModelChoice::Fe;
     if fe && a.dry_run {
+        if a.fe.radiation(&scenario) == railnoise::scenario::RadiationChoice::TwoPointFiveD {
+            return dry_run_reduced(&scenario, a);
+        }
         return dry_run_fe(&scenario, &base, a, shard);
     }
     if fe {
@@ -223,6 +226,28 @@ fn analytic_shard(
         stages.len() - cached,
         cached
     ))
+}
+
+/// `--dry-run` of `--radiation 2.5d`: one line per band, the 2-D problems' sizes.
+fn dry_run_reduced(scenario: &Scenario, a: &RunArgs) -> CliResult {
+    let bands = railnoise::fe_chain::radiation::plan_reduced(scenario, &a.fe.reduced_options())?;
+    if a.json {
+        return super::print_json(&DryRun { stages: bands });
+    }
+    let mut text = String::new();
+    for b in &bands {
+        text.push_str(&format!(
+            "{:<14} {:>7} Hz  track ~{:>6} DOFs × {:>4} κ ({} in the quadrature)  wheel {:>6} nodes  {:.1} P2/λ  to compute\n",
+            b.name,
+            b.band_hz,
+            b.track_dofs,
+            b.n_kappa,
+            b.n_kappa_quadrature,
+            b.wheel_nodes,
+            b.elements_per_wavelength
+        ));
+    }
+    super::print_text(&text)
 }
 
 /// `--dry-run` of the FE chain: one line per band (of the shard's, with `--shard`).

@@ -62,6 +62,19 @@ pub struct FeArgs {
 }
 
 impl FeArgs {
+    /// The radiation model: `--radiation`, else the scenario's.
+    pub(super) fn radiation(&self, s: &Scenario) -> railnoise::scenario::RadiationChoice {
+        self.radiation.unwrap_or(s.acoustic_domain.radiation)
+    }
+
+    /// The options of the 2.5D + axisymmetric radiation (`--wheel-h`, `--rail-h`).
+    pub(super) fn reduced_options(&self) -> railnoise::fe_chain::radiation::ReducedOptions {
+        railnoise::fe_chain::radiation::ReducedOptions {
+            structure_h: (self.wheel_h, self.rail_h),
+            ..Default::default()
+        }
+    }
+
     pub(super) fn options(&self) -> FeOptions {
         let air = match (&self.air_mesh, &self.air_geo) {
             (Some(m), _) => AirSource::Msh(m.clone()),
@@ -175,7 +188,7 @@ pub fn run(
     // the rolling chain's artifact keys do not depend on the aero settings
     let mut rolling_s = scenario.clone();
     rolling_s.aero = Default::default();
-    let radiation = a.radiation.unwrap_or(scenario.acoustic_domain.radiation);
+    let radiation = a.radiation(scenario);
     let r = match radiation {
         railnoise::scenario::RadiationChoice::ThreeD => {
             run_fe(&rolling_s, base, Some(out), &a.options(), &progress)?
@@ -183,7 +196,7 @@ pub fn run(
         railnoise::scenario::RadiationChoice::TwoPointFiveD => {
             // the 3-D path creates OUT with its store; this one writes only the tables
             std::fs::create_dir_all(out)?;
-            super::run_radiation::run_reduced(&rolling_s, base, a.wheel_h, a.rail_h, &progress)?
+            super::run_radiation::run_reduced(&rolling_s, base, &a.reduced_options(), &progress)?
         }
         other => return Err(format!("radiation model {other:?} is not supported by run").into()),
     };

@@ -497,6 +497,24 @@ fn air_levels(
     Ok((mesh0, g, levels, est))
 }
 
+/// Per band of `s`: (nominal Hz, P2 elements per wavelength at the band's upper edge) the
+/// 3-D air mesh of [`run_fe`] would have (the planned refinement level's edge size; no
+/// solve). `--compare-3d` runs the 3-D path only in the bands it resolves.
+pub fn planned_elements_per_wavelength(
+    s: &Scenario,
+    o: &FeOptions,
+) -> Result<Vec<(f64, f64)>, FeChainError> {
+    let bands = s.bands.band_set().map_err(PipelineError::from)?;
+    let c = s.air.speed_of_sound;
+    let (mesh0, _, levels, _) = air_levels(s, o, None)?;
+    let (h0, _) = domain::edge_sizes(&mesh0, 0.5)?;
+    Ok(bands
+        .iter()
+        .zip(&levels)
+        .map(|(b, &l)| (b.nominal_hz, c / (b.upper_hz * h0 / 2f64.powi(l as i32))))
+        .collect())
+}
+
 /// The area-weighted mean square of the normal velocity over face set `set` of `st` for the
 /// displacement `u` at `f` Hz (0 for an empty set): the surface velocity level of the tables.
 pub(crate) fn surface_mean_square_velocity(

@@ -30,20 +30,28 @@
 //! | 1000 | 3 970 | 591 | 4 573 | 19 | 101.8 | 5.0 |
 //! | 1250 | 5 152 | 681 | 6 160 | 20 | 151.8 | 8.1 |
 //!
-//! The κ count is k(L/2 + s_max)·0.6 propagating (s_max = 30.75 m: the 30 m receiver's
-//! mirror) plus (κ_max − k)(L/2)·0.6 evanescent, κ_max ≈ 160–185 rad/m from the 12-decade
-//! cut at the nearest receiver (V1, 0.17 m from the rail): the evanescent part dominates up
-//! to 630 Hz. Projected at 5 kHz: ≈ 31 000 DOFs × ≈ 2 000 κ. **The issue's 5-minute target
-//! for all 18 bands is not reached**: under this load the run did not finish the upper
-//! bands in the session. Levers not yet pulled: fewer evanescent decades where the
-//! structure's spectrum is already negligible (it falls as the FE interpolant's transform,
-//! κ⁻³, beyond the rail's structural wavenumbers ≤ 30 rad/m), a separate far-field
-//! (stationary-phase) evaluation for the 15–30 m receivers so s_max is 7.5 m (4× fewer
-//! propagating κ at 5 kHz), and profiling the per-κ work (RHS transform, receivers).
+//! (that run had 0.6 k(L/2 + s_max) propagating κ, every one solved). Since then
+//! (issue 20, stop 5): the far receivers' phase is taken out and only the amplitudes are
+//! solved on k(L/2 + s_near) (s_near ≈ 0.6 m instead of 30.75 m) and interpolated
+//! ([`railnoise_helmholtz::two_half_d::InterpolatedRule`]); the loads are one sparse product
+//! per κ; the receivers' functionals are located once per band; one matrix workspace per
+//! thread; the wheel's orders run in parallel. `railnoise run --model fe --radiation 2.5d
+//! --dry-run` (release) lists the solved κ per band: 100 Hz 2 384 DOFs × 270 κ (283 in the
+//! quadrature), 1 kHz 3 970 × 279 (591), 2.5 kHz 14 571 × 331 (1 116), 5 kHz 52 147 × 431
+//! (1 997) — from 1 kHz up 2–4.6× fewer LUs. The solved count is now dominated by the
+//! evanescent tail (κ_max ≈ 160–360 rad/m from the 12-decade cut at V1, 0.17 m from the
+//! rail: ≈ 250 κ in every band). A full 18-band run was started at load 20 (10 % of a core
+//! per process) and did not finish in the session: **the 5-minute target is still not
+//! demonstrated**. The structure set-up (FE wheel and track, Krylov models) is not cached
+//! by this path and is outside the 5 minutes. Next levers, by measurement: the evanescent
+//! cut (`evanescent_decades`; the tail's truncation error is 2.7·10⁻³ at 2 decades,
+//! 6·10⁻⁵ at 4 on the point over the plane) and the compact radius (0.3 m: 2.9× fewer DOFs;
+//! `RAILNOISE_SLOW_TESTS=1 cargo test -p railnoise --test radiation_2p5d
+//! compact_options_on_the_rail_wave` prints both against the reference).
 //!
 //! # Current limitations
 //!
-//! * Cost above (the 5-minute target not demonstrated).
+//! * Cost above (the 5-minute target not demonstrated; no full run to 5 kHz yet).
 //! * The structural response is computed by this path itself: with `--compare-3d` the 3-D
 //!   run computes it again (once per band per path, not shared across the two paths).
 //! * The limitations of [`crate::radiation_2p5d`] (slab-top baffle) and
@@ -73,8 +81,11 @@ pub struct ReducedBand {
     pub band_hz: f64,
     /// Unknowns of the 2-D track section.
     pub track_dofs: usize,
-    /// Axial wavenumbers (one LU each).
+    /// Axial wavenumbers solved (one LU each).
     pub n_kappa: usize,
+    /// Axial wavenumbers of the inverse transform (the solved amplitudes interpolated).
+    #[serde(default)]
+    pub n_kappa_quadrature: usize,
     /// Unknowns of the wheel's meridian.
     pub wheel_dofs: usize,
     /// Circumferential orders (one LU each).
@@ -238,6 +249,7 @@ pub fn run_reduced(
             band_hz: b.nominal_hz,
             track_dofs: tr.ndof,
             n_kappa: tr.n_kappa,
+            n_kappa_quadrature: tr.n_kappa_quadrature,
             wheel_dofs: wr.ndof,
             n_orders: wr.n_orders,
             wheel_energy_left_out: wr.energy_left_out,
@@ -275,6 +287,70 @@ pub fn run_reduced(
     r.reduced = reduced;
     r.radiation = "2.5d".into();
     Ok(r)
+}
+
+/// One band of a `--radiation 2.5d` run as `--dry-run` lists it (the sizes are known before
+/// any solve; the wheel's orders n are chosen from its response, so only its meridian's
+/// size is listed).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReducedBandPlan {
+    /// The stage, `reduced_band`.
+    pub name: String,
+    /// Nominal centre, Hz.
+    pub band_hz: f64,
+    /// Unknowns of the 2-D track section.
+    pub track_dofs: usize,
+    /// Axial wavenumbers solved (one LU each).
+    pub n_kappa: usize,
+    /// Axial wavenumbers of the inverse transform.
+    pub n_kappa_quadrature: usize,
+    /// Nodes of the wheel's meridian mesh (its P2 unknowns without the infinite elements').
+    pub wheel_nodes: usize,
+    /// P2 elements per wavelength at the band's upper edge (the coarser of the two meshes).
+    pub elements_per_wavelength: f64,
+}
+
+/// What [`run_reduced`] would solve per band of `s` (meshes only: no structure, no solve).
+pub fn plan_reduced(
+    s: &Scenario,
+    o: &ReducedOptions,
+) -> Result<Vec<ReducedBandPlan>, FeChainError> {
+    s.validate().map_err(PipelineError::from)?;
+    let bands = s.bands.band_set().map_err(PipelineError::from)?;
+    let c = s.air.speed_of_sound;
+    let spec = seed_track_spec(s);
+    let points: Vec<[f64; 3]> = s
+        .receivers
+        .iter()
+        .flat_map(|set| set.receivers.iter().map(|r| r.position()))
+        .collect();
+    let mut out = Vec::with_capacity(bands.len());
+    for b in bands.iter() {
+        let f = b.centre_hz;
+        let epw = o.track.elements_per_wavelength * b.upper_hz / f;
+        let to = TrackRadiationOptions {
+            elements_per_wavelength: epw,
+            ..o.track.clone()
+        };
+        let (track_dofs, n_kappa, n_kappa_quadrature, h) =
+            crate::radiation_2p5d::track_band_plan(&spec, f, &points, &to)?;
+        let k = 2.0 * std::f64::consts::PI * f / c;
+        let hw = (2.0 * std::f64::consts::PI / k / epw).min(o.wheel.radius / 6.0);
+        let wheel_nodes =
+            crate::radiation_axisym::wheel_meridian(o.wheel.radius, hw, o.wheel.h_wheel)
+                .map_err(Radiation2p5dError::from)?
+                .n_nodes();
+        out.push(ReducedBandPlan {
+            name: "reduced_band".into(),
+            band_hz: b.nominal_hz,
+            track_dofs,
+            n_kappa,
+            n_kappa_quadrature,
+            wheel_nodes,
+            elements_per_wavelength: c / (b.upper_hz * h.max(hw)),
+        });
+    }
+    Ok(out)
 }
 
 /// The report's description of the reduced radiation and its per-band cost (the section
@@ -360,7 +436,17 @@ pub fn comparison_section(rows: &[(f64, [f64; 4])], min_epw: f64) -> String {
         m,
         "\n## 2.5D + axisymmetric against the 3-D air domain\n\nBands where the 3-D mesh has at \
          least {min_epw} P2 elements per wavelength; level difference (reduced − 3-D) of the \
-         receivers' summed energy, dB, untuned.\n"
+         receivers' summed energy, dB, untuned.\n\n\
+         What differs between the two models (not numerical error): the 2.5D track radiates \
+         over an infinite rigid slab-top plane with the second rail as a mirror image and the \
+         rail alone in its section (no wheel above it to scatter or shield its sound); the \
+         3-D domain is the finite quarter cylinder (8 spans) with the slab, its edges and the \
+         ground and both bodies in one air, so the wheel–rail acoustic interaction (the \
+         wheel's scattering of the rail's field and the reverse) is in the 3-D numbers only. \
+         The wheel's meridian problems ignore the rail below it and reflect the wheel in the \
+         slab-top plane (an image), where the 3-D path has the rail and the finite slab. \
+         Both take the same structural response (same FE wheel and track, same contact \
+         force).\n"
     );
     let _ = writeln!(
         m,
