@@ -369,15 +369,7 @@ pub fn run_stages(
         Ok(Geometry {
             bands_hz: bands.iter().map(|b| b.nominal_hz).collect(),
             speed_m_per_s: s.operation.speed_m_per_s(),
-            receivers: s
-                .receivers
-                .iter()
-                .flat_map(|set| {
-                    set.receivers
-                        .iter()
-                        .map(move |r| (set.name.clone(), r.clone()))
-                })
-                .collect(),
+            receivers: s.named_receivers(),
             passby: PassBy {
                 distance: s.rolling.passby.distance,
                 height: s.rolling.passby.height,

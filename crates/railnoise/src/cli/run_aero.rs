@@ -43,15 +43,7 @@ pub fn run(
         &progress,
     )?;
     bar.finish_and_clear();
-    let receivers: Vec<(String, railnoise_core::Receiver)> = scenario
-        .receivers
-        .iter()
-        .flat_map(|set| {
-            set.receivers
-                .iter()
-                .map(move |r| (set.name.clone(), r.clone()))
-        })
-        .collect();
+    let receivers: Vec<(String, railnoise_core::Receiver)> = scenario.named_receivers();
     // the rolling mean squares: |p_rail + p_wheel + p_slab|² of the rms phasors
     let rolling: Vec<Vec<f64>> = (0..receivers.len())
         .map(|j| {

@@ -1036,15 +1036,7 @@ fn run_bands(
     progress: &dyn Fn(FeProgress<'_>),
 ) -> Result<Outcome, FeChainError> {
     let start = Instant::now();
-    let receivers: Vec<(String, Receiver)> = s
-        .receivers
-        .iter()
-        .flat_map(|set| {
-            set.receivers
-                .iter()
-                .map(move |r| (set.name.clone(), r.clone()))
-        })
-        .collect();
+    let receivers: Vec<(String, Receiver)> = s.named_receivers();
     let plain: Vec<Receiver> = receivers.iter().map(|(_, r)| r.clone()).collect();
     if let Some(d) = out {
         std::fs::create_dir_all(d).map_err(io(d))?;

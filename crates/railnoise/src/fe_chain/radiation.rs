@@ -140,15 +140,7 @@ pub fn run_reduced(
     let bands = s.bands.band_set().map_err(PipelineError::from)?;
     let c = s.air.speed_of_sound;
     let epw = o.track.elements_per_wavelength;
-    let receivers: Vec<(String, Receiver)> = s
-        .receivers
-        .iter()
-        .flat_map(|set| {
-            set.receivers
-                .iter()
-                .map(move |r| (set.name.clone(), r.clone()))
-        })
-        .collect();
+    let receivers: Vec<(String, Receiver)> = s.named_receivers();
     let points: Vec<[f64; 3]> = receivers.iter().map(|(_, r)| r.position()).collect();
     let rf = effective_roughness_bands(s, base_dir, s.operation.speed_m_per_s(), &bands)?;
     let r_ms = rf.spectrum.energies();

@@ -104,6 +104,19 @@ fn dotted_key_at(text: &str, at: usize) -> Option<String> {
 }
 
 impl Scenario {
+    /// Every receiver of every set, in file order, each with its set's name (the order of
+    /// the receiver tables and of every per-receiver result).
+    pub fn named_receivers(&self) -> Vec<(String, railnoise_core::Receiver)> {
+        self.receivers
+            .iter()
+            .flat_map(|set| {
+                set.receivers
+                    .iter()
+                    .map(move |r| (set.name.clone(), r.clone()))
+            })
+            .collect()
+    }
+
     /// Parse a scenario from TOML text; `origin` (a file name) appears in errors.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         // Kinds first (a table must be a table), in one place for every section.
