@@ -22,6 +22,12 @@ use faer::{Conj, MatMut, Side};
 pub use faer::Par;
 
 use crate::error::FemError;
+
+/// A faer scratch buffer of `req`, or `FemError::Backend` naming `what` when the
+/// allocation is refused (faer reports it without context).
+fn workspace(req: StackReq, what: &str) -> Result<MemBuffer, FemError> {
+    MemBuffer::try_new(req).map_err(|_| FemError::Backend(format!("out of memory for the {what}")))
+}
 use crate::ordering::{self, FillOrdering};
 use crate::sparse::{Scalar, SparseMatrix, SparsityPattern};
 
@@ -243,8 +249,7 @@ fn ata_analysis<R>(
         qr::postorder_scratch::<usize>(n),
         StackReq::new::<usize>(6 * n + 8),
     ]);
-    let mut mem = MemBuffer::try_new(req)
-        .map_err(|_| FemError::Backend("out of memory for the LU analysis".into()))?;
+    let mut mem = workspace(req, "LU analysis")?;
     let stack = MemStack::new(&mut mem);
     let mut etree = vec![0usize; n];
     let mut post = vec![0usize; n];
@@ -303,10 +308,10 @@ impl CustomLu {
             &fwd,
             &inv,
             |et, _, counts, min_col| {
-                let mut mem = MemBuffer::try_new(sn::factorize_supernodal_symbolic_lu_scratch::<
-                    usize,
-                >(n, n))
-                .map_err(|_| FemError::Backend("out of memory for the LU analysis".into()))?;
+                let mut mem = workspace(
+                    sn::factorize_supernodal_symbolic_lu_scratch::<usize>(n, n),
+                    "LU analysis",
+                )?;
                 let s = sn::factorize_supernodal_symbolic_lu::<usize>(
                     pattern.symbolic(),
                     Some(PermRef::new_checked(&fwd, &inv, n)),
@@ -572,8 +577,7 @@ impl<T: Scalar> Factors<T> for LuFactors<T> {
                 &c.symbolic,
                 Default::default(),
             );
-            let mut mem = MemBuffer::try_new(req)
-                .map_err(|_| FemError::Backend("out of memory for the LU workspace".into()))?;
+            let mut mem = workspace(req, "LU workspace")?;
             sn::factorize_supernodal_numeric_lu::<usize, T>(
                 &mut self.row_fwd,
                 &mut self.row_inv,
@@ -589,8 +593,7 @@ impl<T: Scalar> Factors<T> for LuFactors<T> {
         } else {
             let symbolic = self.symbolic.clone().ok_or(FemError::NotFactorised)?;
             let req = symbolic.factorize_numeric_lu_scratch::<T>(o.par, Default::default());
-            let mut mem = MemBuffer::try_new(req)
-                .map_err(|_| FemError::Backend("out of memory for the LU workspace".into()))?;
+            let mut mem = workspace(req, "LU workspace")?;
             symbolic
                 .factorize_numeric_lu::<T>(
                     &mut self.numeric,
@@ -620,11 +623,10 @@ impl<T: Scalar> Factors<T> for LuFactors<T> {
     ) -> Result<(), FemError> {
         if let Some(c) = &self.custom {
             use faer::sparse::linalg::lu::supernodal as sn;
-            let mut mem =
-                MemBuffer::try_new(sn::solve_in_place_scratch::<usize, T>(n, n_rhs, o.par))
-                    .map_err(|_| {
-                        FemError::Backend("out of memory for the solve workspace".into())
-                    })?;
+            let mut mem = workspace(
+                sn::solve_in_place_scratch::<usize, T>(n, n_rhs, o.par),
+                "solve workspace",
+            )?;
             let rhs = MatMut::from_column_major_slice_mut(b, n, n_rhs);
             self.sn.solve_in_place_with_conj(
                 PermRef::new_checked(&self.row_fwd, &self.row_inv, n),
@@ -638,8 +640,10 @@ impl<T: Scalar> Factors<T> for LuFactors<T> {
         }
         let symbolic = self.symbolic.as_ref().ok_or(FemError::NotFactorised)?;
         let lu = LuRef::<usize, T>::new_unchecked(symbolic, &self.numeric);
-        let mut mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<T>(n_rhs, o.par))
-            .map_err(|_| FemError::Backend("out of memory for the solve workspace".into()))?;
+        let mut mem = workspace(
+            symbolic.solve_in_place_scratch::<T>(n_rhs, o.par),
+            "solve workspace",
+        )?;
         let rhs = MatMut::from_column_major_slice_mut(b, n, n_rhs);
         lu.solve_in_place_with_conj(Conj::No, rhs, o.par, MemStack::new(&mut mem));
         Ok(())
@@ -730,8 +734,7 @@ impl<T: Scalar> Factors<T> for CholeskyFactors<T> {
     fn factorise(&mut self, o: &SolverOptions, a: &SparseMatrix<T>) -> Result<(), FemError> {
         let symbolic = self.symbolic.clone().ok_or(FemError::NotFactorised)?;
         let req = symbolic.factorize_numeric_llt_scratch::<T>(o.par, Default::default());
-        let mut mem = MemBuffer::try_new(req)
-            .map_err(|_| FemError::Backend("out of memory for the Cholesky workspace".into()))?;
+        let mut mem = workspace(req, "Cholesky workspace")?;
         let res = symbolic.factorize_numeric_llt::<T>(
             &mut self.values,
             a.as_faer(),
@@ -758,8 +761,10 @@ impl<T: Scalar> Factors<T> for CholeskyFactors<T> {
     ) -> Result<(), FemError> {
         let symbolic = self.symbolic.as_ref().ok_or(FemError::NotFactorised)?;
         let llt = LltRef::<usize, T>::new(symbolic, &self.values);
-        let mut mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<T>(n_rhs, o.par))
-            .map_err(|_| FemError::Backend("out of memory for the solve workspace".into()))?;
+        let mut mem = workspace(
+            symbolic.solve_in_place_scratch::<T>(n_rhs, o.par),
+            "solve workspace",
+        )?;
         let rhs = MatMut::from_column_major_slice_mut(b, n, n_rhs);
         llt.solve_in_place_with_conj(Conj::No, rhs, o.par, MemStack::new(&mut mem));
         Ok(())
@@ -895,8 +900,7 @@ impl<T: Scalar> Factors<T> for LbltFactors<T> {
         }
         let req =
             symbolic.factorize_numeric_intranode_lblt_scratch::<f64>(o.par, Default::default());
-        let mut mem = MemBuffer::try_new(req)
-            .map_err(|_| FemError::Backend("out of memory for the LBLT workspace".into()))?;
+        let mut mem = workspace(req, "LBLT workspace")?;
         let s_cp = self.s_col_ptr.clone();
         let s_ri = self.s_row_idx.clone();
         let ns = s_cp.len() - 1;
@@ -952,8 +956,7 @@ impl<T: Scalar> Factors<T> for LbltFactors<T> {
             perm,
         );
         let req = symbolic.solve_in_place_scratch::<f64>(n_rhs, o.par);
-        let mut mem = MemBuffer::try_new(req.and(req))
-            .map_err(|_| FemError::Backend("out of memory for the solve workspace".into()))?;
+        let mut mem = workspace(req.and(req), "solve workspace")?;
         let rhs = MatMut::from_column_major_slice_mut(&mut r, ns, n_rhs);
         lblt.solve_in_place_with_conj(Conj::No, rhs, o.par, MemStack::new(&mut mem));
         for k in 0..n_rhs {
