@@ -390,19 +390,24 @@ impl FaceProfile {
         let mut s = c64::new(0.0, 0.0);
         for (t, w) in gl.0.iter().zip(&gl.1) {
             let x = c + hw * t;
-            let mut v = c64::new(0.0, 0.0);
-            for (i, (xi, vi)) in self.x.iter().zip(&self.v).enumerate() {
-                let mut l = 1.0;
-                for (j, xj) in self.x.iter().enumerate() {
-                    if i != j {
-                        l *= (x - xj) / (xi - xj);
-                    }
-                }
-                v += *vi * l;
-            }
-            s += v * c64::new(0.0, kappa * x).exp() * w;
+            s += self.value_at(x) * c64::new(0.0, kappa * x).exp() * w;
         }
         s * (hw * self.width)
+    }
+
+    /// v_n(x): the Lagrange interpolant through the node layers.
+    pub fn value_at(&self, x: f64) -> c64 {
+        let mut v = c64::new(0.0, 0.0);
+        for (i, (xi, vi)) in self.x.iter().zip(&self.v).enumerate() {
+            let mut l = 1.0;
+            for (j, xj) in self.x.iter().enumerate() {
+                if i != j {
+                    l *= (x - xj) / (xi - xj);
+                }
+            }
+            v += *vi * l;
+        }
+        v
     }
 
     /// Σ v_n A over the face (the transform at κ = 0).
@@ -751,16 +756,7 @@ fn wall_sources(
             let (c, hw) = (0.5 * (a + b), 0.5 * (b - a));
             for (t, gw) in gl.0.iter().zip(&gl.1) {
                 let x = c + hw * t;
-                let mut v = c64::new(0.0, 0.0);
-                for (i, (xi, vi)) in f.x.iter().zip(&f.v).enumerate() {
-                    let mut lag = 1.0;
-                    for (j, xj) in f.x.iter().enumerate() {
-                        if i != j {
-                            lag *= (x - xj) / (xi - xj);
-                        }
-                    }
-                    v += *vi * lag;
-                }
+                let v = f.value_at(x);
                 let key = (x * 1e9).round() as i64;
                 let u = *index.entry(key).or_insert_with(|| {
                     xs.push(x);
