@@ -1025,6 +1025,23 @@ impl SeedStructure {
         Ok(self.assembled.reduction.expand(&u))
     }
 
+    /// The response to a unit vertical contact force at `frequency_hz`, from one solve: the
+    /// point receptance a = u_c/F (m/N) and the full nodal displacement per newton. The force
+    /// p = R/(a_w + a_r + a_c) needs the receptance before the displacement can be scaled by
+    /// it; solving for each separately would factorise twice.
+    pub fn unit_response(&self, frequency_hz: f64) -> Result<(c64, Vec<c64>), StructureError> {
+        let full = self.harmonic_displacement(frequency_hz, c64::new(1.0, 0.0))?;
+        let a = full
+            .get(self.contact_dof)
+            .copied()
+            .ok_or_else(|| StructureError::BadIndex {
+                what: "contact DOF".into(),
+                index: self.contact_dof,
+                count: full.len(),
+            })?;
+        Ok((a, full))
+    }
+
     /// Normal velocity `v_n = iω u·n` of every face of face set `set` (faces of zero area
     /// skipped) for the full displacement `full` at `frequency_hz`.
     pub fn face_normal_velocities(

@@ -7,6 +7,7 @@
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
+use railnoise_core::c64;
 use railnoise_structure::{log_frequencies, ElasticMaterial, SeedStructure, StructureError};
 
 const H: f64 = 0.08;
@@ -194,4 +195,24 @@ fn default_wheel_rigid_mass_limit_and_passivity() {
         modes.iter().map(|m| m.frequency_hz).collect::<Vec<_>>()
     );
     assert!((100.0..600.0).contains(&modes[0].frequency_hz));
+}
+
+#[test]
+fn unit_response_is_the_point_receptance_and_the_displacement_per_newton() {
+    let s = coarse();
+    for f in [125.0, 1000.0, 3150.0] {
+        let p = s.point_receptance(&[f], None, || {}).unwrap().points[0];
+        let a = c64::new(p.re, p.im);
+        let (a1, full) = s.unit_response(f).unwrap();
+        let u = s.harmonic_displacement(f, c64::new(2.5, 0.0)).unwrap();
+        assert!((a1 - a).norm() <= 1e-9 * a.norm(), "{f} Hz: {a1} vs {a}");
+        assert_eq!(full.len(), u.len());
+        let err = full
+            .iter()
+            .zip(&u)
+            .map(|(x, y)| (2.5 * x - y).norm())
+            .fold(0.0, f64::max);
+        let scale = u.iter().map(|y| y.norm()).fold(0.0, f64::max);
+        assert!(err <= 1e-12 * scale, "{f} Hz: {err:e} of {scale:e}");
+    }
 }

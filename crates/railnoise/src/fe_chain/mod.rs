@@ -1131,12 +1131,12 @@ fn run_bands(
         });
         // structure
         let t0 = Instant::now();
-        let aw = st.wheel.point_receptance(&[f], None, || {})?.points[0];
+        // one wheel solve: the receptance and the displacement per newton
+        let (aw, mut uw) = st.wheel.unit_response(f)?;
         let tb = st.track.band(f)?;
-        let (aw, ar) = (c64::new(aw.re, aw.im), tb.receptance);
-        let sum = aw + ar + c64::new(s.contact.receptance, 0.0);
-        let force = r_ms[i].sqrt() / sum.norm();
-        let uw = st.wheel.harmonic_displacement(f, c64::new(force, 0.0))?;
+        let force = r_ms[i].sqrt()
+            * railnoise_rolling::contact_force(aw, tb.receptance, s.contact.receptance).norm();
+        uw.iter_mut().for_each(|u| *u *= force);
         let ut = tb.displacement(c64::new(-force, 0.0));
         let ms = |st: &railnoise_structure::SeedStructure, set: &str, u: &[c64]| {
             surface_mean_square_velocity(st, set, f, u)
@@ -1200,7 +1200,7 @@ fn run_bands(
             expected_rel_error: expected,
             resolved: expected <= accuracy::RESOLVED_ERROR,
             wheel_receptance: phasor(aw),
-            rail_receptance: phasor(ar),
+            rail_receptance: phasor(tb.receptance),
             force_rms: force,
             mean_square_velocity,
             transfer_ratio,

@@ -164,13 +164,13 @@ pub fn run_reduced(
             message: "solving",
         });
         let t0 = Instant::now();
-        let aw = wheel.point_receptance(&[f], None, || {})?.points[0];
-        let ar = track.point_receptance(&[f], None, || {})?.points[0];
-        let (aw, ar) = (c64::new(aw.re, aw.im), c64::new(ar.re, ar.im));
+        // one solve per structure: the receptance and the displacement per newton
+        let (aw, mut uw) = wheel.unit_response(f)?;
+        let (ar, mut ut) = track.unit_response(f)?;
         let force =
             r_ms[i].sqrt() * railnoise_rolling::contact_force(aw, ar, s.contact.receptance).norm();
-        let uw = wheel.harmonic_displacement(f, c64::new(force, 0.0))?;
-        let ut = track.harmonic_displacement(f, c64::new(-force, 0.0))?;
+        uw.iter_mut().for_each(|u| *u *= force);
+        ut.iter_mut().for_each(|u| *u *= -force);
         let ms = |st: &railnoise_structure::SeedStructure, set: &str, u: &[c64]| {
             super::surface_mean_square_velocity(st, set, f, u)
         };
