@@ -1,6 +1,6 @@
 //! The pipeline: the stages of a scenario run in order, each written to disk as it finishes.
 //!
-//! Until the FE chain lands, [`run_rolling`] runs the analytic rolling path of
+//! [`run_rolling`] runs the analytic (screening) rolling path of
 //! `railnoise-rolling`: roughness → contact filter → frequency bands → receptances → force →
 //! vibration → sound power → sound pressure at the receivers → ISO 3095 pass-by, beside the
 //! CNOSSOS-EU emission mode. A-weighting comes from `railnoise-post`.

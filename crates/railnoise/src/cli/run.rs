@@ -17,10 +17,14 @@ use super::CliResult;
 
 #[derive(Args)]
 #[command(
-    after_help = "Until the FE chain lands, this runs the analytic (TWINS-style) rolling-noise path: \
-                  roughness, contact filter, wheel/track receptances, force, vibration, radiation, SPL at \
+    after_help = "By default (--model analytic) this runs the millisecond analytic (TWINS-style) \
+                  rolling-noise path: roughness, contact filter, wheel/track receptances, force, \
+                  vibration, radiation, SPL at \
                   the scenario's receivers, the ISO 3095 pass-by, and the CNOSSOS-EU emission mode beside \
-                  it.\n\nEach stage's result is kept in OUT/store, keyed by every input it reads: a rerun \
+                  it. --model fe runs the seed's FE chain (FE receptances, FE surface vibration, \
+                  acoustic FE per band with infinite elements; --radiation 2.5d for the 2.5D track \
+                  and axisymmetric wheel to 5 kHz) and --aero adds the LES and Lighthill source.\n\n\
+                  Each stage's result is kept in OUT/store, keyed by every input it reads: a rerun \
                   reads what is up to date and recomputes what a changed scenario field invalidates \
                   (--dry-run lists which). Then the CSV tables, results.json, summary.json, the SVG \
                   plots and report.md are written.\n\n\
