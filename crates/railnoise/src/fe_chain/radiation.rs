@@ -153,6 +153,14 @@ pub fn run_reduced(
     let wheel = seed_wheel(s, o.structure_h.0)?;
     let track = seed_track(s, o.structure_h.1, TrackFoundation::Slab)?;
     let spec = seed_track_spec(s);
+    // the two Krylov models (most of the structure's cost: one factorisation and the Arnoldi
+    // solves each, largely sequential) are built side by side on the two cores
+    // (their time is booked to the first band's `structure_s`, where the lazy build was)
+    let t_setup = Instant::now();
+    let (wk, tk) = rayon::join(|| wheel.krylov_model(), || track.krylov_model());
+    wk?;
+    tk?;
+    let mut setup_s = t_setup.elapsed().as_secs_f64();
     let mut rows = Vec::with_capacity(bands.len());
     let mut reduced = Vec::with_capacity(bands.len());
     for (i, b) in bands.iter().enumerate() {
@@ -179,7 +187,7 @@ pub fn run_reduced(
             ms(&track, "rail_surface", &ut)?,
             ms(&track, "track_surface", &ut)?,
         ];
-        let structure_s = t0.elapsed().as_secs_f64();
+        let structure_s = t0.elapsed().as_secs_f64() + std::mem::take(&mut setup_s);
         // the section's element size at the band's upper edge
         let to = TrackRadiationOptions {
             elements_per_wavelength: epw * b.upper_hz / f,
