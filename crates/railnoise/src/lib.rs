@@ -144,6 +144,7 @@ pub mod pipeline;
 pub mod plots;
 pub mod radiation_2p5d;
 pub mod radiation_axisym;
+pub mod report_html;
 pub mod scenario;
 pub mod shard;
 pub mod stages;

@@ -911,7 +911,7 @@ fn report_md(r: &RollingResults, sm: &Summary) -> String {
     let _ = writeln!(
         m,
         "Analytic (TWINS-style) rolling-noise path of `railnoise-rolling` at {} km/h; \
-         computed in {:.3} s. The FE chain is not yet part of `railnoise run`.\n",
+         computed in {:.3} s. The FE chain is `railnoise run --model fe` (`--radiation 2.5d` to 5 kHz).\n",
         r.speed_kmh, sm.elapsed_s
     );
     let _ = writeln!(m, "## Headline figures\n");

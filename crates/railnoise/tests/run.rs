@@ -96,6 +96,12 @@ fn run_seed_writes_every_promised_file() {
     }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("pass-by") && report.contains("dB(A)"));
+    // the same report as a browser page: its tables and plots rendered, nothing left as
+    // markdown
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"), "{}", &html[..40]);
+    assert!(html.contains("<table>") && html.contains("<img src=\"spectra.svg\""));
+    assert!(!html.contains("|---|"), "a table left as markdown");
     let passby = summary["passby_laeq_tp_dba"].as_f64().unwrap();
     assert!(
         passby.is_finite() && passby > 60.0 && passby < 140.0,
@@ -143,6 +149,16 @@ fn run_reads_a_scenario_with_a_user_roughness_csv_and_a_scenario_table() {
         "{}",
         report.lines().next().unwrap_or("")
     );
+    // report.html: the title as text in <title> and <h1>, never as markup
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("<title>railnoise run: &lt;b&gt;[x](http://e)|*t*</title>"),
+        "{}",
+        html.lines()
+            .find(|l| l.starts_with("<title>"))
+            .unwrap_or("")
+    );
+    assert!(!html.contains("<b>") && !html.contains("<a href"));
 }
 
 #[test]

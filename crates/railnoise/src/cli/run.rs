@@ -104,8 +104,16 @@ pub fn run(a: RunArgs) -> CliResult {
 }
 
 /// The run as shard `shard` (the whole run for `None`); `quiet`: print nothing (an MPI rank's
-/// shard).
+/// shard). A whole run ends with `report.html` rendered from the `report.md` it wrote.
 fn run_as(a: &RunArgs, shard: Option<Shard>, quiet: bool) -> CliResult {
+    run_stages_as(a, shard, quiet)?;
+    if shard.is_none() && !a.dry_run {
+        railnoise::report_html::write(&a.out)?;
+    }
+    Ok(())
+}
+
+fn run_stages_as(a: &RunArgs, shard: Option<Shard>, quiet: bool) -> CliResult {
     let start = Instant::now();
     let (mut scenario, base) = super::load_scenario(a.scenario.as_deref())?;
     if let Some(m) = a.model {
