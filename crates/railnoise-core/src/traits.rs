@@ -18,6 +18,18 @@ pub trait Receptance: Send + Sync {
     }
 }
 
+/// A borrowed receptance is one: a model that owns its bodies can lend them
+/// (`&*boxed as &dyn Receptance`) to code that takes `Box<dyn Receptance + '_>`.
+impl<T: Receptance + ?Sized> Receptance for &T {
+    fn receptance(&self, frequency_hz: f64) -> Result<c64, CoreError> {
+        (**self).receptance(frequency_hz)
+    }
+
+    fn name(&self) -> String {
+        (**self).name()
+    }
+}
+
 /// One 1/3-octave wavelength band of a roughness spectrum.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RoughnessBand {

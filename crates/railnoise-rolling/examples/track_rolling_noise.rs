@@ -25,7 +25,7 @@ use railnoise_rolling::model::FINE_FREQUENCIES_PER_BAND;
 use railnoise_rolling::roughness::to_frequency_bands;
 use railnoise_rolling::{
     BandConversion, BeamTheory, ContinuousTrack, Elastic, ModalWheel, RailBeam, RollingModel,
-    SourceGeometry, Support, TableRoughness, TrackModel,
+    SourceGeometry, Support, TableRoughness,
 };
 
 /// A typical combined roughness, dB re 1 µm, on 1/3-octave wavelength bands.
@@ -100,12 +100,12 @@ fn run() -> Result<bool, Box<dyn std::error::Error>> {
     };
     let spacing = 0.6;
     let model = RollingModel {
-        track: TrackModel::Continuous(ContinuousTrack::new(
+        track: Box::new(ContinuousTrack::new(
             rail,
             support,
             BeamTheory::EulerBernoulli,
         )?),
-        wheel: ModalWheel::default_920mm(1500.0),
+        wheel: Box::new(ModalWheel::default_920mm(1500.0)),
         contact_receptance: 1e-9,
         rail_radius: 0.088,
         slab_width: 1.2,

@@ -17,21 +17,23 @@ pub fn contact_force(wheel: c64, rail: c64, contact: f64) -> c64 {
 
 /// The two bodies of one wheel–rail contact as point receptances, behind the
 /// [`Receptance`] seam: analytic models (`ModalWheel`, the track models) or FE tables
-/// (`railnoise_structure::ReceptanceTable`) plug in alike.
-pub struct ContactPair {
+/// (`railnoise_structure::ReceptanceTable`) plug in alike. The bodies are owned
+/// (`Box::new(table)`) or borrowed (`Box::new(&table as &dyn Receptance)`, as
+/// [`crate::RollingModel::contact_pair`] does), hence the lifetime.
+pub struct ContactPair<'a> {
     /// The wheel's point receptance a_w at the contact, m/N.
-    pub wheel: Box<dyn Receptance>,
+    pub wheel: Box<dyn Receptance + 'a>,
     /// The track's (rail's) point receptance a_r at the contact, m/N.
-    pub track: Box<dyn Receptance>,
+    pub track: Box<dyn Receptance + 'a>,
     /// The contact receptance a_c, m/N.
     pub contact_receptance: f64,
 }
 
-impl ContactPair {
+impl<'a> ContactPair<'a> {
     /// A pair with a positive, finite contact receptance (option `contact_receptance`).
     pub fn new(
-        wheel: Box<dyn Receptance>,
-        track: Box<dyn Receptance>,
+        wheel: Box<dyn Receptance + 'a>,
+        track: Box<dyn Receptance + 'a>,
         contact_receptance: f64,
     ) -> Result<Self> {
         positive("contact_receptance", contact_receptance)?;

@@ -114,6 +114,28 @@
 //! rigid ground. The ISO 3095 pass-by L_pAeq,Tp: axles spread uniformly over the train
 //! length L, both rails, averaged over T_p = L/v in closed form ([`radiation::passby_geometry`]).
 //!
+//! ## The wheel and track seam ([`response`])
+//!
+//! [`RollingModel`] holds `wheel: Box<dyn WheelResponse>` and `track: Box<dyn TrackResponse>`.
+//! Both traits extend `railnoise_core::Receptance` (a(f), m/N, e^{+iωt}: all the contact force
+//! [`contact_force`] needs) with exactly what the radiation above uses:
+//! * [`WheelResponse`]: `radius()` (the point source's distance floor) and
+//!   `radiated_power(f, air)`, the sound power per unit mean-square contact force, W/N², by
+//!   mode family ([`WheelPower`]), evaluated at every coupling frequency;
+//! * [`TrackResponse`]: `rail_response(f, x, weights)`, per load position a [`RailResponse`]
+//!   (point receptance, |w(x)/F|² on the rail grid x ≥ 0, ∫|w/F|² dx, slab transmissibility T,
+//!   decay rate), evaluated at `frequencies_per_band` frequencies; and
+//!   `coupling_receptance(f)`, the point receptance at the coupling frequencies where it is
+//!   cheap (the continuous tracks' closed form), else `None` and the model interpolates.
+//!
+//! [`ModalWheel`], [`ContinuousTrack`] and [`DiscreteTrack`] implement them; a user type (an
+//! FE wheel with its own radiation, a measured track) implements the same two traits and
+//! drives the model unchanged (tested with a wrapper that scales the wheel receptance). The
+//! model checks what a user track returns (at least one load position, the same number at
+//! every frequency, one shape value per grid node) and reports
+//! [`RollingError::OutOfRange`] naming the track otherwise. [`RollingModel::contact_pair`]
+//! lends the two bodies as a [`ContactPair`] (the receptance half alone, as FE tables give it).
+//!
 //! ## 5. CNOSSOS-EU emission mode ([`cnossos`])
 //!
 //! L_R,TOT = 10 lg(10^{L_r,TR/10} + 10^{L_r,VEH/10}) + A₃ on wavelength bands, converted to
@@ -159,6 +181,10 @@
 //! * Band averages assume a roughness spectrum flat in ln f within each band; wheel modes
 //!   with loss factors well below 1e-4 need a larger `coupling_frequencies_per_band`.
 //!   For discrete tracks the rail receptance between coarse frequencies is interpolated.
+//! * The wheel and track seam is vertical and per unit force: a [`TrackResponse`]'s rail
+//!   vibration is taken symmetric about the load (nodes x ≥ 0 only), and the wheel's radiation
+//!   is a power per unit mean-square force, so a user model cannot add coherence between the
+//!   wheel and the rail or a directivity.
 //! * Only rolling noise: no traction, aerodynamic or impact noise in the pass-by level.
 
 pub mod cnossos;
@@ -168,6 +194,7 @@ pub mod irregularity;
 mod linalg;
 pub mod model;
 pub mod radiation;
+pub mod response;
 pub mod roughness;
 pub mod track;
 pub mod wheel;
@@ -175,8 +202,9 @@ pub mod wheel;
 pub use contact::{contact_force, hertz, ContactPair, ContactReceptance, HertzContact, HertzInput};
 pub use error::{Result, RollingError};
 pub use irregularity::TrackIrregularity;
-pub use model::{BandTransfer, RollingModel, TrackModel};
+pub use model::{BandTransfer, RollingModel};
 pub use radiation::{PassBy, SourceGeometry};
+pub use response::{RailResponse, TrackResponse, WheelPower, WheelResponse};
 pub use roughness::{BandConversion, FrequencyRoughness, TableRoughness};
 pub use track::{
     BeamTheory, ContinuousTrack, DiscreteTrack, Elastic, LoadPosition, RailBeam, Support,

@@ -7,47 +7,19 @@ use serde::{Deserialize, Serialize};
 use crate::contact::{contact_force, ContactPair};
 use crate::error::{positive, Result, RollingError};
 use crate::radiation::{
-    passby_geometry, rail_radiation_efficiency, slab_radiation_efficiency,
-    wheel_radiation_efficiency, PassBy, SourceGeometry,
+    passby_geometry, rail_radiation_efficiency, slab_radiation_efficiency, PassBy, SourceGeometry,
 };
-use crate::track::{ContinuousTrack, DiscreteTrack, LoadPosition, Waves};
-use crate::wheel::{ModalWheel, ModeFamily};
+use crate::response::{RailResponse, TrackResponse, WheelResponse};
 
-/// The track model of the rolling path.
-#[derive(Debug, Clone, PartialEq)]
-#[non_exhaustive]
-pub enum TrackModel {
-    /// A continuously supported rail (closed-form waves).
-    Continuous(ContinuousTrack),
-    /// A discretely supported rail; the moving load is represented by the energy average of
-    /// the load above a support and at mid-span.
-    Discrete(DiscreteTrack),
-}
-
-/// The point receptance of whichever track model this is (so callers need not match on
-/// the variants, which may grow).
-impl Receptance for TrackModel {
-    fn receptance(&self, frequency_hz: f64) -> std::result::Result<c64, railnoise_core::CoreError> {
-        match self {
-            TrackModel::Continuous(t) => t.receptance(frequency_hz),
-            TrackModel::Discrete(t) => t.receptance(frequency_hz),
-        }
-    }
-    fn name(&self) -> String {
-        match self {
-            TrackModel::Continuous(t) => t.name(),
-            TrackModel::Discrete(t) => t.name(),
-        }
-    }
-}
-
-/// Everything the analytic rolling path needs besides the roughness.
-#[derive(Debug, Clone, PartialEq)]
+/// Everything the analytic rolling path needs besides the roughness. The wheel and the
+/// track sit behind the [`WheelResponse`] and [`TrackResponse`] seams: the analytic models
+/// ([`crate::ModalWheel`], [`crate::ContinuousTrack`], [`crate::DiscreteTrack`]) or any
+/// type that supplies the same quantities.
 pub struct RollingModel {
     /// The track.
-    pub track: TrackModel,
+    pub track: Box<dyn TrackResponse>,
     /// The wheel.
-    pub wheel: ModalWheel,
+    pub wheel: Box<dyn WheelResponse>,
     /// Contact receptance a_c, m/N.
     pub contact_receptance: f64,
     /// Equivalent radius of the rail as a radiating cylinder, m.
@@ -139,28 +111,82 @@ fn rail_grid() -> (Vec<f64>, Vec<f64>) {
     (x, w)
 }
 
-struct TrackAtFrequency {
-    /// Point receptance at the load.
-    point: c64,
-    /// |w(x)/F|² at the grid nodes, x ≥ 0 (symmetric).
-    shape: Vec<f64>,
-    /// ∫|w/F|² dx over the whole rail.
-    square_integral: f64,
-    /// Slab displacement over rail displacement.
-    transmissibility: c64,
-    decay_rate: f64,
+/// The models' names and the scalar settings (the wheel and track are trait objects).
+impl std::fmt::Debug for RollingModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RollingModel")
+            .field("track", &self.track.name())
+            .field("wheel", &self.wheel.name())
+            .field("contact_receptance", &self.contact_receptance)
+            .field("rail_radius", &self.rail_radius)
+            .field("slab_width", &self.slab_width)
+            .field("support_spacing", &self.support_spacing)
+            .field("air", &self.air)
+            .field("geometry", &self.geometry)
+            .field("frequencies_per_band", &self.frequencies_per_band)
+            .field(
+                "coupling_frequencies_per_band",
+                &self.coupling_frequencies_per_band,
+            )
+            .finish()
+    }
 }
 
 impl RollingModel {
     /// This model's wheel and track behind the [`railnoise_core::Receptance`] seam, with its
-    /// contact receptance: the analytic half of [`ContactPair`], which FE receptance
-    /// tables replace one for one.
-    pub fn contact_pair(&self) -> Result<ContactPair> {
-        ContactPair::new(
-            Box::new(self.wheel.clone()),
-            Box::new(self.track.clone()),
-            self.contact_receptance,
-        )
+    /// contact receptance: the half of the model that [`ContactPair`] describes (FE
+    /// receptance tables make such a pair one for one).
+    pub fn contact_pair(&self) -> Result<ContactPair<'_>> {
+        let wheel: &dyn Receptance = &*self.wheel;
+        let track: &dyn Receptance = &*self.track;
+        ContactPair::new(Box::new(wheel), Box::new(track), self.contact_receptance)
+    }
+
+    /// a_w at `frequency_hz`, m/N.
+    fn wheel_receptance(&self, frequency_hz: f64) -> Result<c64> {
+        self.wheel
+            .receptance(frequency_hz)
+            .map_err(RollingError::from_core)
+    }
+
+    /// The track's [`TrackResponse::rail_response`], checked: at least one load position,
+    /// `loads` of them if given, and one shape value per node.
+    fn rail_response(
+        &self,
+        f: f64,
+        x: &[f64],
+        weights: &[f64],
+        loads: Option<usize>,
+    ) -> Result<Vec<RailResponse>> {
+        let r = self.track.rail_response(f, x, weights)?;
+        let bad = |value: usize, allowed: String| RollingError::OutOfRange {
+            field: format!(
+                "{}: rail_response load positions at {} Hz",
+                self.track.name(),
+                railnoise_core::Short(f)
+            ),
+            value: value as f64,
+            allowed,
+        };
+        match loads {
+            Some(n) if r.len() != n => {
+                return Err(bad(r.len(), format!("{n} (as at the other frequencies)")))
+            }
+            None if r.is_empty() => return Err(bad(0, "at least 1".into())),
+            _ => {}
+        }
+        if let Some(t) = r.iter().find(|t| t.shape.len() != x.len()) {
+            return Err(RollingError::OutOfRange {
+                field: format!(
+                    "{}: rail_response shape values at {} Hz",
+                    self.track.name(),
+                    railnoise_core::Short(f)
+                ),
+                value: t.shape.len() as f64,
+                allowed: format!("{} (one per rail grid node)", x.len()),
+            });
+        }
+        Ok(r)
     }
 
     fn validate(&self) -> Result<()> {
@@ -183,44 +209,6 @@ impl RollingModel {
             });
         }
         Ok(())
-    }
-
-    fn track_at(&self, f: f64, grid: &[f64], weights: &[f64]) -> Result<Vec<TrackAtFrequency>> {
-        let omega = 2.0 * std::f64::consts::PI * f;
-        match &self.track {
-            TrackModel::Continuous(t) => {
-                let waves: Waves = t.waves(f)?;
-                let shape: Vec<f64> = grid.iter().map(|&x| waves.at(x).norm_sqr()).collect();
-                Ok(vec![TrackAtFrequency {
-                    point: waves.at(0.0),
-                    shape,
-                    square_integral: waves.square_integral(),
-                    transmissibility: t.support.transmissibility(omega),
-                    decay_rate: waves.decay_rate(),
-                }])
-            }
-            TrackModel::Discrete(t) => {
-                let mut out = Vec::new();
-                for load in [LoadPosition::AboveSupport, LoadPosition::MidSpan] {
-                    let mut tl = t.clone();
-                    tl.load = load;
-                    let sol = tl.solve(f)?;
-                    let shape: Vec<f64> = grid.iter().map(|&x| sol.at(x).norm_sqr()).collect();
-                    // The response is nearly symmetric; integrate x ≥ 0 and double.
-                    let integral = 2.0 * shape.iter().zip(weights).map(|(s, w)| s * w).sum::<f64>();
-                    let points = crate::track::en15461_positions(t.spacing);
-                    let a: Vec<c64> = points.iter().map(|&x| sol.at(x)).collect();
-                    out.push(TrackAtFrequency {
-                        point: sol.at(0.0),
-                        shape,
-                        square_integral: integral,
-                        transmissibility: sol.transmissibility,
-                        decay_rate: crate::track::en15461_decay_rate(&points, &a),
-                    });
-                }
-                Ok(out)
-            }
-        }
     }
 
     /// Band transfers for `bands`, with the sound pressure at `receivers` and, if given, the
@@ -281,12 +269,11 @@ impl RollingModel {
         // Receptances and decay rate reported at the band centre.
         {
             let f = band.centre_hz;
-            let omega = 2.0 * std::f64::consts::PI * f;
-            let tr = self.track_at(f, &grid[..1], &weights[..1])?;
+            let tr = self.rail_response(f, &grid[..1], &weights[..1], None)?;
             acc.rail_receptance = tr.iter().map(|t| t.point.norm_sqr()).sum::<f64>().sqrt()
                 / (tr.len() as f64).sqrt();
             acc.decay_rate = tr.iter().map(|t| t.decay_rate).sum::<f64>() / tr.len() as f64;
-            acc.wheel_receptance = self.wheel.receptance_omega(omega).norm();
+            acc.wheel_receptance = self.wheel_receptance(f)?.norm();
         }
         let slab_area = self.slab_width * self.support_spacing;
         let spread = rho_c / (2.0 * std::f64::consts::PI);
@@ -304,7 +291,8 @@ impl RollingModel {
             let sigma_r = rail_radiation_efficiency(k * self.rail_radius)?;
             let sigma_s = slab_radiation_efficiency(k, slab_area);
             let mut per_load = Vec::new();
-            for t in self.track_at(f, grid, weights)? {
+            let loads = coarse.first().map(Vec::len);
+            for t in self.rail_response(f, grid, weights, loads)? {
                 let ts2 = t.transmissibility.norm_sqr();
                 let rail_w_per_x = rho_c * sigma_r * std::f64::consts::PI * self.rail_radius * w2;
                 let slab_w_per_x = rho_c * sigma_s * self.slab_width * w2 * ts2;
@@ -333,17 +321,14 @@ impl RollingModel {
             }
             coarse.push(per_load);
         }
-        let loads = coarse[0].len();
+        let loads = coarse.first().map_or(0, Vec::len);
         // Fine nodes: the coupling 1/|a_w + a_r + a_c|² and the wheel's modal terms vary on the
         // scale of the (lightly damped) wheel modes, so they are evaluated on FINE nodes per band;
         // the smooth factors are interpolated linearly in ln f between the coarse nodes (held
-        // beyond the first and last). A continuous track's a_r is evaluated exactly.
+        // beyond the first and last). The track's a_r is evaluated exactly where it offers
+        // that (`coupling_receptance`: the continuous tracks' closed form).
         let n_fine = self.coupling_frequencies_per_band;
         let mut samples = 0.0;
-        let continuous = match &self.track {
-            TrackModel::Continuous(t) => Some(t),
-            TrackModel::Discrete(_) => None,
-        };
         let lerp = |u: f64| -> (usize, usize, f64) {
             if nf == 1 || u <= u_coarse[0] {
                 return (0, 0, 0.0);
@@ -360,29 +345,11 @@ impl RollingModel {
             let f = u.exp();
             let omega = 2.0 * std::f64::consts::PI * f;
             let w2 = omega * omega;
-            let k = self.air.wavenumber(f);
-            let aw = self.wheel.receptance_omega(omega);
+            let aw = self.wheel_receptance(f)?;
             let (i0, i1, t) = lerp(u);
-            let exact_point = match continuous {
-                Some(c) => Some(c.waves(f)?.at(0.0)),
-                None => None,
-            };
-            let (mut wr, mut wa) = (0.0, 0.0);
-
-            for m in &self.wheel.modes {
-                let an = ModalWheel::mode_receptance(m, omega).norm_sqr();
-                let sigma =
-                    wheel_radiation_efficiency(m.family, m.nodal_diameters, k * self.wheel.radius);
-                let beta = if m.nodal_diameters == 0 { 1.0 } else { 0.5 };
-                let ratio = m.modal_mass / m.radiating_modal_mass;
-                let w =
-                    rho_c * sigma * self.wheel.radiating_area(m.family) * beta * ratio * w2 * an;
-
-                match m.family {
-                    ModeFamily::Radial => wr += w,
-                    ModeFamily::Axial => wa += w,
-                }
-            }
+            let exact_point = self.track.coupling_receptance(f)?;
+            let power = self.wheel.radiated_power(f, &self.air)?;
+            let (wr, wa) = (power.radial, power.axial);
             for l in 0..loads {
                 samples += 1.0;
                 let (c0, c1) = (&coarse[i0][l], &coarse[i1][l]);
@@ -406,7 +373,7 @@ impl RollingModel {
                     // The wheel as a point source at its centre, distance floored at its radius.
                     let dy = r.y - g.rail_y;
                     let dw2 = dy * dy + r.x * r.x + (r.z - g.wheel_z).powi(2);
-                    out[1] += spread * (wr + wa) * p2 / dw2.max(self.wheel.radius.powi(2));
+                    out[1] += spread * (wr + wa) * p2 / dw2.max(self.wheel.radius().powi(2));
                 }
                 if let (Some(pb), Some(acc_pb)) = (passby, acc.passby.as_mut()) {
                     let density = pb.axles as f64 / pb.length;

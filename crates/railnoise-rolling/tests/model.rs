@@ -5,7 +5,8 @@ use railnoise_core::{Air, BandSet, Quantity, Receiver, Spectrum};
 use railnoise_rolling::radiation::{rail_radiation_efficiency, wheel_radiation_efficiency};
 use railnoise_rolling::*;
 
-fn seed_model() -> RollingModel {
+/// The seed's continuously supported Timoshenko rail on the slab.
+fn seed_track() -> ContinuousTrack {
     let d = 0.65;
     let rail = RailBeam {
         youngs_modulus: 2.1e11,
@@ -32,15 +33,21 @@ fn seed_model() -> RollingModel {
             },
         )),
     };
+    ContinuousTrack::new(rail, support, BeamTheory::Timoshenko).unwrap()
+}
+
+fn seed_wheel() -> ModalWheel {
+    ModalWheel::default_920mm(2000.0)
+}
+
+fn seed_model() -> RollingModel {
     RollingModel {
-        track: TrackModel::Continuous(
-            ContinuousTrack::new(rail, support, BeamTheory::Timoshenko).unwrap(),
-        ),
-        wheel: ModalWheel::default_920mm(2000.0),
+        track: Box::new(seed_track()),
+        wheel: Box::new(seed_wheel()),
         contact_receptance: 1e-9,
         rail_radius: 0.088,
         slab_width: 1.275,
-        support_spacing: d,
+        support_spacing: 0.65,
         air: Air::default(),
         geometry: SourceGeometry {
             rail_y: 0.75,
@@ -176,9 +183,7 @@ fn cnossos_mode_reproduces_the_tabulated_sums_exactly() {
 fn discrete_track_model_runs() {
     let mut m = seed_model();
     let d = 0.65;
-    let TrackModel::Continuous(c) = m.track.clone() else {
-        unreachable!()
-    };
+    let c = seed_track();
     let per_support = Support {
         pad: Elastic {
             stiffness: 6e7,
@@ -195,9 +200,8 @@ fn discrete_track_model_runs() {
             )
         }),
     };
-    m.track = TrackModel::Discrete(
-        DiscreteTrack::new(c.rail, per_support, d, 60, LoadPosition::MidSpan).unwrap(),
-    );
+    m.track =
+        Box::new(DiscreteTrack::new(c.rail, per_support, d, 60, LoadPosition::MidSpan).unwrap());
     m.frequencies_per_band = 2;
     m.coupling_frequencies_per_band = 64;
     let bands = BandSet::thirds(200.0, 400.0).unwrap();
@@ -335,7 +339,7 @@ impl railnoise_core::Receptance for Constant {
 
 #[test]
 fn contact_force_is_one_function_behind_the_receptance_seam() {
-    use railnoise_core::{c64, Receptance};
+    use railnoise_core::c64;
     let m = seed_model();
     let pair = m.contact_pair().unwrap();
     let f = 500.0;
@@ -350,7 +354,7 @@ fn contact_force_is_one_function_behind_the_receptance_seam() {
     // any receptance plugs in for the track (an FE table the same way)
     let stiff = c64::new(0.0, -2e-9);
     let swapped = ContactPair::new(
-        Box::new(m.wheel.clone()),
+        Box::new(seed_wheel()),
         Box::new(Constant(stiff)),
         m.contact_receptance,
     )
@@ -370,5 +374,132 @@ fn contact_force_is_one_function_behind_the_receptance_seam() {
     match ContactPair::new(Box::new(Constant(w)), Box::new(Constant(r)), 0.0) {
         Err(RollingError::OutOfRange { field, .. }) => assert_eq!(field, "contact_receptance"),
         other => panic!("expected OutOfRange, got {:?}", other.err()),
+    }
+}
+
+/// A user's wheel behind the [`WheelResponse`] seam: the seed wheel with its receptance
+/// scaled by `scale`, radiating as the seed wheel does.
+struct ScaledWheel {
+    wheel: ModalWheel,
+    scale: f64,
+}
+
+impl railnoise_core::Receptance for ScaledWheel {
+    fn receptance(
+        &self,
+        f: f64,
+    ) -> std::result::Result<railnoise_core::c64, railnoise_core::CoreError> {
+        Ok(self.wheel.receptance(f)? * self.scale)
+    }
+    fn name(&self) -> String {
+        "scaled-wheel".into()
+    }
+}
+
+impl WheelResponse for ScaledWheel {
+    fn radius(&self) -> f64 {
+        self.wheel.radius
+    }
+    fn radiated_power(&self, f: f64, air: &Air) -> Result<WheelPower> {
+        self.wheel.radiated_power(f, air)
+    }
+}
+
+#[test]
+fn a_user_wheel_drives_the_model_through_the_wheel_response_seam() {
+    use railnoise_core::Receptance;
+    let bands = BandSet::thirds(500.0, 2000.0).unwrap();
+    let r = [Receiver::new("r", 7.5, 1.2)];
+    // Scale 1: the same numbers as the modal wheel itself, bit for bit.
+    let mut m = seed_model();
+    m.wheel = Box::new(ScaledWheel {
+        wheel: seed_wheel(),
+        scale: 1.0,
+    });
+    assert_eq!(m.contact_pair().unwrap().wheel.name(), "scaled-wheel");
+    let base = seed_model().band_transfers(&bands, &r, None).unwrap();
+    let same = m.band_transfers(&bands, &r, None).unwrap();
+    for (a, b) in base.iter().zip(&same) {
+        assert_eq!(
+            (a.force, a.wheel_power, a.rail_power, a.receivers[0]),
+            (b.force, b.wheel_power, b.rail_power, b.receivers[0])
+        );
+    }
+    // Scale 3, one coupling frequency per band (the band's centre in ln f): the force is
+    // seed eq. 1 with the user's a_w = 3 a_w,seed, and the wheel velocity ω²|a_w|²|p|².
+    m.wheel = Box::new(ScaledWheel {
+        wheel: seed_wheel(),
+        scale: 3.0,
+    });
+    m.frequencies_per_band = 1;
+    m.coupling_frequencies_per_band = 1;
+    let t = m.band_transfers(&bands, &[], None).unwrap();
+    let (wheel, track) = (seed_wheel(), seed_track());
+    for (b, band) in t.iter().zip(bands.bands()) {
+        let (l0, l1) = (band.lower_hz.ln(), band.upper_hz.ln());
+        let f = (l0 + 0.5 * (l1 - l0)).exp();
+        let aw = wheel.receptance(f).unwrap() * 3.0;
+        let p2 = contact_force(aw, track.receptance(f).unwrap(), 1e-9).norm_sqr();
+        let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
+        assert_relative_eq!(b.force, p2, max_relative = 1e-12);
+        assert_relative_eq!(
+            b.wheel_velocity,
+            w2 * aw.norm_sqr() * p2,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            b.wheel_receptance,
+            3.0 * wheel.receptance(b.centre_hz).unwrap().norm(),
+            max_relative = 1e-12
+        );
+    }
+    // The softer wheel takes a different force than the seed wheel.
+    let seed_force = {
+        let mut s = seed_model();
+        s.frequencies_per_band = 1;
+        s.coupling_frequencies_per_band = 1;
+        s.band_transfers(&bands, &[], None).unwrap()
+    };
+    assert!(t
+        .iter()
+        .zip(&seed_force)
+        .any(|(a, b)| (a.force / b.force - 1.0).abs() > 0.1));
+}
+
+/// A track that reports no load position: the model refuses it by name.
+struct NoLoads;
+
+impl railnoise_core::Receptance for NoLoads {
+    fn receptance(
+        &self,
+        _f: f64,
+    ) -> std::result::Result<railnoise_core::c64, railnoise_core::CoreError> {
+        Ok(railnoise_core::c64::new(1e-9, 0.0))
+    }
+    fn name(&self) -> String {
+        "no-loads".into()
+    }
+}
+
+impl TrackResponse for NoLoads {
+    fn rail_response(&self, _f: f64, _x: &[f64], _w: &[f64]) -> Result<Vec<RailResponse>> {
+        Ok(Vec::new())
+    }
+}
+
+#[test]
+fn a_user_track_without_load_positions_is_an_error() {
+    let mut m = seed_model();
+    m.track = Box::new(NoLoads);
+    let bands = BandSet::thirds(500.0, 500.0).unwrap();
+    match m.band_transfers(&bands, &[], None) {
+        Err(RollingError::OutOfRange { field, value, .. }) => {
+            assert!(
+                field.contains("no-loads") && field.contains("load positions"),
+                "{field}"
+            );
+            assert_eq!(value, 0.0);
+        }
+        other => panic!("expected OutOfRange, got {other:?}"),
     }
 }

@@ -16,7 +16,7 @@ use railnoise_rolling::roughness::{energy_sum, to_frequency_bands};
 use railnoise_rolling::{
     cnossos, hertz, BandTransfer, BeamTheory, ContinuousTrack, DiscreteTrack, Elastic,
     HertzContact, HertzInput, LoadPosition, ModalWheel, PassBy, RailBeam, RollingError,
-    RollingModel, SourceGeometry, Support, TableRoughness, TrackModel,
+    RollingModel, SourceGeometry, Support, TableRoughness, TrackResponse,
 };
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -297,24 +297,25 @@ pub fn rolling_model(s: &Scenario) -> Result<(RollingModel, HertzContact), Pipel
     let rail = rail_beam(s);
     let d = s.fastener.spacing;
     let sup = support_per_fastener(s);
-    let track =
-        match r.track_model {
-            TrackModelChoice::EulerBernoulliContinuous => TrackModel::Continuous(
-                ContinuousTrack::new(rail, per_metre(&sup, d), BeamTheory::EulerBernoulli)?,
-            ),
-            TrackModelChoice::TimoshenkoContinuous => TrackModel::Continuous(ContinuousTrack::new(
-                rail,
-                per_metre(&sup, d),
-                BeamTheory::Timoshenko,
-            )?),
-            TrackModelChoice::TimoshenkoDiscrete => TrackModel::Discrete(DiscreteTrack::new(
-                rail,
-                sup,
-                d,
-                r.discrete_supports as usize,
-                LoadPosition::MidSpan,
-            )?),
-        };
+    let track: Box<dyn TrackResponse> = match r.track_model {
+        TrackModelChoice::EulerBernoulliContinuous => Box::new(ContinuousTrack::new(
+            rail,
+            per_metre(&sup, d),
+            BeamTheory::EulerBernoulli,
+        )?),
+        TrackModelChoice::TimoshenkoContinuous => Box::new(ContinuousTrack::new(
+            rail,
+            per_metre(&sup, d),
+            BeamTheory::Timoshenko,
+        )?),
+        TrackModelChoice::TimoshenkoDiscrete => Box::new(DiscreteTrack::new(
+            rail,
+            sup,
+            d,
+            r.discrete_supports as usize,
+            LoadPosition::MidSpan,
+        )?),
+    };
     let wheel = ModalWheel::new(
         s.wheel.unsprung_mass,
         0.5 * s.wheel.diameter,
@@ -330,7 +331,7 @@ pub fn rolling_model(s: &Scenario) -> Result<(RollingModel, HertzContact), Pipel
     Ok((
         RollingModel {
             track,
-            wheel,
+            wheel: Box::new(wheel),
             contact_receptance,
             rail_radius: r.rail_radiating_radius,
             slab_width: 0.5 * s.slab_track.slab.width,
