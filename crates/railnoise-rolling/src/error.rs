@@ -3,7 +3,7 @@
 use thiserror::Error;
 
 /// Errors of `railnoise-rolling`.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum RollingError {
     /// A parameter lies outside its allowed range (or is NaN/infinite).
@@ -31,6 +31,15 @@ pub enum RollingError {
         line: usize,
         /// What is wrong.
         message: String,
+    },
+    /// A file (a user roughness CSV) that cannot be read.
+    #[error("{path}: cannot read")]
+    Io {
+        /// The file.
+        path: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
     },
     /// A wheel mode table line that cannot be read.
     #[error("wheel mode table {file}:{line}: {message}")]

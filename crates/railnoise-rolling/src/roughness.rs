@@ -277,7 +277,10 @@ impl TableRoughness {
     /// Read a user CSV file (see [`TableRoughness::from_csv_str`]).
     pub fn from_csv_file(path: &std::path::Path) -> Result<TableRoughness> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| csv_err(&file, 0, e.to_string()))?;
+        let text = std::fs::read_to_string(path).map_err(|source| RollingError::Io {
+            path: file.clone(),
+            source,
+        })?;
         let name = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

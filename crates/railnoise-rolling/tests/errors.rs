@@ -52,8 +52,16 @@ fn csv_errors_name_file_and_line() {
     assert!(matches!(e, RollingError::RoughnessCsv { .. }), "gap: {e}");
     let e = TableRoughness::from_csv_str("u", "u.csv", "wavelength_m,level_db\n").unwrap_err();
     assert!(matches!(e, RollingError::EmptyRoughness { .. }), "{e}");
+    // A missing file is an I/O error naming the file, with the OS error as its source.
     let e = TableRoughness::from_csv_file(std::path::Path::new("/nonexistent/r.csv")).unwrap_err();
-    assert!(matches!(e, RollingError::RoughnessCsv { .. }), "{e}");
+    match &e {
+        RollingError::Io { path, source } => {
+            assert_eq!(path, "/nonexistent/r.csv");
+            assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
+        }
+        other => panic!("expected Io, got {other}"),
+    }
+    assert!(std::error::Error::source(&e).is_some());
 }
 
 #[test]

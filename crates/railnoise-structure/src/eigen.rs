@@ -105,6 +105,7 @@ pub fn lowest_modes(
             return Err(StructureError::Singular {
                 what: "mass matrix".into(),
                 detail: "the Lanczos start vector has zero M-norm".into(),
+                source: None,
             });
         }
         v.iter_mut().for_each(|x| *x /= nv);

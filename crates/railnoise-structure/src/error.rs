@@ -33,8 +33,11 @@ pub enum StructureError {
     Singular {
         /// Which matrix (e.g. "Newmark effective stiffness").
         what: String,
-        /// What the factorisation reported.
+        /// What was found, in a few words.
         detail: String,
+        /// The FE solver's error, kept whole, when the solver found it.
+        #[source]
+        source: Option<Box<railnoise_fem::FemError>>,
     },
     /// An iteration did not converge.
     #[error("{what} did not converge after {iterations} iterations: {detail}")]

@@ -80,16 +80,19 @@ pub(crate) fn check_square(
 }
 
 /// A failure of fem's solver layer on the matrix `what`: singular, not
-/// positive definite and non-finite systems become [`StructureError::Singular`].
+/// positive definite and non-finite systems become [`StructureError::Singular`],
+/// with fem's error kept whole as its source.
 pub(crate) fn solver_err(what: &str, e: FemError) -> StructureError {
-    match e {
-        FemError::SingularSystem { .. }
-        | FemError::NotPositiveDefinite { .. }
-        | FemError::NonFinite { .. } => StructureError::Singular {
-            what: what.into(),
-            detail: e.to_string(),
-        },
-        other => other.into(),
+    let detail = match e {
+        FemError::SingularSystem { .. } => "the factorisation found it singular",
+        FemError::NotPositiveDefinite { .. } => "a Cholesky pivot is not > 0",
+        FemError::NonFinite { .. } => "non-finite values",
+        other => return other.into(),
+    };
+    StructureError::Singular {
+        what: what.into(),
+        detail: detail.into(),
+        source: Some(Box::new(e)),
     }
 }
 
@@ -106,6 +109,7 @@ impl<S: LinearSolver<f64>> Factored<S> {
             return Err(StructureError::Singular {
                 what: what.into(),
                 detail: "matrix has non-finite entries".into(),
+                source: None,
             });
         }
         solver

@@ -760,6 +760,7 @@ impl Condensed {
                     self.frequency_hz
                 ),
                 detail: "solution is not finite (an undamped wave at this κ)".into(),
+                source: None,
             });
         }
         Ok((0..nf).map(|i| rhs[(i, 0)]).collect())
@@ -836,6 +837,7 @@ impl Condensed {
             return Err(StructureError::Singular {
                 what: format!("infinite periodic structure at {} Hz", self.frequency_hz),
                 detail: "face solution is not finite".into(),
+                source: None,
             });
         }
         Ok(FaceResponse::Exact {

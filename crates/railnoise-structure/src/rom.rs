@@ -188,6 +188,7 @@ impl ReducedModel {
             return Err(StructureError::Singular {
                 what: format!("reduced dynamic stiffness at {frequency_hz} Hz"),
                 detail: "solution is not finite".into(),
+                source: None,
             });
         }
         Ok(y)

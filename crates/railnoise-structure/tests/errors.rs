@@ -70,6 +70,30 @@ fn newmark_names_a_singular_mass() {
 }
 
 #[test]
+fn a_singular_factorisation_keeps_the_fem_error_as_its_source() {
+    use railnoise_fem::FemError;
+    // diag(1, 0): not positive definite
+    let m = from_triplets(2, &[(0, 0, 1.0)]).unwrap();
+    match railnoise_structure::linalg::spd_factor(&m, "mass matrix").err() {
+        Some(StructureError::Singular {
+            what,
+            source: Some(fem),
+            ..
+        }) => {
+            assert_eq!(what, "mass matrix");
+            assert!(
+                matches!(
+                    *fem,
+                    FemError::NotPositiveDefinite { .. } | FemError::SingularSystem { .. }
+                ),
+                "{fem:?}"
+            );
+        }
+        other => panic!("expected Singular with a fem source, got {other:?}"),
+    }
+}
+
+#[test]
 fn sdof_rejects_bad_input() {
     assert!(matches!(
         Sdof::new(-1.0, 1.0, 0.0),
