@@ -341,13 +341,16 @@ pub fn compact_section(
     Ok(mesh)
 }
 
-/// One wall edge of the section: DOFs, nodes' plane coordinates.
-struct WallEdge {
-    dofs: Vec<usize>,
-    coords: Vec<[f64; 3]>,
+/// One wall edge of the section (or of the wheel's meridian): DOFs, nodes' plane coordinates.
+pub(crate) struct WallEdge {
+    /// The pressure DOFs of the edge's nodes.
+    pub(crate) dofs: Vec<usize>,
+    /// The nodes' coordinates in the plane (x, y, 0).
+    pub(crate) coords: Vec<[f64; 3]>,
 }
 
-fn wall_edges(model: &ReducedModel, set: &str) -> Result<Vec<WallEdge>, HelmholtzError> {
+/// The edges of face set `set` of `model`'s 2-D mesh, in the set's order.
+pub(crate) fn wall_edges(model: &ReducedModel, set: &str) -> Result<Vec<WallEdge>, HelmholtzError> {
     let space = model.space();
     let mut out = Vec::new();
     for fb in space.face_set(set)? {
@@ -516,6 +519,50 @@ pub fn face_profiles_by(
     Ok(out)
 }
 
+/// Where a face sits on the wall: the edge closest to its section point `face.yz` (measured
+/// to the chord of the edge's end nodes, at the parameter t ∈ [0, 1] along it), if it lies
+/// within `tolerance` (m), and the Line2/Line3 shape weights (DOF, N_i) of that point, which
+/// spread the face's load onto the edge's DOFs. `None`: no edge that close.
+pub(crate) fn place_on_profile(
+    face: &FaceProfile,
+    edges: &[WallEdge],
+    tolerance: f64,
+) -> Option<Vec<(usize, f64)>> {
+    let q = face.yz;
+    let mut best = (f64::INFINITY, 0usize, 0.0);
+    for (e, ed) in edges.iter().enumerate() {
+        let (a, b) = (ed.coords[0], ed.coords[1]);
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let l2 = d[0] * d[0] + d[1] * d[1];
+        let t = if l2 > 0.0 {
+            (((q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let p = [a[0] + t * d[0], a[1] + t * d[1]];
+        let dist = (p[0] - q[0]).hypot(p[1] - q[1]);
+        if dist < best.0 {
+            best = (dist, e, t);
+        }
+    }
+    let ed = edges.get(best.1).filter(|_| best.0 <= tolerance)?;
+    let et = if ed.dofs.len() == 3 {
+        railnoise_fem::CellType::Line3
+    } else {
+        railnoise_fem::CellType::Line2
+    };
+    let mut n = [0.0; MAX_NODES];
+    let n = n.get_mut(..ed.dofs.len())?;
+    et.shape_values([2.0 * best.2 - 1.0, 0.0, 0.0], n);
+    Some(
+        ed.dofs
+            .iter()
+            .zip(n.iter())
+            .map(|(&d, &w)| (d, w))
+            .collect(),
+    )
+}
+
 /// Loads of one component: per face its profile and the (DOF, N_i) of its projection on
 /// the section wall.
 struct ComponentLoad {
@@ -536,38 +583,12 @@ fn component_load(profiles: Vec<FaceProfile>, edges: &[WallEdge]) -> ComponentLo
         let e2 = f.v.iter().map(|v| v.norm_sqr()).sum::<f64>() / f.v.len() as f64
             * f.width
             * (f.x[f.x.len() - 1] - f.x[0]);
-        let q = f.yz;
-        // nearest edge (chord of its end nodes), parameter t ∈ [0, 1] along it
-        let mut best = (f64::INFINITY, 0usize, 0.0);
-        for (e, ed) in edges.iter().enumerate() {
-            let (a, b) = (ed.coords[0], ed.coords[1]);
-            let d = [b[0] - a[0], b[1] - a[1]];
-            let l2 = d[0] * d[0] + d[1] * d[1];
-            let t = if l2 > 0.0 {
-                (((q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let p = [a[0] + t * d[0], a[1] + t * d[1]];
-            let dist = (p[0] - q[0]).hypot(p[1] - q[1]);
-            if dist < best.0 {
-                best = (dist, e, t);
-            }
-        }
-        let Some(ed) = edges.get(best.1).filter(|_| best.0 <= PROJECTION_TOLERANCE) else {
+        let Some(weights) = place_on_profile(&f, edges, PROJECTION_TOLERANCE) else {
             lost += e2;
             continue;
         };
         kept += e2;
-        let et = if ed.dofs.len() == 3 {
-            railnoise_fem::CellType::Line3
-        } else {
-            railnoise_fem::CellType::Line2
-        };
-        let mut n = [0.0; MAX_NODES];
-        et.shape_values([2.0 * best.2 - 1.0, 0.0, 0.0], &mut n[..ed.dofs.len()]);
-        load.weights
-            .push(ed.dofs.iter().zip(&n).map(|(&d, &w)| (d, w)).collect());
+        load.weights.push(weights);
         load.faces.push(f);
     }
     load.dropped = if kept + lost > 0.0 {

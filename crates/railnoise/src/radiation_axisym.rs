@@ -45,7 +45,7 @@
 use std::time::Instant;
 
 use railnoise_core::c64;
-use railnoise_fem::{Par, MAX_NODES};
+use railnoise_fem::Par;
 use railnoise_helmholtz::infinite::MAX_RADIAL_ORDER;
 use railnoise_helmholtz::reduced::{
     meridian_polygon, plane_mesh, PlaneInfiniteBoundary, ReducedModel, ReducedSpec, Reduction,
@@ -57,7 +57,12 @@ use railnoise_structure::SeedStructure;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::radiation_2p5d::{face_profiles_by, FaceProfile, Radiation2p5dError};
+use crate::radiation_2p5d::{
+    face_profiles_by, place_on_profile, wall_edges, FaceProfile, Radiation2p5dError,
+};
+
+/// Farthest a wheel face's meridian point may lie from the meridian's wall, m.
+const MERIDIAN_TOLERANCE: f64 = 0.02;
 
 /// Options of the axisymmetric wheel radiation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -182,12 +187,6 @@ pub fn wheel_meridian(radius: f64, h: f64, h_wheel: f64) -> Result<Mesh, Helmhol
     plane_mesh(&poly, &[], h, [0.0, 0.0], radius, &[])
 }
 
-/// One wall edge of the meridian.
-struct Edge {
-    dofs: Vec<usize>,
-    coords: Vec<[f64; 3]>,
-}
-
 /// The wheel's pressure at `receivers` (x, y, z) in one band, from its full nodal
 /// displacement `full` at `frequency_hz`. `track` gives the rail position and the slab top.
 pub fn wheel_pressure_from(
@@ -230,21 +229,8 @@ pub fn wheel_pressure_from(
         meridian,
     )?;
     // walls of the meridian, without the axis (r = 0)
-    let space = model.space();
-    let mut edges = Vec::new();
-    for fb in space.face_set("walls")? {
-        for f in 0..fb.len() {
-            let nodes = fb.nodes(f);
-            let coords: Vec<[f64; 3]> = nodes.iter().map(|&n| space.nodes()[n]).collect();
-            if coords.iter().all(|c| c[0].abs() < 1e-9) {
-                continue;
-            }
-            edges.push(Edge {
-                dofs: nodes.iter().map(|&n| space.dof(n, 0)).collect(),
-                coords,
-            });
-        }
-    }
+    let mut edges = wall_edges(&model, "walls")?;
+    edges.retain(|e| !e.coords.iter().all(|c| c[0].abs() < 1e-9));
     // project faces; the bore (r = bore radius, tied to the axle) is inside the stub
     let bore = wheel_dims::BORE_RADIUS;
     let mut placed: Vec<(FaceProfile, Vec<(usize, f64)>)> = Vec::new();
@@ -255,35 +241,11 @@ pub fn wheel_pressure_from(
         }
         let span = f.x[f.x.len() - 1] - f.x[0];
         let e2 = f.v.iter().map(|v| v.norm_sqr()).sum::<f64>() / f.v.len() as f64 * f.width * span;
-        let q = f.yz;
-        let mut best = (f64::INFINITY, 0usize, 0.0);
-        for (e, ed) in edges.iter().enumerate() {
-            let (a, b) = (ed.coords[0], ed.coords[1]);
-            let d = [b[0] - a[0], b[1] - a[1]];
-            let l2 = d[0] * d[0] + d[1] * d[1];
-            let t = if l2 > 0.0 {
-                (((q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let dist = (a[0] + t * d[0] - q[0]).hypot(a[1] + t * d[1] - q[1]);
-            if dist < best.0 {
-                best = (dist, e, t);
-            }
-        }
-        let Some(ed) = edges.get(best.1).filter(|_| best.0 <= 0.02) else {
+        let Some(w) = place_on_profile(&f, &edges, MERIDIAN_TOLERANCE) else {
             lost += e2;
             continue;
         };
         kept += e2;
-        let et = if ed.dofs.len() == 3 {
-            railnoise_fem::CellType::Line3
-        } else {
-            railnoise_fem::CellType::Line2
-        };
-        let mut sh = [0.0; MAX_NODES];
-        et.shape_values([2.0 * best.2 - 1.0, 0.0, 0.0], &mut sh[..ed.dofs.len()]);
-        let w = ed.dofs.iter().zip(&sh).map(|(&d, &s)| (d, s)).collect();
         placed.push((f, w));
     }
     // per face and order: ∫ v w e^{inφ} dφ for n = −n_max..=n_max, n_max = the FE wheel's
