@@ -2,7 +2,8 @@
 //! 18 bands × 32 frequencies, 36 receivers + pass-by) and one discrete-support solve.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use railnoise::pipeline::{rail_beam, rolling_model, run_rolling, support_per_fastener, Writer};
+use railnoise::pipeline::{rail_beam, rolling_model, support_per_fastener, Writer};
+use railnoise::stages::run_rolling;
 use railnoise::Scenario;
 use railnoise_rolling::{DiscreteTrack, LoadPosition};
 use std::hint::black_box;

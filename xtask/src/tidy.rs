@@ -84,6 +84,7 @@ pub fn run(root: &Path) -> Result<(), String> {
             }
         }
         problems.extend(dependencies_against_table(&name, &value, &table));
+        problems.extend(import_circles(&dir, &name));
         // A published crate ships only its own folder: embedded files must lie inside it.
         problems.extend(embeds_outside(&dir, &name));
         if !dir.join("README.md").is_file() {
@@ -267,6 +268,503 @@ fn embeds_outside(dir: &Path, name: &str) -> Vec<String> {
     problems
 }
 
+/// Import circles between the modules of one crate: the module graph of `dir/src` (every
+/// `.rs` file but the roots `lib.rs`/`main.rs` and `src/bin/`), with an edge from a file's
+/// module to the module a path names — `crate::m…` (in `use` trees and in code), `super::m…`
+/// and `use super::{..}` — resolved to the longest prefix that is a file's module. A path
+/// that resolves to the crate root (an item of `lib.rs`, a re-export) is not an edge, nor
+/// is a parent naming its own children by relative path. Each strongly connected component
+/// with more than one module is reported with one circle through it and where each of its
+/// edges is written.
+fn import_circles(dir: &Path, name: &str) -> Vec<String> {
+    let src = dir.join("src");
+    let mut files = Vec::new();
+    let mut stack = vec![src.clone()];
+    while let Some(d) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let path = e.path();
+            if path.is_dir() {
+                if path != src.join("bin") {
+                    stack.push(path);
+                }
+            } else if path.extension().and_then(|x| x.to_str()) == Some("rs") {
+                files.push(path);
+            }
+        }
+    }
+    // module path of each file ("a::b"); the roots are ""
+    let module_of = |path: &Path| -> Vec<String> {
+        let rel = path.strip_prefix(&src).unwrap_or(path);
+        let mut parts: Vec<String> = rel
+            .iter()
+            .map(|s| s.to_string_lossy().into_owned())
+            .collect();
+        if let Some(last) = parts.pop() {
+            let stem = last.trim_end_matches(".rs").to_string();
+            let root = parts.is_empty() && (stem == "lib" || stem == "main");
+            if stem != "mod" && !root {
+                parts.push(stem);
+            }
+        }
+        parts
+    };
+    let modules: std::collections::BTreeSet<Vec<String>> = files
+        .iter()
+        .map(|f| module_of(f))
+        .filter(|m| !m.is_empty())
+        .collect();
+    // edges: from → to → first place written
+    let mut edges: std::collections::BTreeMap<
+        Vec<String>,
+        std::collections::BTreeMap<Vec<String>, String>,
+    > = std::collections::BTreeMap::new();
+    files.sort();
+    for file in &files {
+        let from = module_of(file);
+        if from.is_empty() {
+            continue;
+        }
+        let Ok(text) = std::fs::read_to_string(file) else {
+            continue;
+        };
+        let shown = file.strip_prefix(dir).unwrap_or(file).display().to_string();
+        for (line, scope, path) in module_paths(&text, &from) {
+            let resolved = match path.first().map(String::as_str) {
+                Some("crate") => path[1..].to_vec(),
+                Some("super") => {
+                    let mut base = scope.clone();
+                    let mut rest = &path[..];
+                    while rest.first().map(String::as_str) == Some("super") {
+                        if base.pop().is_none() {
+                            break;
+                        }
+                        rest = &rest[1..];
+                    }
+                    base.extend(rest.iter().cloned());
+                    base
+                }
+                _ => continue,
+            };
+            // the longest prefix that is a file's module; the root is no edge
+            let Some(to) = (1..=resolved.len())
+                .rev()
+                .map(|k| resolved[..k].to_vec())
+                .find(|p| modules.contains(p))
+            else {
+                continue;
+            };
+            if to == from {
+                continue;
+            }
+            edges
+                .entry(from.clone())
+                .or_default()
+                .entry(to)
+                .or_insert_with(|| format!("{shown}:{line} `{}`", path.join("::")));
+        }
+    }
+    let names: Vec<&Vec<String>> = modules.iter().collect();
+    let index = |m: &Vec<String>| names.iter().position(|n| *n == m);
+    let adjacency: Vec<Vec<usize>> = names
+        .iter()
+        .map(|m| {
+            edges
+                .get(*m)
+                .map(|t| t.keys().filter_map(index).collect())
+                .unwrap_or_default()
+        })
+        .collect();
+    let mut problems = Vec::new();
+    for component in strongly_connected(&adjacency) {
+        if component.len() < 2 {
+            continue;
+        }
+        let circle = circle_through(&adjacency, &component);
+        let shown: Vec<String> = circle.iter().map(|&i| names[i].join("::")).collect();
+        let evidence: Vec<String> = circle
+            .windows(2)
+            .filter_map(|w| edges.get(names[w[0]])?.get(names[w[1]]).cloned())
+            .collect();
+        let mut members: Vec<String> = component.iter().map(|&i| names[i].join("::")).collect();
+        members.sort();
+        problems.push(format!(
+            "crates/{name}: import circle {} (modules {{{}}}; {})",
+            shown.join(" → "),
+            members.join(", "),
+            evidence.join(", ")
+        ));
+    }
+    problems.sort();
+    problems
+}
+
+/// Tarjan's strongly connected components of a directed graph.
+fn strongly_connected(adjacency: &[Vec<usize>]) -> Vec<Vec<usize>> {
+    struct State<'a> {
+        adjacency: &'a [Vec<usize>],
+        index: Vec<Option<usize>>,
+        low: Vec<usize>,
+        on_stack: Vec<bool>,
+        stack: Vec<usize>,
+        next: usize,
+        components: Vec<Vec<usize>>,
+    }
+    fn visit(s: &mut State<'_>, v: usize) {
+        s.index[v] = Some(s.next);
+        s.low[v] = s.next;
+        s.next += 1;
+        s.stack.push(v);
+        s.on_stack[v] = true;
+        for &w in &s.adjacency[v] {
+            match s.index[w] {
+                None => {
+                    visit(s, w);
+                    s.low[v] = s.low[v].min(s.low[w]);
+                }
+                Some(iw) if s.on_stack[w] => s.low[v] = s.low[v].min(iw),
+                Some(_) => {}
+            }
+        }
+        if Some(s.low[v]) == s.index[v] {
+            let mut component = Vec::new();
+            while let Some(w) = s.stack.pop() {
+                s.on_stack[w] = false;
+                component.push(w);
+                if w == v {
+                    break;
+                }
+            }
+            s.components.push(component);
+        }
+    }
+    let n = adjacency.len();
+    let mut s = State {
+        adjacency,
+        index: vec![None; n],
+        low: vec![0; n],
+        on_stack: vec![false; n],
+        stack: Vec::new(),
+        next: 0,
+        components: Vec::new(),
+    };
+    for v in 0..n {
+        if s.index[v].is_none() {
+            visit(&mut s, v);
+        }
+    }
+    s.components
+}
+
+/// One shortest circle through the first node of `component`, inside it (breadth first):
+/// the nodes from that node back to it.
+fn circle_through(adjacency: &[Vec<usize>], component: &[usize]) -> Vec<usize> {
+    let Some(&start) = component.iter().min() else {
+        return Vec::new();
+    };
+    let mut parent: std::collections::BTreeMap<usize, usize> = std::collections::BTreeMap::new();
+    let mut queue = std::collections::VecDeque::from([start]);
+    while let Some(v) = queue.pop_front() {
+        for &w in &adjacency[v] {
+            if !component.contains(&w) {
+                continue;
+            }
+            if w == start {
+                let mut back = Vec::new();
+                let mut at = v;
+                while at != start {
+                    back.push(at);
+                    at = parent.get(&at).copied().unwrap_or(start);
+                }
+                back.reverse();
+                let mut circle = vec![start];
+                circle.extend(back);
+                circle.push(start);
+                return circle;
+            }
+            if let std::collections::btree_map::Entry::Vacant(e) = parent.entry(w) {
+                e.insert(v);
+                queue.push_back(w);
+            }
+        }
+    }
+    vec![start]
+}
+
+/// A token of Rust source, after comments and literals are dropped.
+#[derive(Debug, Clone, PartialEq)]
+enum Token {
+    Ident(String),
+    Punct(&'static str),
+    Other,
+}
+
+/// The tokens of `text` with their 1-based line: identifiers, `::`, `{`, `}`, `,`, `;`, `*`,
+/// `$`, `#`; everything else (literals, other punctuation) as `Other`.
+fn tokens(text: &str) -> Vec<(usize, Token)> {
+    let c: Vec<char> = text.chars().collect();
+    let mut out = Vec::new();
+    let (mut i, mut line) = (0, 1);
+    let at = |i: usize| c.get(i).copied().unwrap_or('\0');
+    while i < c.len() {
+        let ch = c[i];
+        if ch == '\n' {
+            line += 1;
+            i += 1;
+        } else if ch.is_whitespace() {
+            i += 1;
+        } else if ch == '/' && at(i + 1) == '/' {
+            while i < c.len() && c[i] != '\n' {
+                i += 1;
+            }
+        } else if ch == '/' && at(i + 1) == '*' {
+            let mut depth = 0usize;
+            while i < c.len() {
+                if c[i] == '/' && at(i + 1) == '*' {
+                    depth += 1;
+                    i += 2;
+                } else if c[i] == '*' && at(i + 1) == '/' {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    if c[i] == '\n' {
+                        line += 1;
+                    }
+                    i += 1;
+                }
+            }
+        } else if ch == '"' || ((ch == 'b' || ch == 'c') && at(i + 1) == '"') {
+            i += if ch == '"' { 1 } else { 2 };
+            while i < c.len() && c[i] != '"' {
+                if c[i] == '\\' {
+                    i += 1;
+                }
+                if at(i) == '\n' {
+                    line += 1;
+                }
+                i += 1;
+            }
+            i += 1;
+            out.push((line, Token::Other));
+        } else if (ch == 'r' || ((ch == 'b' || ch == 'c') && at(i + 1) == 'r')) && {
+            let j = if ch == 'r' { i + 1 } else { i + 2 };
+            let mut k = j;
+            while at(k) == '#' {
+                k += 1;
+            }
+            at(k) == '"'
+        } {
+            // raw string r#"…"#
+            let mut j = if ch == 'r' { i + 1 } else { i + 2 };
+            let mut hashes = 0;
+            while at(j) == '#' {
+                hashes += 1;
+                j += 1;
+            }
+            j += 1;
+            loop {
+                if j >= c.len() {
+                    break;
+                }
+                if c[j] == '"' && (0..hashes).all(|h| at(j + 1 + h) == '#') {
+                    j += 1 + hashes;
+                    break;
+                }
+                if c[j] == '\n' {
+                    line += 1;
+                }
+                j += 1;
+            }
+            i = j;
+            out.push((line, Token::Other));
+        } else if ch == '\'' {
+            // a char literal ('a', '\n', '\u{..}') or a lifetime ('a)
+            if at(i + 1) == '\\' {
+                i += 3;
+                while i < c.len() && c[i] != '\'' {
+                    i += 1;
+                }
+                i += 1;
+            } else if at(i + 2) == '\'' {
+                i += 3;
+            } else {
+                i += 1;
+                while at(i).is_alphanumeric() || at(i) == '_' {
+                    i += 1;
+                }
+            }
+            out.push((line, Token::Other));
+        } else if ch.is_alphabetic() || ch == '_' {
+            let mut j = i;
+            if ch == 'r' && at(i + 1) == '#' {
+                j += 2;
+            }
+            let start = j;
+            while at(j).is_alphanumeric() || at(j) == '_' {
+                j += 1;
+            }
+            out.push((line, Token::Ident(c[start..j].iter().collect())));
+            i = j;
+        } else if ch.is_ascii_digit() {
+            while at(i).is_alphanumeric()
+                || at(i) == '_'
+                || at(i) == '.' && at(i + 1).is_ascii_digit()
+            {
+                i += 1;
+            }
+            out.push((line, Token::Other));
+        } else {
+            let punct = match ch {
+                ':' if at(i + 1) == ':' => Some("::"),
+                '{' => Some("{"),
+                '}' => Some("}"),
+                ',' => Some(","),
+                ';' => Some(";"),
+                '*' => Some("*"),
+                '$' => Some("$"),
+                _ => None,
+            };
+            match punct {
+                Some(p) => {
+                    i += p.len();
+                    out.push((line, Token::Punct(p)));
+                }
+                None => {
+                    i += 1;
+                    out.push((line, Token::Other));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The `crate::…` and `super::…` paths of one file of module `file_module`: (line, the
+/// module the path is written in — the file's or an inline `mod x { }` inside it —, the
+/// path's segments). `use` trees are expanded (`use crate::{a, b::c}` gives `crate::a`
+/// and `crate::b::c`); `$crate` paths (macro bodies) are skipped.
+fn module_paths(text: &str, file_module: &[String]) -> Vec<(usize, Vec<String>, Vec<String>)> {
+    let t = tokens(text);
+    let ident = |k: usize| match t.get(k) {
+        Some((_, Token::Ident(s))) => Some(s.as_str()),
+        _ => None,
+    };
+    let punct = |k: usize, p: &str| matches!(t.get(k), Some((_, Token::Punct(q))) if *q == p);
+    let mut out = Vec::new();
+    // inline modules: (name, brace depth at which it closes)
+    let mut inline: Vec<(String, usize)> = Vec::new();
+    let mut depth = 0usize;
+    let scope = |inline: &[(String, usize)]| {
+        let mut s = file_module.to_vec();
+        s.extend(inline.iter().map(|(n, _)| n.clone()));
+        s
+    };
+    let mut k = 0;
+    while k < t.len() {
+        let line = t[k].0;
+        if punct(k, "{") {
+            depth += 1;
+        } else if punct(k, "}") {
+            if inline.last().is_some_and(|(_, d)| *d == depth) {
+                inline.pop();
+            }
+            depth = depth.saturating_sub(1);
+        } else if ident(k) == Some("mod") && ident(k + 1).is_some() && punct(k + 2, "{") {
+            inline.push((ident(k + 1).unwrap_or_default().to_string(), depth + 1));
+            depth += 1;
+            k += 3;
+            continue;
+        } else if ident(k) == Some("use") {
+            // parse the use tree up to `;`
+            let mut end = k + 1;
+            while end < t.len() && !punct(end, ";") {
+                end += 1;
+            }
+            let mut paths = Vec::new();
+            let tree = &t[k + 1..end];
+            if !tree.iter().any(|(_, x)| *x == Token::Punct("$")) {
+                use_tree(tree, &[], &mut paths);
+            }
+            let here = scope(&inline);
+            for p in paths {
+                if matches!(p.first().map(String::as_str), Some("crate" | "super")) {
+                    out.push((line, here.clone(), p));
+                }
+            }
+            k = end + 1;
+            continue;
+        } else if matches!(ident(k), Some("crate" | "super"))
+            && punct(k + 1, "::")
+            && !(k > 0 && punct(k - 1, "$"))
+            && !(k > 0 && punct(k - 1, "::"))
+        {
+            let mut path = vec![ident(k).unwrap_or_default().to_string()];
+            let mut j = k + 1;
+            while punct(j, "::") {
+                match ident(j + 1) {
+                    Some(s) => path.push(s.to_string()),
+                    None => break,
+                }
+                j += 2;
+            }
+            out.push((line, scope(&inline), path));
+            k = j;
+            continue;
+        }
+        k += 1;
+    }
+    out
+}
+
+/// Expand a `use` tree (the tokens between `use` and `;`) into full paths.
+fn use_tree(t: &[(usize, Token)], prefix: &[String], out: &mut Vec<Vec<String>>) {
+    let mut k = 0;
+    let mut path = prefix.to_vec();
+    while k < t.len() {
+        match &t[k].1 {
+            Token::Ident(s) if s == "as" => {
+                // `a as b`: the path is a
+                k += 2;
+                continue;
+            }
+            Token::Ident(s) => path.push(s.clone()),
+            Token::Punct("::") => {}
+            Token::Punct("{") => {
+                // split the group at top-level commas
+                let mut depth = 0usize;
+                let mut start = k + 1;
+                let mut j = k + 1;
+                while j < t.len() {
+                    match t[j].1 {
+                        Token::Punct("{") => depth += 1,
+                        Token::Punct("}") if depth == 0 => break,
+                        Token::Punct("}") => depth -= 1,
+                        Token::Punct(",") if depth == 0 => {
+                            use_tree(&t[start..j], &path, out);
+                            start = j + 1;
+                        }
+                        _ => {}
+                    }
+                    j += 1;
+                }
+                use_tree(&t[start..j.min(t.len())], &path, out);
+                return;
+            }
+            Token::Punct("*") => break,
+            _ => {}
+        }
+        k += 1;
+    }
+    if path.len() > prefix.len() {
+        out.push(path);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
@@ -315,6 +813,49 @@ mod tests {
             super::dependencies_against_table("railnoise-new", &manifest, &table).len(),
             1
         );
+    }
+
+    #[test]
+    fn import_circles_are_found_and_re_exports_are_not_edges() {
+        let root = std::env::temp_dir().join(format!("railnoise-circles-{}", std::process::id()));
+        let src = root.join("c/src");
+        std::fs::create_dir_all(src.join("n")).unwrap();
+        let files = [
+            // re-exports through the root are no edges
+            ("lib.rs", "mod a; mod b; mod e; mod n;\npub use a::A;\n"),
+            // a → b by a use tree, b → a by a `super::` path in code: one circle
+            (
+                "a.rs",
+                "use crate::{b::{self, B}, Root};\npub struct A;\n\
+                 // crate::e::E in a comment is no edge\nconst S: &str = \"crate::e::E\";\n",
+            ),
+            (
+                "b.rs",
+                "pub struct B;\nfn f() -> super::a::A { crate::A }\n",
+            ),
+            // e → a only, and its test module's `use super::*` is e itself
+            (
+                "e.rs",
+                "use crate::a::A;\n#[cfg(test)]\nmod tests {\n    use super::*;\n}\n",
+            ),
+            // n (mod.rs) → n::m by a crate path, n::m → n by `use super::{..}`: a second circle
+            (
+                "n/mod.rs",
+                "mod m;\nfn g() { crate::n::m::h() }\npub struct N;\n",
+            ),
+            ("n/m.rs", "use super::{N};\npub fn h() {}\n"),
+        ];
+        for (file, text) in files {
+            std::fs::write(src.join(file), text).unwrap();
+        }
+        let p = super::import_circles(&root.join("c"), "c");
+        let _ = std::fs::remove_dir_all(&root);
+        assert_eq!(p.len(), 2, "{p:?}");
+        assert!(p[0].contains("import circle a → b → a"), "{p:?}");
+        assert!(p[0].contains("src/a.rs:1 `crate::b::self`"), "{p:?}");
+        assert!(p[0].contains("src/b.rs:2 `super::a::A`"), "{p:?}");
+        assert!(p[1].contains("import circle n → n::m → n"), "{p:?}");
+        assert!(!p.iter().any(|x| x.contains(" e")), "{p:?}");
     }
 
     #[test]

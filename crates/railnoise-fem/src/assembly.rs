@@ -291,7 +291,7 @@ impl Assembler {
         out: &mut [T],
     ) -> Result<(), FemError> {
         self.check_len(out.len())?;
-        crate::source::add_face_vector(space, set, load, out)
+        add_face_vector(space, set, load, out)
     }
 
     /// Add general element matrices given by DOF lists (infinite elements,
@@ -411,6 +411,37 @@ fn for_each_cell<T: Scalar>(
         }
         Ok(())
     })
+}
+
+/// Add Σ over the faces of face set `set` of `load`'s face vectors into `rhs`, at the
+/// entries of the space's DOFs (`rhs` may be longer: infinite-element DOFs follow the
+/// space's). The one face loop: [`crate::Assembler::add_face_vector`] and every
+/// face-integrated [`crate::AcousticSource`] (a vibrating surface) use it, so a source writes
+/// only its integrand as a [`FaceLoad`].
+pub fn add_face_vector<T: Scalar, L: FaceLoad<T>>(
+    space: &FeSpace,
+    set: &str,
+    load: &L,
+    rhs: &mut [T],
+) -> Result<(), FemError> {
+    if rhs.len() < space.n_dofs() {
+        return Err(FemError::SizeMismatch {
+            what: format!("right-hand side of face set {set:?}"),
+            expected: space.n_dofs(),
+            got: rhs.len(),
+        });
+    }
+    for_each_face(
+        space,
+        set,
+        |et| load.quadrature(et),
+        Local::Vector,
+        |face, fv, dofs, fe| {
+            load.vector(face, fv, fe)?;
+            scatter_vector(dofs, fe, rhs);
+            Ok(())
+        },
+    )
 }
 
 /// The face loop of the assembler over face set `set` (in order, sequential):

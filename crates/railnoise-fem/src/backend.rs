@@ -3,23 +3,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::FemError;
-use crate::solver::{LinearSolver, Par, SparseLu};
+use crate::solver::{LinearSolver, MumpsRanks, Par, SparseLu};
 use crate::sparse::SparsityPattern;
 use railnoise_core::c64;
-
-/// Which MPI ranks share one MUMPS system.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-#[non_exhaustive]
-pub enum MumpsRanks {
-    /// Each process solves its own system alone (MPI_COMM_SELF): ranks that split
-    /// bands between them, or a run without `mpirun`.
-    #[default]
-    This,
-    /// All ranks of MPI_COMM_WORLD factorise one system together (distributed
-    /// assembled input); every rank makes the same solver calls.
-    All,
-}
 
 /// The sparse direct solver of the complex acoustic and coupled solves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

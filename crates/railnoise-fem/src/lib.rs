@@ -292,8 +292,10 @@ mod sparse;
 mod values;
 pub mod verification;
 
-pub use assembly::{Assembler, Cell, CellKernel, CellLoad, Face, FaceKernel, FaceLoad};
-pub use backend::{MumpsRanks, SolverBackend};
+pub use assembly::{
+    add_face_vector, Assembler, Cell, CellKernel, CellLoad, Face, FaceKernel, FaceLoad,
+};
+pub use backend::SolverBackend;
 pub use constraints::{Constraints, Elimination};
 pub use element::{CellType, Shape, MAX_NODES};
 pub use error::FemError;
@@ -312,9 +314,10 @@ pub use ordering::{
 pub use quadrature::{gauss_legendre, QuadratureRule, MAX_DEGREE};
 pub use railnoise_core::c64;
 pub use solver::{
-    LinearSolver, Par, SolverStats, SparseCholesky, SparseLblt, SparseLu, DEFAULT_PROBE_TOLERANCE,
+    LinearSolver, MumpsRanks, Par, SolverStats, SparseCholesky, SparseLblt, SparseLu,
+    DEFAULT_PROBE_TOLERANCE,
 };
-pub use source::{add_face_vector, AcousticSource, SourceError, SourceSum};
+pub use source::{AcousticSource, SourceError, SourceSum};
 pub use space::{quadratic_of, CellBlock, FaceBlock, FeSpace};
 pub use sparse::{Lift, Scalar, SparseMatrix, SparsityPattern};
 pub use values::{map_point, FaceValues, FeValues, Jacobian};

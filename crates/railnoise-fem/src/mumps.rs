@@ -13,9 +13,10 @@ use std::time::Instant;
 use ffi::Instance;
 pub use ffi::MumpsScalar;
 
-use crate::backend::MumpsRanks;
 use crate::error::FemError;
-use crate::solver::{check_pattern, check_rhs, finite_solution, LinearSolver, SolverStats};
+use crate::solver::{
+    check_pattern, check_rhs, finite_solution, LinearSolver, MumpsRanks, SolverStats,
+};
 use crate::sparse::{SparseMatrix, SparsityPattern};
 
 /// Options of [`MumpsLu`].

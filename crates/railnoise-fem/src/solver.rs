@@ -31,6 +31,20 @@ fn workspace(req: StackReq, what: &str) -> Result<MemBuffer, FemError> {
 use crate::ordering::{self, FillOrdering};
 use crate::sparse::{Scalar, SparseMatrix, SparsityPattern};
 
+/// Which MPI ranks share one MUMPS system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum MumpsRanks {
+    /// Each process solves its own system alone (MPI_COMM_SELF): ranks that split
+    /// bands between them, or a run without `mpirun`.
+    #[default]
+    This,
+    /// All ranks of MPI_COMM_WORLD factorise one system together (distributed
+    /// assembled input); every rank makes the same solver calls.
+    All,
+}
+
 /// Sizes and timings of the last analysis and factorisation.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct SolverStats {

@@ -6,10 +6,8 @@
 use railnoise_core::c64;
 use thiserror::Error;
 
-use crate::assembly::FaceLoad;
 use crate::error::FemError;
 use crate::space::FeSpace;
-use crate::sparse::Scalar;
 
 /// Errors of an [`AcousticSource`]'s load vector: the source used outside what it was
 /// built for, or the FE machinery failing while it integrates (kept whole).
@@ -48,37 +46,6 @@ pub enum SourceError {
         #[source]
         source: Box<dyn std::error::Error + Send + Sync>,
     },
-}
-
-/// Add Σ over the faces of face set `set` of `load`'s face vectors into `rhs`, at the
-/// entries of the space's DOFs (`rhs` may be longer: infinite-element DOFs follow the
-/// space's). The one face loop: [`crate::Assembler::add_face_vector`] and every
-/// face-integrated [`AcousticSource`] (a vibrating surface) use it, so a source writes
-/// only its integrand as a [`FaceLoad`].
-pub fn add_face_vector<T: Scalar, L: FaceLoad<T>>(
-    space: &FeSpace,
-    set: &str,
-    load: &L,
-    rhs: &mut [T],
-) -> Result<(), FemError> {
-    if rhs.len() < space.n_dofs() {
-        return Err(FemError::SizeMismatch {
-            what: format!("right-hand side of face set {set:?}"),
-            expected: space.n_dofs(),
-            got: rhs.len(),
-        });
-    }
-    crate::assembly::for_each_face(
-        space,
-        set,
-        |et| load.quadrature(et),
-        crate::assembly::Local::Vector,
-        |face, fv, dofs, fe| {
-            load.vector(face, fv, fe)?;
-            crate::assembly::scatter_vector(dofs, fe, rhs);
-            Ok(())
-        },
-    )
 }
 
 /// Adds its contribution to the acoustic right-hand side f at angular

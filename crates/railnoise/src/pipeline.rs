@@ -1,6 +1,6 @@
 //! The pipeline: the stages of a scenario run in order, each written to disk as it finishes.
 //!
-//! Until the FE chain lands, [`run_rolling`] runs the analytic rolling path of
+//! [`crate::stages::run_rolling`] runs the analytic rolling path of
 //! `railnoise-rolling`: roughness → contact filter → frequency bands → receptances → force →
 //! vibration → sound power → sound pressure at the receivers → ISO 3095 pass-by, beside the
 //! CNOSSOS-EU emission mode. A-weighting comes from `railnoise-post`.
@@ -43,9 +43,11 @@ pub enum PipelineError {
     /// The core vocabulary rejected a value.
     #[error(transparent)]
     Core(#[from] CoreError),
-    /// The FE chain (acoustic domain, transfer, per-band solve) failed.
+    /// The FE chain (acoustic domain, transfer, per-band solve) failed: a
+    /// `crate::fe_chain::FeChainError`, boxed as a trait object so that the pipeline's
+    /// types do not name the FE chain built on them (downcast to match it).
     #[error(transparent)]
-    FeChain(Box<crate::fe_chain::FeChainError>),
+    FeChain(Box<dyn std::error::Error + Send + Sync>),
     /// The artifact store failed (I/O, lock held by another run).
     #[error(transparent)]
     Store(#[from] crate::store::StoreError),
@@ -499,18 +501,6 @@ fn json(value: &impl Serialize) -> String {
     serde_json::to_string_pretty(value).expect("results serialise to JSON")
 }
 
-/// Run the analytic rolling path of `s` without a store (every stage computed) and write its
-/// tables into `writer`. `base_dir` resolves relative roughness CSV paths.
-pub fn run_rolling(
-    s: &Scenario,
-    base_dir: &Path,
-    writer: &mut Writer,
-) -> Result<RollingResults, PipelineError> {
-    let (results, _) = crate::stages::run_stages(s, base_dir, None)?;
-    write_tables(&results, &s.bands.band_set()?, writer)?;
-    Ok(results)
-}
-
 /// Write the CSV tables of a run on `bands` (formatting only: every number comes from `r`).
 pub fn write_tables(
     r: &RollingResults,
@@ -800,7 +790,7 @@ fn spectra_plot(
     Ok(())
 }
 
-/// Write the JSON tables, the SVG plots and `report.md` after [`run_rolling`].
+/// Write the JSON tables, the SVG plots and `report.md` after [`crate::stages::run_rolling`].
 pub fn write_reports(
     r: &RollingResults,
     writer: &mut Writer,

@@ -659,3 +659,16 @@ fn directivity(geometry: &Geometry, receivers: &[ReceiverResult]) -> Vec<Directi
         })
         .collect()
 }
+
+/// Run the analytic rolling path of `s` without a store (every stage computed) and write its
+/// tables into `writer` ([`crate::pipeline::write_tables`]). `base_dir` resolves relative
+/// roughness CSV paths.
+pub fn run_rolling(
+    s: &Scenario,
+    base_dir: &Path,
+    writer: &mut crate::pipeline::Writer,
+) -> Result<RollingResults, PipelineError> {
+    let (results, _) = run_stages(s, base_dir, None)?;
+    crate::pipeline::write_tables(&results, &s.bands.band_set()?, writer)?;
+    Ok(results)
+}

@@ -356,7 +356,8 @@ fn rolling_section_checks_name_the_key() {
 
 #[test]
 fn hertz_contact_model_and_discrete_track_run_through_the_pipeline() {
-    use railnoise::pipeline::{run_rolling, Writer};
+    use railnoise::pipeline::Writer;
+    use railnoise::stages::run_rolling;
     let mut s = railnoise::Scenario::seed();
     s.contact.model = railnoise::scenario::ContactModel::Hertz;
     s.rolling.track_model = railnoise::scenario::TrackModelChoice::TimoshenkoDiscrete;

@@ -4,7 +4,8 @@
 //! track models.
 
 use super::{Comparison, Section, Table};
-use railnoise::pipeline::{run_rolling, tsi_limit_dba, RollingResults, Writer};
+use railnoise::pipeline::{tsi_limit_dba, RollingResults, Writer};
+use railnoise::stages::run_rolling;
 use railnoise::Scenario;
 use railnoise_core::{BandFraction, Receptance};
 use railnoise_rolling::track::pinned_pinned_frequency;

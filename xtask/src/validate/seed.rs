@@ -12,7 +12,8 @@ use railnoise::axle_box::{
     axle_box_vibration, AxleBoxOptions, AxleBoxResult, SEED_MEASURED_DB, SEED_PEAK_HZ,
     SEED_SIMULATED_DB,
 };
-use railnoise::pipeline::{run_rolling, RollingResults, Writer};
+use railnoise::pipeline::{RollingResults, Writer};
+use railnoise::stages::run_rolling;
 use railnoise::Scenario;
 use railnoise_rolling::{TrackIrregularity, WheelModalSet};
 

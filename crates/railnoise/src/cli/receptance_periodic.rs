@@ -8,7 +8,6 @@ use railnoise::structures::{periodic_track, TrackFoundation};
 use railnoise::Scenario;
 use railnoise_structure::FloquetMethod;
 
-use super::structure::Which;
 use super::CliResult;
 
 /// Which track model.
@@ -52,23 +51,15 @@ impl PeriodicArgs {
     }
 }
 
+/// The periodic track on `foundation` (the caller has refused the wheel).
 pub fn run(
-    which: Which,
+    foundation: TrackFoundation,
     scenario: &Scenario,
     h: Option<f64>,
     freqs: &[f64],
     a: &PeriodicArgs,
     json: bool,
 ) -> CliResult {
-    let foundation = match which {
-        Which::Rail | Which::Track => TrackFoundation::Slab,
-        Which::RigidRail => TrackFoundation::Rigid,
-        Which::Wheel => {
-            return Err(
-                "--model periodic applies to the track (rail, rigid-rail), not the wheel".into(),
-            )
-        }
-    };
     eprintln!("railnoise: building the periodic cell (one fastener span) …");
     let t = periodic_track(scenario, h, foundation)?;
     let x_load = match a.load_at {

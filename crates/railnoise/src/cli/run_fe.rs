@@ -7,9 +7,10 @@ use std::time::Instant;
 
 use clap::Args;
 use railnoise::fe_chain::{report, run_fe, run_fe_shard, AirSource, FeOptions, FeProgress};
-use railnoise::pipeline::{run_rolling, Writer};
+use railnoise::pipeline::Writer;
 use railnoise::scenario::FeTrackModel;
 use railnoise::shard::Shard;
+use railnoise::stages::run_rolling;
 use railnoise::Scenario;
 
 use super::CliResult;

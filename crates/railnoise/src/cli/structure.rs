@@ -114,8 +114,18 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
     railnoise_core::check_count("--per-band", a.per_band as f64, 1, 100)?;
     let freqs = log_frequencies(a.from, a.to, a.per_band)?;
     if a.periodic.is_periodic() {
+        let foundation = match a.which {
+            Which::Rail | Which::Track => TrackFoundation::Slab,
+            Which::RigidRail => TrackFoundation::Rigid,
+            Which::Wheel => {
+                return Err(
+                    "--model periodic applies to the track (rail, rigid-rail), not the wheel"
+                        .into(),
+                )
+            }
+        };
         return super::receptance_periodic::run(
-            a.which,
+            foundation,
             &scenario,
             a.h,
             &freqs,
