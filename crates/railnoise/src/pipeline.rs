@@ -1,6 +1,6 @@
 //! The pipeline: the stages of a scenario run in order, each written to disk as it finishes.
 //!
-//! [`run_rolling`] runs the analytic (screening) rolling path of
+//! [`crate::stages::run_rolling`] runs the analytic (screening) rolling path of
 //! `railnoise-rolling`: roughness → contact filter → frequency bands → receptances → force →
 //! vibration → sound power → sound pressure at the receivers → ISO 3095 pass-by, beside the
 //! CNOSSOS-EU emission mode. A-weighting comes from `railnoise-post`.
@@ -16,7 +16,7 @@ use railnoise_rolling::roughness::{energy_sum, to_frequency_bands};
 use railnoise_rolling::{
     cnossos, hertz, BandTransfer, BeamTheory, ContinuousTrack, DiscreteTrack, Elastic,
     HertzContact, HertzInput, LoadPosition, ModalWheel, PassBy, RailBeam, RollingError,
-    RollingModel, SourceGeometry, Support, TableRoughness, TrackModel,
+    RollingModel, SourceGeometry, Support, TableRoughness, TrackResponse,
 };
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -43,9 +43,11 @@ pub enum PipelineError {
     /// The core vocabulary rejected a value.
     #[error(transparent)]
     Core(#[from] CoreError),
-    /// The FE chain (acoustic domain, transfer, per-band solve) failed.
+    /// The FE chain (acoustic domain, transfer, per-band solve) failed: a
+    /// `crate::fe_chain::FeChainError`, boxed as a trait object so that the pipeline's
+    /// types do not name the FE chain built on them (downcast to match it).
     #[error(transparent)]
-    FeChain(Box<crate::fe_chain::FeChainError>),
+    FeChain(Box<dyn std::error::Error + Send + Sync>),
     /// The artifact store failed (I/O, lock held by another run).
     #[error(transparent)]
     Store(#[from] crate::store::StoreError),
@@ -297,24 +299,25 @@ pub fn rolling_model(s: &Scenario) -> Result<(RollingModel, HertzContact), Pipel
     let rail = rail_beam(s);
     let d = s.fastener.spacing;
     let sup = support_per_fastener(s);
-    let track =
-        match r.track_model {
-            TrackModelChoice::EulerBernoulliContinuous => TrackModel::Continuous(
-                ContinuousTrack::new(rail, per_metre(&sup, d), BeamTheory::EulerBernoulli)?,
-            ),
-            TrackModelChoice::TimoshenkoContinuous => TrackModel::Continuous(ContinuousTrack::new(
-                rail,
-                per_metre(&sup, d),
-                BeamTheory::Timoshenko,
-            )?),
-            TrackModelChoice::TimoshenkoDiscrete => TrackModel::Discrete(DiscreteTrack::new(
-                rail,
-                sup,
-                d,
-                r.discrete_supports as usize,
-                LoadPosition::MidSpan,
-            )?),
-        };
+    let track: Box<dyn TrackResponse> = match r.track_model {
+        TrackModelChoice::EulerBernoulliContinuous => Box::new(ContinuousTrack::new(
+            rail,
+            per_metre(&sup, d),
+            BeamTheory::EulerBernoulli,
+        )?),
+        TrackModelChoice::TimoshenkoContinuous => Box::new(ContinuousTrack::new(
+            rail,
+            per_metre(&sup, d),
+            BeamTheory::Timoshenko,
+        )?),
+        TrackModelChoice::TimoshenkoDiscrete => Box::new(DiscreteTrack::new(
+            rail,
+            sup,
+            d,
+            r.discrete_supports as usize,
+            LoadPosition::MidSpan,
+        )?),
+    };
     let wheel = ModalWheel::new(
         s.wheel.unsprung_mass,
         0.5 * s.wheel.diameter,
@@ -330,7 +333,7 @@ pub fn rolling_model(s: &Scenario) -> Result<(RollingModel, HertzContact), Pipel
     Ok((
         RollingModel {
             track,
-            wheel,
+            wheel: Box::new(wheel),
             contact_receptance,
             rail_radius: r.rail_radiating_radius,
             slab_width: 0.5 * s.slab_track.slab.width,
@@ -496,18 +499,6 @@ fn band_csv(bands: &BandSet, columns: &[&LabelledSpectrum]) -> String {
 
 fn json(value: &impl Serialize) -> String {
     serde_json::to_string_pretty(value).expect("results serialise to JSON")
-}
-
-/// Run the analytic rolling path of `s` without a store (every stage computed) and write its
-/// tables into `writer`. `base_dir` resolves relative roughness CSV paths.
-pub fn run_rolling(
-    s: &Scenario,
-    base_dir: &Path,
-    writer: &mut Writer,
-) -> Result<RollingResults, PipelineError> {
-    let (results, _) = crate::stages::run_stages(s, base_dir, None)?;
-    write_tables(&results, &s.bands.band_set()?, writer)?;
-    Ok(results)
 }
 
 /// Write the CSV tables of a run on `bands` (formatting only: every number comes from `r`).
@@ -799,7 +790,7 @@ fn spectra_plot(
     Ok(())
 }
 
-/// Write the JSON tables, the SVG plots and `report.md` after [`run_rolling`].
+/// Write the JSON tables, the SVG plots and `report.md` after [`crate::stages::run_rolling`].
 pub fn write_reports(
     r: &RollingResults,
     writer: &mut Writer,
