@@ -37,12 +37,25 @@
 //! they live in `railnoise-fem`; `FlowObserver` needs the flow snapshot type,
 //! so it lives in `railnoise-flow` (see `docs/architecture.md`).
 //!
+//! ## The artifact store
+//!
+//! [`store`] is the one resume format of every stage: an [`ArtifactStore`] folder holds each
+//! result under a [`StageKey`] (the stage's name and a SHA-256 of its code version, the
+//! canonical JSON of every input that made it, and the keys of the upstream artifacts it
+//! read). Writes are atomic (temporary file, fsync, rename); every file carries its key and
+//! the payload's SHA-256, so a corrupted file is detected, reported with a `tracing` warning,
+//! moved aside and recomputed. It lives here so that the library crates (structure sweeps,
+//! helmholtz sweeps) and the `railnoise` pipeline store through the same code.
+//!
 //! ## Current limitations
 //!
 //! * Only base-10 bands of 1/1 and 1/3 octave are provided (the standard also
 //!   allows base 2 and other fractions).
 //! * [`Air`] has no humidity or temperature model; absorption is a single
 //!   user-given attenuation coefficient per band where a stage needs it.
+//! * The store's `flock` is advisory and, on network file systems, only as good as the
+//!   server's lock support; `ArtifactStore::contains` does not verify a file (a corrupted
+//!   artifact counts as cached until it is read).
 
 mod air;
 mod bands;
@@ -52,6 +65,7 @@ mod levels;
 pub mod memory;
 mod receivers;
 mod spectrum;
+pub mod store;
 mod traits;
 
 pub use air::Air;
@@ -62,6 +76,7 @@ pub use levels::Quantity;
 pub use memory::check_memory;
 pub use receivers::{Receiver, ReceiverSet};
 pub use spectrum::Spectrum;
+pub use store::{ArtifactStore, ContentHasher, StageKey, StoreError};
 pub use traits::{ExactSolution, Receptance, RoughnessBand, RoughnessSpectrum};
 
 /// Double-precision complex number; identical to `faer::c64`.

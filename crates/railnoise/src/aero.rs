@@ -53,13 +53,21 @@
 //!
 //! ## Checkpoints and resume
 //!
-//! In `OUT/aero/`: the LES checkpoint (`les_checkpoint.bin`, the flow crate's, keyed by the
-//! LES and record inputs), the accumulator's state at each checkpoint
-//! (`accumulator_<step>.bin`: its running sums and finished blocks, the last two kept so the
-//! one matching the checkpoint survives a kill between the two writes), and each finished
-//! band (`bands/<band>.json`, keyed by everything that made it). A rerun loads the finished
-//! bands, continues the LES from its checkpoint without losing a block, and skips the LES
-//! when every band is on disk.
+//! Every result of the stage that a rerun reuses is in the run's artifact store `OUT/store`
+//! ([`crate::store`], the FE chain's): each finished band under stage `aero_band`
+//! ([`AERO_BAND_STAGE`]; key: the scenario without title and band range, the LES / source
+//! region / record identity [`AeroSetup`] hashes, the band's acoustic domain
+//! ([`BandDomains::key`]: the level-0 air mesh's SHA-256, the level, the infinite-element
+//! order), the band's centre and edges and [`AERO_VERSION`]), and the accumulator's state at
+//! each LES checkpoint under stage `aero_accumulator` ([`ACCUMULATOR_STAGE`]; key: the LES
+//! identity and the step; the last two kept, so the one matching the checkpoint survives a
+//! kill between the two writes). The LES checkpoint itself is the flow crate's
+//! (`OUT/aero/les_checkpoint.bin`, with its own key check). A rerun loads the finished bands,
+//! continues the LES from its checkpoint without losing a block, and skips the LES when
+//! every band is stored. A corrupted band or state is reported with a warning, moved aside
+//! and recomputed (a lost state restarts the LES from step 0). `run --dry-run --aero` lists
+//! the aero bands with their keys ([`plan_aero`]). Band files of earlier versions
+//! (`OUT/aero/bands/*.json`, FNV keys) are not read: they are recomputed once.
 //!
 //! ## The seed case, measured (untuned)
 //!
@@ -101,7 +109,7 @@
 //!   separate source (the immersed solids are holes in the acoustic mesh).
 //! * `--model analytic` has no acoustic FE domain: `--aero` with it is an error.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -116,8 +124,9 @@ use thiserror::Error;
 
 use crate::band_solver::{BandRhs, BandSolver};
 use crate::fe_chain::domain::{refine, AirDomain, AirGeometry};
-use crate::fe_chain::{fnv1a, write_atomic, FeChainError, FeOptions};
+use crate::fe_chain::{FeChainError, FeOptions};
 use crate::pipeline::PipelineError;
+use crate::store::{content_hash, ArtifactStore, StageKey, StoreError};
 use crate::Scenario;
 
 pub mod report;
@@ -188,6 +197,9 @@ pub enum AeroError {
     /// The FE chain's domain failed.
     #[error("aero acoustic domain")]
     FeChain(#[from] Box<FeChainError>),
+    /// The artifact store failed (the bands and the accumulator states live in `OUT/store`).
+    #[error("aero stage")]
+    Store(#[from] StoreError),
     /// Reading or writing a file failed.
     #[error("{file}")]
     Io {
@@ -420,7 +432,7 @@ pub struct FeDomains {
     mesh0: railnoise_mesh::Mesh,
     geometry: AirGeometry,
     levels: Vec<usize>,
-    mesh_hash: u64,
+    mesh_hash: String,
     scenario: Scenario,
     receivers: Vec<Receiver>,
     current: Option<AirDomain>,
@@ -430,7 +442,7 @@ impl FeDomains {
     /// The domains of `s` with the FE options `o` (`work`: where a `.geo` is meshed).
     pub fn new(s: &Scenario, o: &FeOptions, work: Option<&Path>) -> Result<FeDomains, AeroError> {
         let (mesh0, geometry, levels) = crate::fe_chain::band_levels(s, o, work)?;
-        let mesh_hash = fnv1a(&serde_json::to_vec(&mesh0.nodes).unwrap_or_default());
+        let mesh_hash = content_hash(&mesh0)?;
         Ok(FeDomains {
             mesh0,
             geometry,
@@ -476,7 +488,7 @@ impl BandDomains for FeDomains {
 
     fn key(&self, band: usize) -> String {
         format!(
-            "fe-air|{:016x}|level {}|ie {}",
+            "fe-air|{}|level {}|ie {}",
             self.mesh_hash,
             self.levels.get(band).copied().unwrap_or(0),
             self.scenario.acoustic_domain.infinite_element_order
@@ -487,7 +499,7 @@ impl BandDomains for FeDomains {
 /// One band of the aero stage (the resume artifact).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AeroBand {
-    /// The key of everything that made it.
+    /// The hash of its `aero_band` [`StageKey`] (everything that made it).
     pub key: String,
     /// Nominal centre, Hz.
     pub band_hz: f64,
@@ -579,90 +591,72 @@ impl AeroOptions {
     }
 }
 
-/// Bump when the stage's numbers change for the same inputs.
-const AERO_VERSION: u32 = 1;
+/// Bump when the stage's numbers change for the same inputs (2: the bands and accumulator
+/// states moved into the artifact store, SHA-256 keys).
+const AERO_VERSION: u32 = 2;
 
-/// The accumulator as a flow observer that persists its state at every checkpoint.
+/// The store stage of one aero band.
+pub const AERO_BAND_STAGE: &str = "aero_band";
+
+/// The store stage of the accumulator's state at an LES checkpoint.
+pub const ACCUMULATOR_STAGE: &str = "aero_accumulator";
+
+/// The accumulator as a flow observer that persists its state at every checkpoint, in the
+/// artifact store under the LES key and the step.
 struct Recorder {
     acc: LighthillAccumulator,
-    dir: Option<PathBuf>,
-    key: String,
+    store: Option<ArtifactStore>,
+    les: String,
     step: u64,
     last_flushed: Option<u64>,
+    /// The state at the checkpoint's step was absent or corrupted: the LES must start again.
+    lost_state: bool,
 }
-
-const STATE_PREFIX: &str = "accumulator_";
 
 impl Recorder {
-    fn state_path(dir: &Path, step: u64) -> PathBuf {
-        dir.join(format!("{STATE_PREFIX}{step:09}.bin"))
-    }
-
-    fn state_files(dir: &Path) -> Result<Vec<(u64, PathBuf)>, FlowError> {
-        let mut out = vec![];
-        let rd = std::fs::read_dir(dir).map_err(|e| flow_io(dir, e))?;
-        for e in rd {
-            let e = e.map_err(|e| flow_io(dir, e))?;
-            let name = e.file_name().to_string_lossy().into_owned();
-            if let Some(step) = name
-                .strip_prefix(STATE_PREFIX)
-                .and_then(|r| r.strip_suffix(".bin"))
-                .and_then(|r| r.parse().ok())
-            {
-                out.push((step, e.path()));
-            }
-        }
-        Ok(out)
+    fn state_key(&self, step: u64) -> Result<StageKey, StoreError> {
+        StageKey::new(
+            ACCUMULATOR_STAGE,
+            AERO_VERSION,
+            &(self.les.as_str(), step),
+            &[],
+        )
     }
 }
 
-fn flow_io(p: &Path, source: std::io::Error) -> FlowError {
-    FlowError::Io {
-        path: p.display().to_string(),
-        source,
+fn observer_error(what: &str, e: impl std::error::Error + Send + Sync + 'static) -> FlowError {
+    FlowError::Observer {
+        observer: format!("Lighthill accumulator {what}"),
+        source: Box::new(e),
     }
 }
 
 impl FlowObserver for Recorder {
     fn start(&mut self, step: u64, _every: u64) -> Result<(), FlowError> {
         self.step = step;
-        let Some(dir) = &self.dir else {
+        let Some(store) = self.store.clone() else {
             return Ok(());
         };
+        let store_err = |e| observer_error("state in the artifact store", e);
         if step == 0 {
-            for (_, p) in Recorder::state_files(dir)? {
-                std::fs::remove_file(&p).map_err(|e| flow_io(&p, e))?;
-            }
-            return Ok(());
+            // a fresh LES: the states of earlier records answer for nothing
+            return store.retain(ACCUMULATOR_STAGE, &[]).map_err(store_err);
         }
-        let p = Recorder::state_path(dir, step);
-        let bytes = std::fs::read(&p).map_err(|e| flow_io(&p, e))?;
-        let klen = bytes
-            .get(..8)
-            .and_then(|b| b.try_into().ok())
-            .map(u64::from_le_bytes)
-            .unwrap_or(u64::MAX);
-        let body = usize::try_from(klen)
-            .ok()
-            .and_then(|k| k.checked_add(8))
-            .filter(|&e| e <= bytes.len())
-            .ok_or_else(|| FlowError::Checkpoint {
-                path: p.display().to_string(),
-                message: "truncated accumulator state".into(),
-            })?;
-        if bytes[8..body] != *self.key.as_bytes() {
-            return Err(FlowError::CheckpointMismatch {
-                path: p.display().to_string(),
-                stored: String::from_utf8_lossy(&bytes[8..body]).into_owned(),
-                expected: self.key.clone(),
+        let key = self.state_key(step).map_err(store_err)?;
+        let Some(bytes) = store.get_bytes(&key).map_err(store_err)? else {
+            self.lost_state = true;
+            return Err(FlowError::Checkpoint {
+                path: store.path_of(&key).display().to_string(),
+                message: format!("no sound accumulator state at step {step}"),
             });
-        }
+        };
         self.acc
-            .restore_state(&bytes[body..])
-            .map_err(|e| FlowError::Observer {
-                observer: format!("Lighthill accumulator checkpoint {}", p.display()),
-                source: Box::new(e),
-            })?;
+            .restore_state(&bytes)
+            .map_err(|e| observer_error(&format!("state {key}"), e))?;
+        // the states of other steps are not needed any more
+        store
+            .retain(ACCUMULATOR_STAGE, &[&key])
+            .map_err(store_err)?;
         self.last_flushed = Some(step);
         Ok(())
     }
@@ -673,92 +667,140 @@ impl FlowObserver for Recorder {
     }
 
     fn flush(&mut self) -> Result<(), FlowError> {
-        let Some(dir) = &self.dir else {
+        let Some(store) = self.store.clone() else {
             return Ok(());
         };
-        let p = Recorder::state_path(dir, self.step);
-        let state = self.acc.save_state();
-        let mut bytes = Vec::with_capacity(8 + self.key.len() + state.len());
-        bytes.extend_from_slice(&(self.key.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(self.key.as_bytes());
-        bytes.extend_from_slice(&state);
-        let tmp = p.with_extension("bin.tmp");
-        std::fs::write(&tmp, &bytes).map_err(|e| flow_io(&tmp, e))?;
-        std::fs::rename(&tmp, &p).map_err(|e| flow_io(&p, e))?;
+        let store_err = |e| observer_error("state in the artifact store", e);
+        let key = self.state_key(self.step).map_err(store_err)?;
+        store
+            .put_bytes(&key, &self.acc.save_state())
+            .map_err(store_err)?;
         // keep this state and the one before (the checkpoint may still be the previous one)
-        for (s, f) in Recorder::state_files(dir)? {
-            if s != self.step && Some(s) != self.last_flushed {
-                std::fs::remove_file(&f).map_err(|e| flow_io(&f, e))?;
-            }
-        }
+        let before = match self.last_flushed {
+            Some(s) if s != self.step => Some(self.state_key(s).map_err(store_err)?),
+            _ => None,
+        };
+        let keep: Vec<&StageKey> = std::iter::once(&key).chain(before.as_ref()).collect();
+        store.retain(ACCUMULATOR_STAGE, &keep).map_err(store_err)?;
         self.last_flushed = Some(self.step);
         Ok(())
     }
 }
 
-fn band_key(s: &Scenario, setup: &AeroSetup, domain_key: &str, band: &Band) -> String {
-    let text = format!(
-        "v{AERO_VERSION}|{}|{}|{domain_key}|{}",
-        serde_json::to_string(s).unwrap_or_default(),
-        setup.les_key(),
-        band.nominal_hz
-    );
-    format!("{:016x}", fnv1a(text.as_bytes()))
+/// Everything one aero band's result depends on (its [`StageKey`]'s inputs).
+#[derive(Serialize)]
+struct AeroBandInputs<'a> {
+    /// The scenario without `title` and `bands` (the bins of all bands are in `les`).
+    scenario: &'a serde_json::Value,
+    /// The LES, the source region and the record ([`AeroSetup::les_key`]).
+    les: &'a str,
+    /// The acoustic domain ([`BandDomains::key`]).
+    domain: &'a str,
+    /// Nominal, exact centre, lower and upper edge, Hz.
+    band_hz: [f64; 4],
 }
 
-fn load_band(path: &Path, key: &str) -> Option<AeroBand> {
-    let text = std::fs::read_to_string(path).ok()?;
-    match serde_json::from_str::<AeroBand>(&text) {
-        Ok(b) if b.key == key => Some(b),
-        Ok(_) => None,
-        Err(e) => {
-            tracing::warn!("{}: unreadable ({e}); recomputing the band", path.display());
-            None
-        }
+/// The `aero_band` keys of every band of `s` in `domains`.
+pub fn aero_band_keys(s: &Scenario, domains: &dyn BandDomains) -> Result<Vec<StageKey>, AeroError> {
+    let setup = AeroSetup::new(s)?;
+    band_keys(s, &setup, domains)
+}
+
+fn band_keys(
+    s: &Scenario,
+    setup: &AeroSetup,
+    domains: &dyn BandDomains,
+) -> Result<Vec<StageKey>, AeroError> {
+    let mut scenario = serde_json::to_value(s).map_err(|e| StoreError::Serialize {
+        stage: AERO_BAND_STAGE.into(),
+        what: "inputs",
+        source: e.into(),
+    })?;
+    if let Some(m) = scenario.as_object_mut() {
+        m.remove("title");
+        m.remove("bands");
     }
+    let les = setup.les_key();
+    setup
+        .bands
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let inputs = AeroBandInputs {
+                scenario: &scenario,
+                les: &les,
+                domain: &domains.key(i),
+                band_hz: [b.nominal_hz, b.centre_hz, b.lower_hz, b.upper_hz],
+            };
+            Ok(StageKey::new(AERO_BAND_STAGE, AERO_VERSION, &inputs, &[])?)
+        })
+        .collect()
 }
 
-/// Run the LES and the accumulator (resuming from `dir` when given); the finished blocks.
+/// One aero band of a dry run: `{"name","key","cached","band_hz"}`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AeroBandStatus {
+    /// The store stage, [`AERO_BAND_STAGE`].
+    pub name: String,
+    /// The key's hash (64 hex digits).
+    pub key: String,
+    /// Whether the artifact is in the store (not verified: see `ArtifactStore::contains`).
+    pub cached: bool,
+    /// Nominal centre, Hz.
+    pub band_hz: f64,
+}
+
+/// The aero bands of `s` in `domains`, their keys and whether each is in `store`, without
+/// computing anything (`run --dry-run --aero`).
+pub fn plan_aero(
+    s: &Scenario,
+    domains: &dyn BandDomains,
+    store: Option<&ArtifactStore>,
+) -> Result<Vec<AeroBandStatus>, AeroError> {
+    let setup = AeroSetup::new(s)?;
+    let keys = band_keys(s, &setup, domains)?;
+    Ok(setup
+        .bands
+        .iter()
+        .zip(&keys)
+        .map(|(b, k)| AeroBandStatus {
+            name: AERO_BAND_STAGE.into(),
+            key: k.hash().to_string(),
+            cached: store.is_some_and(|st| st.contains(k)),
+            band_hz: b.nominal_hz,
+        })
+        .collect())
+}
+
+/// Run the LES and the accumulator (resuming from the checkpoint in `dir` and the state in
+/// `store` when given); the finished blocks.
 fn run_les(
     setup: &AeroSetup,
     dir: Option<&Path>,
+    store: Option<&ArtifactStore>,
     o: &AeroOptions,
     memory_limit_bytes: u64,
     progress: &dyn Fn(AeroProgress<'_>),
     total_units: u64,
 ) -> Result<(LighthillAccumulator, u64, f64), AeroError> {
-    let acc = LighthillAccumulator::new(
-        setup.plan.clone(),
-        setup.region.clone(),
-        setup.start_step,
-        memory_limit_bytes,
-    )?;
     let key = setup.les_key();
     let checkpoint = dir.map(|d| d.join("les_checkpoint.bin"));
+    let remove_checkpoint = |why: &str| -> Result<(), AeroError> {
+        if let Some(cp) = checkpoint.as_ref().filter(|cp| cp.exists()) {
+            tracing::warn!("{}: {why}; the LES starts again", cp.display());
+            std::fs::remove_file(cp).map_err(io(cp))?;
+        }
+        Ok(())
+    };
     if let Some(d) = dir {
         // a checkpoint of other inputs is stale: start again
         let kf = d.join("les_key.json");
         let old = std::fs::read_to_string(&kf).ok();
         if old.as_deref() != Some(key.as_str()) {
-            if let Some(cp) = &checkpoint {
-                if cp.exists() {
-                    tracing::warn!(
-                        "{}: made from other inputs; the LES starts again",
-                        cp.display()
-                    );
-                    std::fs::remove_file(cp).map_err(io(cp))?;
-                }
-            }
+            remove_checkpoint("made from other inputs")?;
             std::fs::write(&kf, &key).map_err(io(&kf))?;
         }
     }
-    let mut rec = Recorder {
-        acc,
-        dir: dir.map(Path::to_path_buf),
-        key: key.clone(),
-        step: 0,
-        last_flushed: None,
-    };
     let steps = o
         .stop_after_steps
         .map_or(setup.total_steps, |s| s.min(setup.total_steps));
@@ -770,29 +812,53 @@ fn run_les(
         } else {
             0
         },
-        checkpoint,
-        checkpoint_key: key,
+        checkpoint: checkpoint.clone(),
+        checkpoint_key: key.clone(),
         // SIGINT/SIGTERM: stop after the step, with the checkpoint and the accumulator flushed
         interrupt: Some(crate::interrupt::flag()),
     };
-    let mut solver = setup.case.build()?;
-    let t0 = Instant::now();
-    let mut first: Option<u64> = None;
-    let mut last = 0u64;
-    railnoise_flow::run(&mut solver, &opts, &mut [&mut rec], |r| {
-        if first.is_none() {
-            first = Some(r.step - 1);
+    // at most twice: once more from step 0 when the checkpoint's accumulator state is lost
+    let mut attempt = 0;
+    let (rec, first, last, les_s) = loop {
+        let mut rec = Recorder {
+            acc: LighthillAccumulator::new(
+                setup.plan.clone(),
+                setup.region.clone(),
+                setup.start_step,
+                memory_limit_bytes,
+            )?,
+            store: store.cloned(),
+            les: key.clone(),
+            step: 0,
+            last_flushed: None,
+            lost_state: false,
+        };
+        let mut solver = setup.case.build()?;
+        let t0 = Instant::now();
+        let mut first: Option<u64> = None;
+        let mut last = 0u64;
+        let ran = railnoise_flow::run(&mut solver, &opts, &mut [&mut rec], |r| {
+            if first.is_none() {
+                first = Some(r.step - 1);
+            }
+            last = r.step;
+            if r.step % 10 == 0 {
+                progress(AeroProgress {
+                    done: r.step,
+                    total: total_units,
+                    message: "aero LES",
+                });
+            }
+        });
+        match ran {
+            Err(_) if rec.lost_state && attempt == 0 => {
+                remove_checkpoint("its accumulator state is missing or corrupted")?;
+                attempt += 1;
+            }
+            Err(e) => return Err(e.into()),
+            Ok(_) => break (rec, first, last, t0.elapsed().as_secs_f64()),
         }
-        last = r.step;
-        if r.step % 10 == 0 {
-            progress(AeroProgress {
-                done: r.step,
-                total: total_units,
-                message: "aero LES",
-            });
-        }
-    })?;
-    let les_s = t0.elapsed().as_secs_f64();
+    };
     let run_steps = first.map_or(0, |f| last - f);
     if steps < setup.total_steps {
         return Err(AeroError::Stopped {
@@ -802,36 +868,36 @@ fn run_les(
     Ok((rec.acc, run_steps, les_s))
 }
 
-/// Run the aero stage of scenario `s` in `domains`; with `dir`, every checkpoint and finished
-/// band goes there and a rerun resumes.
+/// Run the aero stage of scenario `s` in `domains`; with `out` (the run's output folder),
+/// every finished band and the accumulator's state at each LES checkpoint go into the
+/// artifact store `out/store` (the FE chain's), the LES checkpoint into `out/aero/`, and a
+/// rerun resumes.
 pub fn run_aero(
     s: &Scenario,
     domains: &mut dyn BandDomains,
-    dir: Option<&Path>,
+    out: Option<&Path>,
     o: &AeroOptions,
     progress: &dyn Fn(AeroProgress<'_>),
 ) -> Result<AeroResults, AeroError> {
     let start = Instant::now();
     let setup = AeroSetup::new(s)?;
-    let band_dir = dir.map(|d| d.join("bands"));
-    if let Some(d) = &band_dir {
+    let dir = out.map(|d| d.join("aero"));
+    if let Some(d) = &dir {
         std::fs::create_dir_all(d).map_err(io(d))?;
     }
+    let dir = dir.as_deref();
+    let store = out
+        .map(|d| ArtifactStore::open(&d.join("store")))
+        .transpose()?;
     let bands: Vec<Band> = setup.bands.iter().collect();
-    let keys: Vec<String> = bands
+    let keys = band_keys(s, &setup, domains)?;
+    let mut rows: Vec<Option<AeroBand>> = keys
         .iter()
-        .enumerate()
-        .map(|(i, b)| band_key(s, &setup, &domains.key(i), b))
-        .collect();
-    let mut rows: Vec<Option<AeroBand>> = bands
-        .iter()
-        .zip(&keys)
-        .map(|(b, k)| {
-            band_dir
-                .as_ref()
-                .and_then(|d| load_band(&d.join(format!("{}.json", b.label())), k))
+        .map(|k| match &store {
+            Some(st) => st.get::<AeroBand>(k),
+            None => Ok(None),
         })
-        .collect();
+        .collect::<Result<_, _>>()?;
     let need: Vec<usize> = (0..bands.len()).filter(|&i| rows[i].is_none()).collect();
     let total_units = setup.total_steps + bands.len() as u64;
     let sup = setup.region.support;
@@ -868,7 +934,7 @@ pub fn run_aero(
             });
         }
         let mut row = AeroBand {
-            key: keys[i].clone(),
+            key: keys[i].hash().to_string(),
             band_hz: b.nominal_hz,
             status: *status,
             bins_hz: idx
@@ -885,7 +951,15 @@ pub fn run_aero(
         };
         if !idx.is_empty() {
             if acc.is_none() {
-                let (a, n, t) = run_les(&setup, dir, o, memory_limit, progress, total_units)?;
+                let (a, n, t) = run_les(
+                    &setup,
+                    dir,
+                    store.as_ref(),
+                    o,
+                    memory_limit,
+                    progress,
+                    total_units,
+                )?;
                 acc = Some(a);
                 les_steps_run = n;
                 les_s = t;
@@ -959,13 +1033,8 @@ pub fn run_aero(
             row.mean_square = ms.into_iter().map(|m| m / nb).collect();
             row.blocks = blocks.len();
         }
-        if let Some(d) = &band_dir {
-            let path = d.join(format!("{}.json", b.label()));
-            let text = serde_json::to_string_pretty(&row).map_err(|e| AeroError::Io {
-                file: path.display().to_string(),
-                source: std::io::Error::other(e),
-            })?;
-            write_atomic(&path, &text)?;
+        if let Some(st) = &store {
+            st.put(&keys[i], &row)?;
         }
         rows[i] = Some(row);
         computed += 1;

@@ -101,19 +101,22 @@ impl BandSolver for BoxDomain {
     }
 }
 
-struct One(BoxDomain);
+struct One(BoxDomain, &'static str);
 
 impl BandDomains for One {
     fn domain(&mut self, _band: usize) -> Result<&mut dyn BandSolver, AeroError> {
         Ok(&mut self.0)
     }
     fn key(&self, _band: usize) -> String {
-        "test box".into()
+        self.1.into()
     }
 }
 
 fn domains() -> One {
-    One(BoxDomain::new([-0.8, 0.8], [0.3, 1.2], [-0.3, 1.1]))
+    One(
+        BoxDomain::new([-0.8, 0.8], [0.3, 1.2], [-0.3, 1.1]),
+        "test box",
+    )
 }
 
 /// 10 cm LES cells (cut-off U/(4Δx) = 243 Hz), Δt = 0.25 ms, 20 start-up steps, 256 recorded
@@ -279,6 +282,75 @@ fn killed_aero_stage_resumes_to_identical_levels() {
     .unwrap();
     assert_eq!((again.les_steps_run, again.computed_bands), (0, 0));
     assert_eq!(mean_squares(&whole), mean_squares(&again));
+    // the bands and states are in the run's artifact store, keyed by SHA-256
+    let store = b.join("store");
+    let arts = |stage: &str, ext: &str| -> Vec<std::path::PathBuf> {
+        let mut v: Vec<_> = std::fs::read_dir(store.join(stage))
+            .map(|d| d.flatten().map(|e| e.path()).collect())
+            .unwrap_or_default();
+        v.retain(|p| p.to_string_lossy().ends_with(ext));
+        v.sort();
+        v
+    };
+    assert_eq!(arts("aero_band", ".art").len(), 4);
+    let states = arts("aero_accumulator", ".art");
+    assert!(
+        (1..=2).contains(&states.len()),
+        "the last two states at most: {states:?}"
+    );
+    let keys: Vec<String> = again.bands.iter().map(|b| b.key.clone()).collect();
+    assert!(keys.iter().all(|k| k.len() == 64), "{keys:?}");
+    // a title does not change a result: every band is a cache hit
+    let mut titled = s.clone();
+    titled.title = "another title".into();
+    let t = run_aero(
+        &titled,
+        &mut domains(),
+        Some(&b),
+        &AeroOptions::default(),
+        &quiet,
+    )
+    .unwrap();
+    assert_eq!((t.les_steps_run, t.computed_bands), (0, 0));
+    // a corrupted band is detected, moved aside and recomputed (the LES state is restored)
+    let band0 = store.join("aero_band").join(format!("{}.art", keys[0]));
+    let mut bytes = std::fs::read(&band0).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 0x01;
+    std::fs::write(&band0, &bytes).unwrap();
+    let fixed = run_aero(
+        &s,
+        &mut domains(),
+        Some(&b),
+        &AeroOptions::default(),
+        &quiet,
+    )
+    .unwrap();
+    assert_eq!((fixed.les_steps_run, fixed.computed_bands), (0, 1));
+    assert!(band0.with_extension("art.corrupt").exists());
+    assert_eq!(mean_squares(&whole), mean_squares(&fixed));
+    // another acoustic domain recomputes every band, and nothing of the LES; with the
+    // accumulator state corrupted as well, the LES starts again from step 0
+    for st in &states {
+        let mut bytes = std::fs::read(st).unwrap();
+        bytes[0] ^= 0x20;
+        std::fs::write(st, &bytes).unwrap();
+    }
+    let moved = run_aero(
+        &s,
+        &mut One(
+            BoxDomain::new([-0.8, 0.8], [0.3, 1.2], [-0.3, 1.1]),
+            "test box, remeshed",
+        ),
+        Some(&b),
+        &AeroOptions::default(),
+        &quiet,
+    )
+    .unwrap();
+    assert_eq!((moved.les_steps_run, moved.computed_bands), (276, 4));
+    assert!(moved.bands.iter().zip(&keys).all(|(m, k)| m.key != *k));
+    assert!(!arts("aero_accumulator", ".art.corrupt").is_empty());
+    assert_eq!(mean_squares(&whole), mean_squares(&moved));
     let _ = std::fs::remove_dir_all(&base);
 }
 
@@ -349,5 +421,78 @@ fn run_fe_aero_json_has_aero_levels_and_rolling_shares() {
     }
     let again = common::json(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(again["receivers"], j["receivers"]);
+    // the dry run finds every rolling and aero band in the store
+    let mut dry = a.clone();
+    dry.push("--dry-run".into());
+    let plan = common::json(&dry.iter().map(String::as_str).collect::<Vec<_>>());
+    let stages = plan["stages"].as_array().unwrap();
+    assert_eq!(stages.len(), 2 * n_bands);
+    assert!(stages.iter().all(|b| b["cached"] == true), "{plan}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `run --model fe --aero --dry-run --json` lists the aero bands beside the rolling ones,
+/// `{"name","key","cached","band_hz"}`, without computing anything; a changed aero input
+/// changes the aero keys and none of the rolling ones.
+#[test]
+fn dry_run_lists_the_aero_bands_with_their_keys() {
+    let dir = std::env::temp_dir().join(format!("railnoise-aero-dry-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let plan = |s: &Scenario, name: &str| -> Vec<serde_json::Value> {
+        let p = dir.join(format!("{name}.toml"));
+        std::fs::write(&p, toml::to_string(s).unwrap()).unwrap();
+        let (p, out) = (
+            p.display().to_string(),
+            dir.join("out").display().to_string(),
+        );
+        let j = common::json(&[
+            "run",
+            "--model",
+            "fe",
+            "--aero",
+            "--level",
+            "0",
+            "--dry-run",
+            "--json",
+            &p,
+            "--out",
+            &out,
+        ]);
+        j["stages"].as_array().unwrap().clone()
+    };
+    let mut s = tiny();
+    s.bands.from_hz = 100.0;
+    s.bands.to_hz = 200.0;
+    s.bands.fraction = BandFraction::Third;
+    s.acoustic_domain.infinite_element_order = 2;
+    let stages = plan(&s, "a");
+    let named = |v: &[serde_json::Value], n: &str| -> Vec<serde_json::Value> {
+        v.iter().filter(|b| b["name"] == n).cloned().collect()
+    };
+    let (rolling, aero) = (named(&stages, "acoustic_band"), named(&stages, "aero_band"));
+    assert_eq!((rolling.len(), aero.len(), stages.len()), (4, 4, 8));
+    for (r, a) in rolling.iter().zip(&aero) {
+        assert_eq!(r["band_hz"], a["band_hz"]);
+        assert_eq!(a["cached"], false);
+        let k = a["key"].as_str().unwrap();
+        assert!(
+            k.len() == 64 && k.bytes().all(|c| c.is_ascii_hexdigit()),
+            "{k}"
+        );
+        assert_ne!(a["key"], r["key"]);
+    }
+    assert!(
+        !dir.join("out/store/aero_band").exists(),
+        "a dry run computes nothing"
+    );
+    // a finer Tukey taper changes every aero key and no rolling key
+    let mut t = s.clone();
+    t.aero.taper *= 0.5;
+    let other = plan(&t, "b");
+    assert_eq!(named(&other, "acoustic_band"), rolling);
+    for (a, b) in aero.iter().zip(&named(&other, "aero_band")) {
+        assert_ne!(a["key"], b["key"]);
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

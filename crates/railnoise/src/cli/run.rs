@@ -63,6 +63,15 @@ pub struct RunArgs {
     fe: super::run_fe::FeArgs,
 }
 
+/// One line of the FE chain's dry run: a rolling band or an aero band (both
+/// `{"name","key","cached","band_hz",...}`).
+#[derive(Serialize)]
+#[serde(untagged)]
+enum FeDryRunBand {
+    Rolling(FeBandStatus),
+    Aero(railnoise::aero::AeroBandStatus),
+}
+
 #[derive(Serialize)]
 struct DryRun<T> {
     stages: Vec<T>,
@@ -267,8 +276,26 @@ fn dry_run_fe(
     if let Some(sh) = shard {
         bands.retain(|b| b.shard == sh.index());
     }
+    // the aero bands (not sharded: `--shard` runs the rolling bands only)
+    let aero = if scenario.aero.enabled && shard.is_none() {
+        let domains = railnoise::aero::FeDomains::new(scenario, &a.fe.options(), Some(&a.out))?;
+        let store_dir = a.out.join("store");
+        let store = if store_dir.is_dir() {
+            Some(ArtifactStore::open_shared(&store_dir)?)
+        } else {
+            None
+        };
+        railnoise::aero::plan_aero(scenario, &domains, store.as_ref())?
+    } else {
+        Vec::new()
+    };
     if a.json {
-        return super::print_json(&DryRun::<FeBandStatus> { stages: bands });
+        let stages = bands
+            .into_iter()
+            .map(FeDryRunBand::Rolling)
+            .chain(aero.into_iter().map(FeDryRunBand::Aero))
+            .collect();
+        return super::print_json(&DryRun::<FeDryRunBand> { stages });
     }
     let mut text = String::new();
     for b in &bands {
@@ -279,6 +306,15 @@ fn dry_run_fe(
             b.level,
             b.dofs,
             b.relative_cost,
+            b.key.get(..12).unwrap_or(&b.key),
+            if b.cached { "cached" } else { "to compute" }
+        ));
+    }
+    for b in &aero {
+        text.push_str(&format!(
+            "{:<14} {:>7} Hz  {}  {}\n",
+            b.name,
+            b.band_hz,
             b.key.get(..12).unwrap_or(&b.key),
             if b.cached { "cached" } else { "to compute" }
         ));

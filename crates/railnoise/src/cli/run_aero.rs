@@ -1,6 +1,7 @@
 //! `railnoise run --aero` (with `--model fe`): the aero stage (`railnoise::aero`) after the FE
-//! rolling chain, in the same air domains, with a progress bar, resume from `OUT/aero/`, and
-//! its files, summary keys and report section.
+//! rolling chain, in the same air domains, with a progress bar, resume from the artifact store
+//! `OUT/store` (and the LES checkpoint in `OUT/aero/`), and its files, summary keys and report
+//! section.
 
 use std::path::Path;
 
@@ -10,16 +11,15 @@ use railnoise::Scenario;
 
 use super::CliError;
 
-/// Run the aero stage of `scenario` into `out/aero` and write its results beside the FE
-/// run's `fe`; returns the one-line text summary.
+/// Run the aero stage of `scenario` (bands and states into `out/store`, the LES checkpoint
+/// into `out/aero`) and write its results beside the FE run's `fe`; returns the one-line
+/// text summary.
 pub fn run(
     scenario: &Scenario,
     out: &Path,
     o: &FeOptions,
     fe: &FeResults,
 ) -> Result<String, CliError> {
-    let dir = out.join("aero");
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let bar = indicatif::ProgressBar::new(0);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
@@ -38,7 +38,7 @@ pub fn run(
     let a = run_aero(
         scenario,
         &mut domains,
-        Some(&dir),
+        Some(out),
         &AeroOptions::from_env(),
         &progress,
     )?;

@@ -539,17 +539,6 @@ pub(crate) fn surface_mean_square_velocity(
     })
 }
 
-/// FNV-1a, 64 bit: the content hash of the aero stage's band files (the rolling bands are
-/// keyed by SHA-256 in the artifact store).
-pub fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    h
-}
-
 /// The store stage of one band.
 pub const BAND_STAGE: &str = "acoustic_band";
 
