@@ -775,6 +775,23 @@ impl SeedStructure {
         Ok(f)
     }
 
+    /// The content fingerprint of the structure, for the keys of stored sweeps: SHA-256 of
+    /// its reduced K, K_η, C, M (patterns and values) and the loaded (contact) DOF. Another
+    /// mesh, material, spring, damping or constraint gives another fingerprint.
+    pub fn fingerprint(&self) -> Result<String, StructureError> {
+        let m = &self.assembled.matrices;
+        let mut h = railnoise_core::ContentHasher::new();
+        h.text("railnoise-structure seed structure/1")
+            .text(&self.name);
+        for a in [&m.stiffness, &m.hysteretic, &m.damping, &m.mass] {
+            h.usizes(a.pattern().col_ptr())
+                .usizes(a.pattern().row_idx())
+                .f64s(a.values());
+        }
+        h.usizes(&[self.contact_dof, self.contact_reduced_dof()?]);
+        Ok(h.finish())
+    }
+
     /// Responses at full DOFs `outputs` to a unit vertical force at the
     /// contact, per frequency. With a `store`, finished frequencies are
     /// written as they complete and ones already there are not recomputed.

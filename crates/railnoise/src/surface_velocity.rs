@@ -13,12 +13,16 @@
 //! model's contact force for the scenario's roughness and speed ([`analytic_force_spectrum`])
 //! or any spectrum the caller gives.
 //!
-//! With an output folder, every band writes `surface_velocity_<band>.vtu` (the radiating
-//! surfaces with point field `velocity` and cell field `normal_velocity`, complex) and one
-//! line of `surface_velocity.jsonl` as soon as it is finished; a rerun reads the finished
-//! bands back instead of recomputing them.
+//! With an output folder `OUT`, every band writes `surface_velocity_<band>.vtu` (the radiating
+//! surfaces with point field `velocity` and cell field `normal_velocity`, complex) and its
+//! [`SurfaceBand`] into the artifact store `OUT/store` (stage `surface_velocity`, key: the
+//! structure's content fingerprint [`SeedStructure::fingerprint`], the radiating face sets,
+//! the band's nominal and solved frequency and the rms force) as soon as it is finished; a
+//! rerun reads the finished bands back instead of recomputing them (a band whose VTU is
+//! missing is recomputed), another structure or force recomputes, and a corrupted artifact
+//! is reported with a warning, moved aside and recomputed. The `surface_velocity.jsonl` of
+//! earlier versions is not read.
 
-use std::io::Write as _;
 use std::path::Path;
 
 use railnoise_core::{c64, BandSet, Quantity};
@@ -27,7 +31,25 @@ use railnoise_structure::{SeedStructure, StructureError};
 use serde::{Deserialize, Serialize};
 
 use crate::pipeline::{effective_roughness_bands, rolling_model, PipelineError};
+use crate::store::{ArtifactStore, StageKey};
 use crate::Scenario;
+
+/// The store stage of one band's surface vibration.
+pub const SURFACE_STAGE: &str = "surface_velocity";
+
+/// Bump when a band's numbers change for the same inputs.
+const SURFACE_VERSION: u32 = 1;
+
+/// Everything one band's [`SurfaceBand`] depends on.
+#[derive(Serialize)]
+struct SurfaceInputs<'a> {
+    /// [`SeedStructure::fingerprint`].
+    structure: &'a str,
+    radiating: &'a [String],
+    nominal_hz: f64,
+    frequency_hz: f64,
+    force_rms: f64,
+}
 
 /// One radiating face set in one band.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -104,37 +126,17 @@ pub fn surface_velocity_bands(
         file: p.display().to_string(),
         source,
     };
-    // Bands already finished by an earlier run, keyed by the model size.
-    let key = format!("{} {} DOFs", structure.name, structure.n_dofs());
-    let mut done: Vec<SurfaceBand> = Vec::new();
-    let mut table = None;
-    if let Some(dir) = out {
-        std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
-        let path = dir.join("surface_velocity.jsonl");
-        let old = std::fs::read_to_string(&path).unwrap_or_default();
-        let mut lines = old.lines();
-        let same_model = lines.next() == Some(key.as_str());
-        if same_model {
-            // a line cut by an interrupt does not parse and is recomputed
-            done = lines
-                .filter_map(|l| serde_json::from_str::<SurfaceBand>(l).ok())
-                .collect();
+    let store = match out {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+            Some(ArtifactStore::open(&dir.join("store"))?)
         }
-        let mut file = std::fs::OpenOptions::new()
-            .create(true)
-            .append(same_model)
-            .write(true)
-            .truncate(!same_model)
-            .open(&path)
-            .map_err(|e| io(&path, e))?;
-        if !same_model {
-            writeln!(file, "{key}").map_err(|e| io(&path, e))?;
-        } else if !old.is_empty() && !old.ends_with('\n') {
-            writeln!(file).map_err(|e| io(&path, e))?;
-        }
-        table = Some((path, file));
-    }
-
+        None => None,
+    };
+    let fingerprint = match &store {
+        Some(_) => structure.fingerprint()?,
+        None => String::new(),
+    };
     let surface = match out {
         Some(_) => Some(radiating_surface(structure)?),
         None => None,
@@ -143,12 +145,27 @@ pub fn surface_velocity_bands(
     for (i, band) in bands.iter().enumerate() {
         let f = band.centre_hz;
         let vtu = out.map(|d| d.join(format!("surface_velocity_{}.vtu", band.label())));
-        let again = done.iter().find(|b| {
-            (b.frequency_hz / f - 1.0).abs() < 1e-12
-                && (b.force_rms - force_rms[i]).abs() <= 1e-12 * force_rms[i]
-        });
-        if let (Some(b), true) = (again, vtu.as_ref().is_none_or(|p| p.exists())) {
-            results.push(b.clone());
+        let key = match &store {
+            Some(_) => Some(StageKey::new(
+                SURFACE_STAGE,
+                SURFACE_VERSION,
+                &SurfaceInputs {
+                    structure: &fingerprint,
+                    radiating: &structure.radiating,
+                    nominal_hz: band.nominal_hz,
+                    frequency_hz: f,
+                    force_rms: force_rms[i],
+                },
+                &[],
+            )?),
+            None => None,
+        };
+        let again = match (&store, &key, vtu.as_ref().is_none_or(|p| p.exists())) {
+            (Some(st), Some(k), true) => st.get::<SurfaceBand>(k)?,
+            _ => None,
+        };
+        if let Some(b) = again {
+            results.push(b);
             progress(i + 1, bands.len());
             continue;
         }
@@ -201,10 +218,8 @@ pub fn surface_velocity_bands(
             force_rms: force_rms[i],
             sets,
         };
-        if let Some((path, file)) = table.as_mut() {
-            let line = serde_json::to_string(&row).map_err(|e| io(path, e.into()))?;
-            writeln!(file, "{line}").map_err(|e| io(path, e))?;
-            file.flush().map_err(|e| io(path, e))?;
+        if let (Some(st), Some(k)) = (&store, &key) {
+            st.put(k, &row)?;
         }
         results.push(row);
         progress(i + 1, bands.len());

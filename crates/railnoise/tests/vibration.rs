@@ -316,12 +316,26 @@ fn wheel_surface_velocity_rigid_limit_linearity_resume_and_errors() {
         );
     }
 
-    // Resume: each band's VTU and table line are written; a rerun reads them back.
+    // Resume: each band's VTU and artifact (OUT/store/surface_velocity) are written; a rerun
+    // reads them back.
     let dir = std::env::temp_dir().join(format!("railnoise-surface-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let first = surface_velocity_bands(&wheel, &bands, &[1.0, 1.0], Some(&dir), |_, _| {}).unwrap();
-    let table = std::fs::read_to_string(dir.join("surface_velocity.jsonl")).unwrap();
-    assert_eq!(table.lines().count(), 3);
+    let stage = dir.join("store").join("surface_velocity");
+    // the artifacts by file identity: a recomputed band is a new file (write, then rename)
+    let artifacts = |ext: &str| -> Vec<(std::path::PathBuf, u64)> {
+        use std::os::unix::fs::MetadataExt;
+        let mut v: Vec<_> = std::fs::read_dir(&stage)
+            .unwrap()
+            .flatten()
+            .filter(|e| e.path().to_string_lossy().ends_with(ext))
+            .map(|e| (e.path(), e.metadata().unwrap().ino()))
+            .collect();
+        v.sort();
+        v
+    };
+    let stored = artifacts(".art");
+    assert_eq!(stored.len(), 2);
     for label in ["10", "12.5"] {
         let vtu =
             std::fs::read_to_string(dir.join(format!("surface_velocity_{label}.vtu"))).unwrap();
@@ -337,10 +351,36 @@ fn wheel_surface_velocity_rigid_limit_linearity_resume_and_errors() {
     assert_eq!(first, second);
     assert_eq!(calls.into_inner(), 2);
     assert_eq!(
-        std::fs::read_to_string(dir.join("surface_velocity.jsonl")).unwrap(),
-        table,
-        "nothing recomputed, nothing appended"
+        artifacts(".art"),
+        stored,
+        "nothing recomputed, nothing rewritten"
     );
+    // another force in the second band recomputes that band only
+    let stronger =
+        surface_velocity_bands(&wheel, &bands, &[1.0, 2.0], Some(&dir), |_, _| {}).unwrap();
+    assert_eq!(stronger[0], first[0]);
+    assert_relative_eq!(
+        stronger[1].sets[0].level_db - first[1].sets[0].level_db,
+        20.0 * 2f64.log10(),
+        epsilon = 1e-9
+    );
+    let now = artifacts(".art");
+    assert_eq!(now.len(), 3);
+    assert!(
+        stored.iter().all(|a| now.contains(a)),
+        "the first two kept as they were"
+    );
+    // a corrupted artifact is detected, moved aside (with a warning) and recomputed
+    for (p, _) in &stored {
+        let mut bytes = std::fs::read(p).unwrap();
+        let last = bytes.len() - 1;
+        bytes[last] ^= 0x01;
+        std::fs::write(p, &bytes).unwrap();
+    }
+    let fixed = surface_velocity_bands(&wheel, &bands, &[1.0, 1.0], Some(&dir), |_, _| {}).unwrap();
+    assert_eq!(fixed, first);
+    assert_eq!(artifacts(".art.corrupt").len(), 2);
+    assert_eq!(artifacts(".art").len(), 3);
     let _ = std::fs::remove_dir_all(&dir);
 
     // Errors name what is wrong.

@@ -26,8 +26,8 @@ pub enum Structure {
                   face set (dB re 1e-9 m/s) and, with --out, one VTU per band (point field `velocity`, \
                   cell field `normal_velocity`, complex rms phasors) for ParaView. The force is the \
                   analytic rolling model's contact force for the scenario's roughness and speed, or a \
-                  flat --force-db. Each finished band is kept in DIR/surface_velocity.jsonl; a rerun \
-                  resumes."
+                  flat --force-db. Each finished band is kept in the artifact store DIR/store (keyed by \
+                  the structure's content, the band and the force); a rerun resumes."
 )]
 pub struct SurfaceArgs {
     /// rail or wheel.
