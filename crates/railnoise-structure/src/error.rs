@@ -136,6 +136,9 @@ pub enum StructureError {
     /// An error from the core vocabulary.
     #[error(transparent)]
     Core(railnoise_core::CoreError),
+    /// The artifact store of a sweep failed (`railnoise_core::store`).
+    #[error("sweep store")]
+    Store(#[from] railnoise_core::StoreError),
 }
 
 /// The range checks are core's (one definition in the workspace); their `OutOfRange`

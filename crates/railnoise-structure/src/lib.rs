@@ -53,7 +53,9 @@
 //! * [`HarmonicSystem`]: merged sparsity pattern, fem's complex sparse LU
 //!   analysed once, numeric LU per frequency, rayon over frequencies with faer
 //!   sequential inside; each finished frequency can go to a [`SweepStore`]
-//!   (JSON lines) that a rerun resumes from.
+//!   (the artifact store of `railnoise_core::store`, keyed by the structure's content
+//!   [`SeedStructure::fingerprint`], the method, the outputs and the frequency) that a
+//!   rerun resumes from; another structure never reads its rows.
 //! * [`rom::ReducedModel`]: load-dependent Krylov (Ritz) reduction about
 //!   σ < 0 (one real sparse Cholesky, fem's [`railnoise_fem::SparseCholesky`]),
 //!   classical Gram–Schmidt in the M inner product with a second pass when
@@ -251,7 +253,7 @@ mod receptance;
 pub mod rom;
 mod sdof;
 pub mod seed;
-mod store;
+pub mod store;
 pub mod timoshenko;
 
 pub use eigen::{lowest_modes, LanczosOptions, Mode};

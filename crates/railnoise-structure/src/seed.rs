@@ -794,7 +794,9 @@ impl SeedStructure {
 
     /// Responses at full DOFs `outputs` to a unit vertical force at the
     /// contact, per frequency. With a `store`, finished frequencies are
-    /// written as they complete and ones already there are not recomputed.
+    /// written as they complete and ones already there are not recomputed
+    /// (keyed by [`SweepStore::key`]: the structure's [`fingerprint`](Self::fingerprint),
+    /// the method, the outputs and the frequency).
     /// `progress()` is called once per frequency.
     pub fn transfer(
         &self,
@@ -806,10 +808,25 @@ impl SeedStructure {
         let f = self.unit_load()?;
         let red = &self.assembled.reduction;
         let idx: Vec<Option<usize>> = outputs.iter().map(|&d| red.reduced(d)).collect();
+        // the stored frequencies, and the keys of the others
+        let mut stored: Vec<Option<Vec<c64>>> = vec![None; frequencies_hz.len()];
+        let mut todo_keys = Vec::new();
+        if let Some(st) = store {
+            let fingerprint = self.fingerprint()?;
+            let method = format!("{:?}", self.method);
+            for (slot, &fr) in stored.iter_mut().zip(frequencies_hz) {
+                let key = st.key(&fingerprint, &method, outputs, fr)?;
+                *slot = st.get(&key)?;
+                if slot.is_none() {
+                    todo_keys.push((fr.to_bits(), key));
+                }
+            }
+        }
         let todo: Vec<f64> = frequencies_hz
             .iter()
-            .copied()
-            .filter(|&x| store.is_none_or(|s| s.get(x).is_none()))
+            .zip(&stored)
+            .filter(|(_, s)| s.is_none())
+            .map(|(&x, _)| x)
             .collect();
         for _ in 0..frequencies_hz.len() - todo.len() {
             progress();
@@ -822,7 +839,8 @@ impl SeedStructure {
         };
         let done = |fr: f64, v: &[c64]| {
             if let Some(s) = store {
-                if let Err(e) = s.write(fr, v) {
+                let key = todo_keys.iter().find(|(b, _)| *b == fr.to_bits());
+                if let Some(Err(e)) = key.map(|(_, k)| s.write(k, v)) {
                     if let Ok(mut g) = write_err.lock() {
                         g.get_or_insert(e);
                     }
@@ -859,18 +877,16 @@ impl SeedStructure {
         if let Some(e) = write_err.into_inner().ok().flatten() {
             return Err(e);
         }
-        let mut out = Vec::with_capacity(frequencies_hz.len());
-        let mut k = 0;
-        for &x in frequencies_hz {
-            match store.and_then(|s| s.get(x)) {
-                Some(v) if !todo.contains(&x) => out.push(v.to_vec()),
-                _ => {
-                    out.push(new[k].clone());
-                    k += 1;
-                }
-            }
-        }
-        Ok(out)
+        let mut new = new.into_iter();
+        stored
+            .into_iter()
+            .map(|s| match s {
+                Some(v) => Ok(v),
+                None => new.next().ok_or_else(|| StructureError::Unsupported {
+                    what: "sweep returned fewer frequencies than asked".into(),
+                }),
+            })
+            .collect()
     }
 
     /// The vertical point receptance at the contact.

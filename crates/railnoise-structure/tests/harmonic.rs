@@ -68,44 +68,44 @@ fn parallel_sweep_returns_input_order_and_reports_each_frequency() {
 }
 
 #[test]
-fn store_resumes_and_refuses_another_model() {
+fn store_resumes_and_never_answers_for_another_model() {
     let dir =
         std::env::temp_dir().join(format!("railnoise-structure-store-{}", std::process::id()));
-    let path = dir.join("sweep.jsonl");
-    let _ = std::fs::remove_file(&path);
+    let _ = std::fs::remove_dir_all(&dir);
+    let key = |s: &SweepStore, f: f64| s.key("structure-a", "Direct", &[7], f).unwrap();
     {
-        let s = SweepStore::open(&path, "model-a").unwrap();
-        s.write(100.0, &[c64::new(1.0, -2.0)]).unwrap();
-        s.write(125.0, &[c64::new(3.0, -4.0)]).unwrap();
+        let s = SweepStore::open(&dir, "model-a").unwrap();
+        s.write(&key(&s, 100.0), &[c64::new(1.0, -2.0)]).unwrap();
+        s.write(&key(&s, 125.0), &[c64::new(3.0, -4.0)]).unwrap();
     }
-    // an interrupted write leaves a partial line: it is skipped
-    {
-        use std::io::Write;
-        let mut f = std::fs::OpenOptions::new()
-            .append(true)
-            .open(&path)
-            .unwrap();
-        write!(f, "{{\"frequency_hz\":160.0,\"re\":[1").unwrap();
+    // a rerun reads the rows back, bit for bit
+    let s = SweepStore::open(&dir, "model-a").unwrap();
+    assert_eq!(
+        s.get(&key(&s, 125.0)).unwrap(),
+        Some(vec![c64::new(3.0, -4.0)])
+    );
+    assert_eq!(s.get(&key(&s, 160.0)).unwrap(), None);
+    // every input of the key matters: label, structure, method, outputs, frequency
+    let b = SweepStore::open(&dir, "model-b").unwrap();
+    for other in [
+        key(&b, 100.0),
+        s.key("structure-b", "Direct", &[7], 100.0).unwrap(),
+        s.key("structure-a", "Krylov", &[7], 100.0).unwrap(),
+        s.key("structure-a", "Direct", &[7, 8], 100.0).unwrap(),
+        s.key("structure-a", "Direct", &[7], 100.0 * (1.0 + f64::EPSILON))
+            .unwrap(),
+    ] {
+        assert_ne!(other, key(&s, 100.0));
+        assert_eq!(s.get(&other).unwrap(), None);
     }
-    let s = SweepStore::open(&path, "model-a").unwrap();
-    assert_eq!(s.len_done(), 2);
-    assert_eq!(s.get(125.0).unwrap()[0], c64::new(3.0, -4.0));
-    assert!(s.get(160.0).is_none());
-    // the next write starts on a fresh line
-    s.write(160.0, &[c64::new(5.0, 6.0)]).unwrap();
-    drop(s);
-    let s = SweepStore::open(&path, "model-a").unwrap();
-    assert_eq!(s.len_done(), 3);
-    assert_eq!(s.get(160.0).unwrap()[0], c64::new(5.0, 6.0));
-    drop(s);
-    match SweepStore::open(&path, "model-b") {
-        Err(railnoise_structure::StructureError::BadFile { file, message }) => {
-            assert!(
-                file.ends_with("sweep.jsonl") && message.contains("model-a"),
-                "{message}"
-            );
-        }
-        other => panic!("expected Io error, got {:?}", other.err()),
-    }
+    // a corrupted row is detected and moved aside: absent, so the caller recomputes it
+    let p = s.store().path_of(&key(&s, 100.0));
+    let mut bytes = std::fs::read(&p).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 0x01;
+    std::fs::write(&p, &bytes).unwrap();
+    assert_eq!(s.get(&key(&s, 100.0)).unwrap(), None);
+    assert!(p.with_extension("art.corrupt").exists());
+    drop((s, b));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -125,10 +125,18 @@ fn small_rail(layout: FastenerLayout) -> Result<SeedStructure, StructureError> {
 }
 
 fn small_rail_h(layout: FastenerLayout, h: f64) -> Result<SeedStructure, StructureError> {
+    small_rail_with(layout, h, 6e7)
+}
+
+fn small_rail_with(
+    layout: FastenerLayout,
+    h: f64,
+    fastener_stiffness: f64,
+) -> Result<SeedStructure, StructureError> {
     let rail = ElasticMaterial::new("rail", 2.1e11, 0.3, 7850.0, 0.02).unwrap();
     let p = TrackParameters {
         rail,
-        fastener_stiffness: 6e7,
+        fastener_stiffness,
         fastener_damping: 1e4,
         spacing: 0.65,
         spans: 2,
@@ -308,17 +316,19 @@ fn krylov_sweep_writes_each_row_to_the_store_as_it_finishes() {
         size: 60,
         shift_hz: 5.0,
     };
-    let path = std::env::temp_dir().join(format!(
-        "railnoise-krylov-store-{}.jsonl",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_file(&path);
+    let path = std::env::temp_dir().join(format!("railnoise-krylov-store-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&path);
     let freqs = log_frequencies(100.0, 2000.0, 2).unwrap();
-    let rows_on_disk = || {
-        std::fs::read_to_string(&path)
-            .map(|t| t.lines().count().saturating_sub(1))
-            .unwrap_or(0)
+    let stage = path.join(railnoise_structure::store::SWEEP_STAGE);
+    let files = |ext: &str| -> Vec<std::path::PathBuf> {
+        let mut v: Vec<_> = std::fs::read_dir(&stage)
+            .map(|d| d.flatten().map(|e| e.path()).collect())
+            .unwrap_or_default();
+        v.retain(|p: &std::path::PathBuf| p.to_string_lossy().ends_with(ext));
+        v.sort();
+        v
     };
+    let rows_on_disk = || files(".art").len();
     let ticks = AtomicUsize::new(0);
     let behind = AtomicUsize::new(0);
     let store = railnoise_structure::SweepStore::open(&path, "small rail").unwrap();
@@ -337,9 +347,49 @@ fn krylov_sweep_writes_each_row_to_the_store_as_it_finishes() {
     drop(store);
     // the rerun reads every row back; the answers are the stored ones, bit for bit
     let store = railnoise_structure::SweepStore::open(&path, "small rail").unwrap();
-    assert_eq!(store.len_done(), freqs.len());
     s.clear_krylov_model();
     let again = s.point_receptance(&freqs, Some(&store), || {}).unwrap();
-    let _ = std::fs::remove_file(&path);
     assert_eq!(first.points, again.points);
+    assert_eq!(rows_on_disk(), freqs.len(), "nothing recomputed");
+    // a 100× stiffer fastener under the same label is another structure: it never reads the
+    // first one's rows
+    let mut stiff = small_rail_with(FastenerLayout::FootprintVertices, 0.2, 6e9).unwrap();
+    stiff.method = s.method;
+    assert_ne!(stiff.fingerprint().unwrap(), s.fingerprint().unwrap());
+    let other = stiff.point_receptance(&freqs, Some(&store), || {}).unwrap();
+    assert_eq!(rows_on_disk(), 2 * freqs.len());
+    assert!(other
+        .points
+        .iter()
+        .zip(&first.points)
+        .all(|(a, b)| (a.magnitude - b.magnitude).abs() > 1e-6 * b.magnitude));
+    // so does another sweep method of the same structure
+    s.method = SweepMethod::Direct;
+    let direct = s
+        .point_receptance(&freqs[..1], Some(&store), || {})
+        .unwrap();
+    assert_eq!(rows_on_disk(), 2 * freqs.len() + 1);
+    approx::assert_relative_eq!(
+        direct.points[0].magnitude,
+        first.points[0].magnitude,
+        max_relative = 1e-3
+    );
+    s.method = SweepMethod::Krylov {
+        size: 60,
+        shift_hz: 5.0,
+    };
+    // a corrupted row is detected, moved aside (with a warning) and recomputed
+    let rows = files(".art");
+    let mut bytes = std::fs::read(&rows[0]).unwrap();
+    bytes[10] ^= 0x04;
+    std::fs::write(&rows[0], &bytes).unwrap();
+    s.clear_krylov_model();
+    let fixed = s.point_receptance(&freqs, Some(&store), || {}).unwrap();
+    let fixed_stiff = stiff.point_receptance(&freqs, Some(&store), || {}).unwrap();
+    assert_eq!(files(".art.corrupt").len(), 1);
+    assert_eq!(rows_on_disk(), 2 * freqs.len() + 1);
+    assert_eq!(fixed.points, first.points);
+    assert_eq!(fixed_stiff.points, other.points);
+    drop(store);
+    let _ = std::fs::remove_dir_all(&path);
 }

@@ -91,8 +91,8 @@ pub struct AxleBoxOptions {
     /// Long-wave track irregularity added to the acoustic roughness (default: the German
     /// low-disturbance spectrum; `None`: acoustic roughness only, the sensitivity case).
     pub irregularity: Option<TrackIrregularity>,
-    /// FE only: keep each finished frequency of the wheel and track sweeps in
-    /// `wheel_sweep.jsonl` / `track_sweep.jsonl` here, and resume from them.
+    /// FE only: keep each finished frequency of the wheel and track sweeps in the artifact
+    /// store `store/` here (stage `structure_sweep`), and resume from it.
     pub store_dir: Option<std::path::PathBuf>,
 }
 
@@ -208,10 +208,7 @@ pub fn axle_box_vibration(
                         "axle-box {name}: {} DOFs, wheel h {wheel_h:?}, rail h {rail_h:?}",
                         st.n_dofs()
                     );
-                    Ok(Some(SweepStore::open(
-                        &dir.join(format!("{name}_sweep.jsonl")),
-                        &key,
-                    )?))
+                    Ok(Some(SweepStore::open(&dir.join("store"), &key)?))
                 };
             let wheel = seed_wheel(s, wheel_h)?;
             let axle = axle_dof(&wheel)?;

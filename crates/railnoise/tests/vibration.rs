@@ -225,11 +225,11 @@ fn fe_axle_box_peak_within_a_band_of_the_p2_estimate() {
         ..AxleBoxOptions::default()
     };
     let fe = run(&s, &opts);
-    // every frequency is on disk (header + 75 lines each), and a rerun reads them back
-    for name in ["wheel_sweep.jsonl", "track_sweep.jsonl"] {
-        let text = std::fs::read_to_string(dir.join(name)).expect("store");
-        assert_eq!(text.lines().count(), 1 + 25 * 3, "{name}");
-    }
+    // every frequency of both sweeps is in the store (75 each), and a rerun reads them back
+    let stored = std::fs::read_dir(dir.join("store/structure_sweep"))
+        .expect("store")
+        .count();
+    assert_eq!(stored, 2 * 25 * 3);
     let again = run(&s, &opts);
     assert_relative_eq!(again.overall_db, fe.overall_db, epsilon = 1e-9);
     let _ = std::fs::remove_dir_all(&dir);

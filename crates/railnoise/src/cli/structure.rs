@@ -43,8 +43,9 @@ pub struct ReceptanceArgs {
     /// Element size, m (rail: along x; wheel: in the profile).
     #[arg(long)]
     h: Option<f64>,
-    /// Write each finished frequency to this JSON-lines file and resume from it.
-    #[arg(long)]
+    /// Keep each finished frequency in this artifact-store folder (keyed by the structure's
+    /// content and the scenario fields it reads) and resume from it.
+    #[arg(long, value_name = "DIR")]
     store: Option<std::path::PathBuf>,
     /// JSON output.
     #[arg(long)]
