@@ -120,6 +120,9 @@ pub enum HelmholtzError {
     /// An error of the mesh crate (generator arguments, missing face set).
     #[error(transparent)]
     Mesh(#[from] railnoise_mesh::MeshError),
+    /// The artifact store of a sweep failed (`railnoise_core::store`).
+    #[error("sweep results store")]
+    Store(#[from] railnoise_core::StoreError),
 }
 
 /// The range checks are core's (one definition in the workspace); their `OutOfRange`

@@ -90,9 +90,10 @@
 //! ## Frequency sweeps
 //!
 //! [`sweep::run_sweep`] runs frequencies in parallel with rayon (each with a
-//! clone of the analysed solver, faer sequential inside), appends every
-//! finished frequency to a JSON-lines file and skips, on a rerun, what the
-//! file already holds. [`sweep_bands`] builds one mesh per band, sized for
+//! clone of the analysed solver, faer sequential inside), stores every
+//! finished frequency in the artifact store ([`sweep::ResultsStore`]: keyed by the
+//! caller's model key and the frequency, so two models never share a result) and
+//! skips, on a rerun, what the store already holds. [`sweep_bands`] builds one mesh per band, sized for
 //! the band's upper edge at a given number of elements per wavelength.
 //!
 //! ## Cost

@@ -1,21 +1,37 @@
 //! Frequency sweeps that lose nothing on interrupt.
 //!
-//! Each finished frequency is appended to a JSON-lines file (one
-//! [`FrequencyRecord`] per line, flushed at once). A rerun with the same file
-//! reads it back, skips the frequencies already there and computes only the
-//! rest. Frequencies run in parallel with rayon; the solver inside each is
-//! expected to be sequential (faer `Par::Seq`), since the parallelism is here.
+//! Each finished frequency is one [`FrequencyRecord`] in the artifact store
+//! ([`railnoise_core::store`]), written atomically as soon as it is solved. A
+//! [`ResultsStore`] is a store folder and a **model key**: everything that makes the
+//! result (the caller's model description: geometry, mesh, air, boundary conditions,
+//! sources, receivers, solver options). Each frequency's key is stage
+//! `helmholtz_frequency`, the frequency's bits and the model key as its upstream, so a
+//! rerun of the same model skips the frequencies already stored and computes only the
+//! rest, and two different models never share a result. A corrupted record is reported
+//! with a warning, moved aside and recomputed. Frequencies run in parallel with rayon; the
+//! solver inside each is expected to be sequential (faer `Par::Seq`), since the
+//! parallelism is here.
+//!
+//! The JSON-lines `ResultsFile` of earlier versions had no model key (results of two
+//! models could mix); its files are not read.
 
-use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
+use railnoise_core::store::{ArtifactStore, StageKey};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::HelmholtzError;
+
+/// The store stage of one frequency of a sweep.
+pub const FREQUENCY_STAGE: &str = "helmholtz_frequency";
+
+/// The store stage of a model's key (the upstream of its frequencies' keys).
+pub const MODEL_STAGE: &str = "helmholtz_model";
+
+/// Bump when a record's numbers change for the same model and frequency.
+const SWEEP_VERSION: u32 = 1;
 
 /// The result at one frequency.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -33,107 +49,102 @@ pub struct FrequencyRecord {
     pub solve_s: f64,
 }
 
-/// A JSON-lines results file: read on open, appended to as frequencies finish.
-pub struct ResultsFile {
-    path: PathBuf,
-    done: Vec<FrequencyRecord>,
-    file: Mutex<File>,
+/// The records of one model's sweeps in an artifact store.
+#[derive(Debug, Clone)]
+pub struct ResultsStore {
+    store: ArtifactStore,
+    model: StageKey,
 }
 
-impl ResultsFile {
-    /// Open (or create) `path`, reading the records already in it. A
-    /// truncated last line (an interrupted write) is dropped; a malformed line
-    /// elsewhere is an error naming the file and line.
-    pub fn open(path: &Path) -> Result<Self, HelmholtzError> {
-        let io = |source: std::io::Error| HelmholtzError::Io {
-            path: path.display().to_string(),
-            source,
-        };
-        let mut done = Vec::new();
-        if path.exists() {
-            let lines: Vec<String> = BufReader::new(File::open(path).map_err(io)?)
-                .lines()
-                .collect::<Result<_, _>>()
-                .map_err(io)?;
-            let last = lines.len();
-            for (i, line) in lines.iter().enumerate() {
-                if line.trim().is_empty() {
-                    continue;
-                }
-                match serde_json::from_str::<FrequencyRecord>(line) {
-                    Ok(r) => done.push(r),
-                    Err(_) if i + 1 == last => {
-                        tracing::warn!("{}: dropping a truncated last line", path.display())
-                    }
-                    Err(e) => {
-                        return Err(HelmholtzError::Parse {
-                            path: path.display().to_string(),
-                            message: format!("line {}: {e}", i + 1),
-                        })
-                    }
-                }
-            }
-            // Rewrite without the truncated tail so appends start on a clean line.
-            let mut f = File::create(path).map_err(io)?;
-            for r in &done {
-                writeln!(f, "{}", serde_json::to_string(r).map_err(|e| io(e.into()))?)
-                    .map_err(io)?;
-            }
-        }
-        let file = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(path)
-            .map_err(io)?;
-        Ok(ResultsFile {
-            path: path.to_path_buf(),
-            done,
-            file: Mutex::new(file),
+impl ResultsStore {
+    /// Open (or create) the store folder `dir` for the model described by `model`: every
+    /// input that makes its results (serialised to canonical JSON into the model key).
+    pub fn open(dir: &Path, model: &impl Serialize) -> Result<ResultsStore, HelmholtzError> {
+        Self::in_store(&ArtifactStore::open(dir)?, model)
+    }
+
+    /// The same on an open artifact store (a run's `OUT/store`).
+    pub fn in_store(
+        store: &ArtifactStore,
+        model: &impl Serialize,
+    ) -> Result<ResultsStore, HelmholtzError> {
+        Ok(ResultsStore {
+            store: store.clone(),
+            model: StageKey::new(MODEL_STAGE, SWEEP_VERSION, model, &[])?,
         })
     }
 
-    /// Records read at open.
-    pub fn records(&self) -> &[FrequencyRecord] {
-        &self.done
+    /// A store for a variant of this model (`extra`: what the variant adds, e.g. a band's
+    /// mesh size): its own model key, derived from this one.
+    pub fn variant(&self, extra: &impl Serialize) -> Result<ResultsStore, HelmholtzError> {
+        Ok(ResultsStore {
+            store: self.store.clone(),
+            model: StageKey::new(MODEL_STAGE, SWEEP_VERSION, extra, &[&self.model])?,
+        })
     }
 
-    /// Is `f` (to 1e-9 relative) already in the file?
-    pub fn has(&self, f: f64) -> bool {
-        self.done
-            .iter()
-            .any(|r| (r.frequency_hz - f).abs() <= 1e-9 * f.abs().max(1.0))
+    /// The model key.
+    pub fn model_key(&self) -> &StageKey {
+        &self.model
     }
 
-    /// Append one record and flush.
-    pub fn append(&self, r: &FrequencyRecord) -> Result<(), HelmholtzError> {
-        let io = |source: std::io::Error| HelmholtzError::Io {
-            path: self.path.display().to_string(),
-            source,
-        };
-        let line = serde_json::to_string(r).map_err(|e| io(e.into()))?;
-        let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
-        writeln!(f, "{line}").map_err(io)?;
-        f.flush().map_err(io)
+    /// The key of frequency `f` of this model.
+    pub fn key(&self, f: f64) -> Result<StageKey, HelmholtzError> {
+        Ok(StageKey::new(
+            FREQUENCY_STAGE,
+            SWEEP_VERSION,
+            &f.to_bits(),
+            &[&self.model],
+        )?)
+    }
+
+    /// The stored record of frequency `f`, or `None` (absent, or corrupted: warned and
+    /// moved aside so the caller recomputes it).
+    pub fn get(&self, f: f64) -> Result<Option<FrequencyRecord>, HelmholtzError> {
+        Ok(self.store.get(&self.key(f)?)?)
+    }
+
+    /// Whether frequency `f` is stored (not verified: see `ArtifactStore::contains`).
+    pub fn has(&self, f: f64) -> Result<bool, HelmholtzError> {
+        Ok(self.store.contains(&self.key(f)?))
+    }
+
+    /// Store one record, atomically.
+    pub fn put(&self, r: &FrequencyRecord) -> Result<(), HelmholtzError> {
+        Ok(self.store.put(&self.key(r.frequency_hz)?, r)?)
+    }
+
+    /// The artifact store.
+    pub fn store(&self) -> &ArtifactStore {
+        &self.store
     }
 }
 
-/// Run `solve` at every frequency not yet in `store` (in parallel), appending
+/// Run `solve` at every frequency not yet in `store` (in parallel), storing
 /// each result as it finishes; `progress(done, total)` is called after each.
 /// Returns all records, old and new, sorted by frequency. The first error
-/// stops the sweep (results finished so far stay in the file).
+/// stops the sweep (results finished so far stay in the store).
 pub fn run_sweep<F>(
     frequencies: &[f64],
-    store: Option<&ResultsFile>,
+    store: Option<&ResultsStore>,
     progress: &(dyn Fn(usize, usize) + Sync),
     solve: F,
 ) -> Result<Vec<FrequencyRecord>, HelmholtzError>
 where
     F: Fn(f64) -> Result<FrequencyRecord, HelmholtzError> + Sync,
 {
+    let stored: Vec<Option<FrequencyRecord>> = frequencies
+        .iter()
+        .map(|&f| match store {
+            Some(s) => s.get(f),
+            None => Ok(None),
+        })
+        .collect::<Result<_, _>>()?;
     let todo: Vec<f64> = frequencies
         .iter()
-        .copied()
-        .filter(|&f| store.is_none_or(|s| !s.has(f)))
+        .zip(&stored)
+        .filter(|(_, r)| r.is_none())
+        .map(|(&f, _)| f)
         .collect();
     let total = frequencies.len();
     let done = AtomicUsize::new(total - todo.len());
@@ -143,23 +154,13 @@ where
         .map(|&f| {
             let r = solve(f)?;
             if let Some(s) = store {
-                s.append(&r)?;
+                s.put(&r)?;
             }
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             Ok(r)
         })
         .collect::<Result<_, HelmholtzError>>()?;
-    let mut all: Vec<FrequencyRecord> = store
-        .map(|s| s.records().to_vec())
-        .unwrap_or_default()
-        .into_iter()
-        .filter(|r| {
-            frequencies
-                .iter()
-                .any(|&f| (r.frequency_hz - f).abs() <= 1e-9 * f.abs().max(1.0))
-        })
-        .chain(new)
-        .collect();
+    let mut all: Vec<FrequencyRecord> = stored.into_iter().flatten().chain(new).collect();
     all.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
     Ok(all)
 }
@@ -171,6 +172,17 @@ pub struct BandPlan {
     pub upper_hz: f64,
     /// Frequencies to solve in this band, Hz.
     pub frequencies: Vec<f64>,
+}
+
+/// What a band adds to the model key of a per-band sweep.
+#[derive(Serialize)]
+struct BandVariant<'a> {
+    element_size_bits: u64,
+    upper_hz: f64,
+    elements_per_wavelength: f64,
+    speed_of_sound: f64,
+    receivers: &'a [[f64; 3]],
+    power_surface: Option<(&'a str, f64)>,
 }
 
 /// What a per-band sweep evaluates at each frequency.
@@ -186,8 +198,9 @@ pub struct SweepOutputs<'a> {
 /// A frequency sweep with one mesh per band: for each band, `build(h)` makes
 /// the model with element size h = c/(f_upper·E) (assembled once), the solver
 /// is analysed once, and the band's frequencies run in parallel (faer
-/// sequential inside), each written to `store` as it finishes. Bands whose
-/// frequencies are all in `store` are not even meshed. `progress(done, total)`
+/// sequential inside), each written to `store` as it finishes, under the band's own model
+/// key (`store`'s, with the band's element size, the outputs and the sweep's options added).
+/// Bands whose frequencies are all in `store` are not even meshed. `progress(done, total)`
 /// counts frequencies over all bands.
 pub fn sweep_bands<B, S>(
     bands: &[BandPlan],
@@ -196,7 +209,7 @@ pub fn sweep_bands<B, S>(
     build: B,
     sources: S,
     outputs: &SweepOutputs<'_>,
-    store: Option<&ResultsFile>,
+    store: Option<&ResultsStore>,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<FrequencyRecord>, HelmholtzError>
 where
@@ -219,21 +232,34 @@ where
         crate::error::check_positive("band upper edge (Hz)", band.upper_hz)?;
         let offset = done_before.load(Ordering::Relaxed);
         let band_progress = |d: usize, _t: usize| progress(offset + d, total);
-        if band
-            .frequencies
-            .iter()
-            .all(|&f| store.is_some_and(|s| s.has(f)))
-        {
-            all.extend(run_sweep(&band.frequencies, store, &band_progress, |f| {
-                Err(HelmholtzError::Solve {
-                    frequency_hz: f,
-                    message: "unreachable".into(),
-                })
-            })?);
-            done_before.fetch_add(band.frequencies.len(), Ordering::Relaxed);
-            continue;
-        }
         let h = speed_of_sound / (band.upper_hz * elements_per_wavelength);
+        let band_store = match store {
+            Some(s) => Some(s.variant(&BandVariant {
+                element_size_bits: h.to_bits(),
+                upper_hz: band.upper_hz,
+                elements_per_wavelength,
+                speed_of_sound,
+                receivers: outputs.receivers,
+                power_surface: outputs.power_surface,
+            })?),
+            None => None,
+        };
+        let store = band_store.as_ref();
+        if let Some(st) = store {
+            // every frequency stored and sound: no mesh (a corrupted one is moved aside here
+            // with a warning, so the band runs and recomputes it)
+            let stored: Vec<Option<FrequencyRecord>> = band
+                .frequencies
+                .iter()
+                .map(|&f| st.get(f))
+                .collect::<Result<_, _>>()?;
+            if stored.iter().all(Option::is_some) {
+                all.extend(stored.into_iter().flatten());
+                let n = done_before.fetch_add(band.frequencies.len(), Ordering::Relaxed);
+                progress(n + band.frequencies.len(), total);
+                continue;
+            }
+        }
         let model = build(h)?;
         let srcs = sources(&model)?;
         let src_refs: Vec<&dyn railnoise_fem::AcousticSource> =

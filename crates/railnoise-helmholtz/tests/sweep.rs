@@ -1,8 +1,9 @@
-//! Sweeps write each frequency as it finishes and resume from the file.
+//! Sweeps store each frequency as it finishes (the artifact store, keyed by the model) and
+//! resume from it; two models never share a result.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use railnoise_helmholtz::sweep::{run_sweep, FrequencyRecord, ResultsFile};
+use railnoise_helmholtz::sweep::{run_sweep, FrequencyRecord, ResultsStore};
 use railnoise_helmholtz::HelmholtzError;
 
 fn record(f: f64) -> FrequencyRecord {
@@ -15,16 +16,28 @@ fn record(f: f64) -> FrequencyRecord {
     }
 }
 
+fn model(name: &str) -> serde_json::Value {
+    serde_json::json!({ "model": name, "mesh": [1, 2, 3], "air": 343.0 })
+}
+
+fn arts(dir: &std::path::Path, ext: &str) -> usize {
+    std::fs::read_dir(dir.join(railnoise_helmholtz::sweep::FREQUENCY_STAGE))
+        .map(|d| {
+            d.flatten()
+                .filter(|e| e.path().to_string_lossy().ends_with(ext))
+                .count()
+        })
+        .unwrap_or(0)
+}
+
 #[test]
 fn interrupted_sweep_resumes_without_recomputing() {
     let dir = std::env::temp_dir().join(format!("railnoise-sweep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("sweep.jsonl");
-    let _ = std::fs::remove_file(&path);
+    let _ = std::fs::remove_dir_all(&dir);
     let freqs = [100.0, 125.0, 160.0, 200.0];
     // First run fails at 160 Hz (an "interrupt"); the others are kept.
     {
-        let store = ResultsFile::open(&path).unwrap();
+        let store = ResultsStore::open(&dir, &model("a")).unwrap();
         let r = run_sweep(&freqs, Some(&store), &|_, _| {}, |f| {
             if f == 160.0 {
                 Err(HelmholtzError::Solve {
@@ -39,34 +52,26 @@ fn interrupted_sweep_resumes_without_recomputing() {
             matches!(r, Err(HelmholtzError::Solve { frequency_hz, .. }) if frequency_hz == 160.0)
         );
     }
-    // Simulate a write cut in the middle of a line.
-    {
-        use std::io::Write;
-        let mut f = std::fs::OpenOptions::new()
-            .append(true)
-            .open(&path)
-            .unwrap();
-        write!(f, "{{\"frequency_hz\": 3").unwrap();
-    }
-    let store = ResultsFile::open(&path).unwrap();
+    let store = ResultsStore::open(&dir, &model("a")).unwrap();
     // The sweep is parallel: how many of the other three finished before the failure stopped
     // it depends on the scheduling (none, on a loaded machine), but the failed one is never
-    // kept and the cut line is dropped.
-    let before = store.records().len();
+    // kept.
+    let before = arts(&dir, ".art");
     assert!(before <= 3, "{before} records kept");
-    assert!(store.records().iter().all(|r| r.frequency_hz != 160.0));
+    assert!(!store.has(160.0).unwrap());
     let calls = AtomicUsize::new(0);
     let last = AtomicUsize::new(0);
+    let count = |f: f64| {
+        calls.fetch_add(1, Ordering::Relaxed);
+        Ok(record(f))
+    };
     let all = run_sweep(
         &freqs,
         Some(&store),
         &|d, _| {
             last.store(d, Ordering::Relaxed);
         },
-        |f| {
-            calls.fetch_add(1, Ordering::Relaxed);
-            Ok(record(f))
-        },
+        count,
     )
     .unwrap();
     assert_eq!(calls.load(Ordering::Relaxed), 4 - before);
@@ -76,25 +81,63 @@ fn interrupted_sweep_resumes_without_recomputing() {
         freqs.to_vec()
     );
     assert_eq!(all[2], record(160.0));
-    // The file now holds all four.
-    assert_eq!(ResultsFile::open(&path).unwrap().records().len(), 4);
+    // The store now holds all four: a rerun is a cache hit with the same records.
+    assert_eq!(arts(&dir, ".art"), 4);
+    calls.store(0, Ordering::Relaxed);
+    let again = run_sweep(&freqs, Some(&store), &|_, _| {}, count).unwrap();
+    assert_eq!((calls.load(Ordering::Relaxed), &again), (0, &all));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
-fn malformed_line_in_the_middle_is_an_error_with_its_line() {
-    let dir = std::env::temp_dir().join(format!("railnoise-sweep-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("bad.jsonl");
-    let good = serde_json::to_string(&record(1.0)).unwrap();
-    std::fs::write(&path, format!("{good}\nnot json\n{good}\n")).unwrap();
-    match ResultsFile::open(&path) {
-        Err(HelmholtzError::Parse { message, .. }) => {
-            assert!(message.starts_with("line 2"), "{message}")
+fn two_models_never_share_a_result_and_a_corrupted_record_is_recomputed() {
+    let dir = std::env::temp_dir().join(format!("railnoise-sweep-models-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let freqs = [100.0, 125.0];
+    let a = ResultsStore::open(&dir, &model("a")).unwrap();
+    let b = ResultsStore::open(&dir, &model("b")).unwrap();
+    assert_ne!(a.model_key(), b.model_key());
+    assert_ne!(a.key(100.0).unwrap(), b.key(100.0).unwrap());
+    let calls = AtomicUsize::new(0);
+    let solve = |scale: f64| {
+        let calls = &calls;
+        move |f: f64| {
+            calls.fetch_add(1, Ordering::Relaxed);
+            let mut r = record(f);
+            r.pressure[0][0] *= scale;
+            Ok(r)
         }
-        Err(e) => panic!("wrong error {e}"),
-        Ok(_) => panic!("accepted a malformed file"),
-    }
+    };
+    let ra = run_sweep(&freqs, Some(&a), &|_, _| {}, solve(1.0)).unwrap();
+    // model b finds none of a's records: it computes its own
+    let rb = run_sweep(&freqs, Some(&b), &|_, _| {}, solve(2.0)).unwrap();
+    assert_eq!(calls.load(Ordering::Relaxed), 4);
+    assert_eq!(rb[0].pressure[0][0], 2.0 * ra[0].pressure[0][0]);
+    // ... and each reads back its own
+    assert_eq!(
+        run_sweep(&freqs, Some(&a), &|_, _| {}, solve(9.0)).unwrap(),
+        ra
+    );
+    assert_eq!(
+        run_sweep(&freqs, Some(&b), &|_, _| {}, solve(9.0)).unwrap(),
+        rb
+    );
+    assert_eq!(calls.load(Ordering::Relaxed), 4);
+    // a variant (another band's mesh) is another model too
+    let a2 = a.variant(&0.05).unwrap();
+    assert_ne!(a2.key(100.0).unwrap(), a.key(100.0).unwrap());
+    assert!(!a2.has(100.0).unwrap());
+    // a flipped byte in a's 125 Hz record: detected, moved aside, recomputed
+    let p = a.store().path_of(&a.key(125.0).unwrap());
+    let mut bytes = std::fs::read(&p).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 0x01;
+    std::fs::write(&p, &bytes).unwrap();
+    let fixed = run_sweep(&freqs, Some(&a), &|_, _| {}, solve(1.0)).unwrap();
+    assert_eq!(calls.load(Ordering::Relaxed), 5);
+    assert_eq!(fixed, ra);
+    assert_eq!(arts(&dir, ".art.corrupt"), 1);
+    drop((a, b, a2));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -158,10 +201,9 @@ fn per_band_sweep_meshes_each_band_and_matches_the_exact_field() {
         power_surface: Some(("outer", 1.0)),
     };
     let dir = std::env::temp_dir().join(format!("railnoise-band-sweep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("bands.jsonl");
-    let _ = std::fs::remove_file(&path);
-    let store = ResultsFile::open(&path).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let sphere = "pulsating sphere r = 0.5 m in an octant shell to 1 m, spherical IE order 1";
+    let store = ResultsStore::open(&dir, &sphere).unwrap();
     let recs = sweep_bands(
         &bands,
         12.0,
@@ -201,7 +243,8 @@ fn per_band_sweep_meshes_each_band_and_matches_the_exact_field() {
         );
     }
     // A rerun builds no mesh and solves nothing.
-    let store = ResultsFile::open(&path).unwrap();
+    drop(store);
+    let store = ResultsStore::open(&dir, &sphere).unwrap();
     let again = sweep_bands(
         &bands,
         12.0,
@@ -215,5 +258,30 @@ fn per_band_sweep_meshes_each_band_and_matches_the_exact_field() {
     .unwrap();
     assert_eq!(again, recs);
     assert_eq!(sizes.lock().unwrap().len(), 2);
+    // other receivers make other results: both bands are meshed and solved again
+    let moved = [[5.0, 1.0, 2.5], [0.6, 0.3, 0.4]];
+    let moved_outputs = SweepOutputs {
+        receivers: &moved,
+        power_surface: Some(("outer", 1.0)),
+    };
+    let other = sweep_bands(
+        &bands,
+        12.0,
+        air.speed_of_sound,
+        build,
+        sources,
+        &moved_outputs,
+        Some(&store),
+        &|_, _| {},
+    )
+    .unwrap();
+    assert_eq!(sizes.lock().unwrap().len(), 4);
+    // the unmoved receiver: the same field, recomputed
+    let (p, q) = (other[0].pressure[1], recs[0].pressure[1]);
+    assert!(
+        (p[0] - q[0]).hypot(p[1] - q[1]) <= 1e-9 * q[0].hypot(q[1]),
+        "{p:?} vs {q:?}"
+    );
+    drop(store);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -114,17 +114,21 @@
 //!   does not add it yet (at 350 km/h it would raise the 100–250 Hz bands).
 //! * The surface-velocity bands are solved at the band centre only (no in-band average), and
 //!   the force spectrum comes from the analytic receptances, not the FE ones.
-//! * `railnoise run` keeps its stages in the artifact store; `railnoise surface-velocity`
-//!   (its `surface_velocity.jsonl`, keyed by structure name and DOF count only), helmholtz's
-//!   `ResultsFile` (no model key) and `receptance --store` (now keyed by
-//!   [`structures::structure_key`], refused on a mismatch) still have their own resume
-//!   formats, not yet moved into the store.
+//! * One artifact store (`railnoise_core::store`, re-exported as [`store`]) holds every
+//!   resume artifact: the analytic stages, the FE bands (`acoustic_band`), the aero bands and
+//!   accumulator states (`aero_band`, `aero_accumulator`), the surface-velocity bands
+//!   (`surface_velocity`), the structure sweeps (`structure_sweep`, `receptance --store DIR`
+//!   and the axle box) and helmholtz's sweeps (`helmholtz_frequency`). The resume files of
+//!   earlier versions (`OUT/aero/bands/*.json`, `surface_velocity.jsonl`, the JSON-lines
+//!   sweep files) are not read: their results are recomputed once. The aero LES checkpoint is
+//!   still the flow crate's own file (`OUT/aero/les_checkpoint.bin`, keyed by its inputs).
 //! * The analytic `transfers` stage computes receptances, force, vibration and radiation per
 //!   unit roughness in one call of `railnoise-rolling`; the `receptances` stage reports a_w,
 //!   a_r at the band centres only (the transfers average them over each band).
 //! * `ArtifactStore::contains` (and so `--dry-run`) does not verify a file: a corrupted
 //!   artifact shows as cached until a run reads it, finds it out and recomputes it.
-//! * The store keeps every artifact it was given; nothing removes old ones yet.
+//! * The store keeps every artifact it was given; nothing removes old ones yet (only the
+//!   aero accumulator states are pruned to the last two).
 //! * Shards: each shard that computes an FE band builds the FE wheel and track itself (minutes;
 //!   they are not stored), and each level it needs; the cost model counts only the acoustic
 //!   factorisation. The store's lock is `flock`: on a cluster file system that does not
