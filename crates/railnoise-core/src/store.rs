@@ -35,6 +35,14 @@
 //! `railnoise-artifact 2 <stage> <hash> <payload length> <payload sha256>\n`, then the payload,
 //! the value in MessagePack (`rmp-serde`, structs as maps): every `f64` round-trips
 //! bit-exactly, NaN and ±∞ included, which JSON cannot hold.
+//! [`ArtifactStore::put_bytes`] stores a payload that has its own binary format (the aero
+//! chain's accumulator state) as is, under the same header and checks.
+//!
+//! # Its users
+//!
+//! The `railnoise` stages and FE / aero bands, `railnoise::surface_velocity`,
+//! `railnoise_structure::SweepStore` and `railnoise_helmholtz::sweep::ResultsStore`: one resume
+//! format for the workspace (`docs/architecture.md` lists the stages and their keys).
 
 use std::collections::HashMap;
 use std::fs::{self, File, OpenOptions};
