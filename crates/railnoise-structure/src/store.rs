@@ -1,8 +1,8 @@
 //! Keeps each finished frequency of a sweep in the artifact store
 //! ([`railnoise_core::store`]), and resumes from it.
 //!
-//! A [`SweepStore`] is a store folder and a model label. [`SeedStructure::transfer`]
-//! (crate::SeedStructure::transfer) keys every frequency by [`SweepStore::key`]: stage
+//! A [`SweepStore`] is a store folder and a model label.
+//! [`SeedStructure::transfer`](crate::SeedStructure::transfer) keys every frequency by [`SweepStore::key`]: stage
 //! `structure_sweep`, the label, the structure's content fingerprint (the SHA-256 of its
 //! reduced K, K_η, C, M and the loaded DOF: [`crate::SeedStructure::fingerprint`]), the
 //! sweep method, the output DOFs and the frequency's bits. Each frequency is written

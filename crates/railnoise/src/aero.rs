@@ -58,7 +58,7 @@
 //! ([`AERO_BAND_STAGE`]; key: the scenario without title and band range, the LES / source
 //! region / record identity [`AeroSetup`] hashes, the band's acoustic domain
 //! ([`BandDomains::key`]: the level-0 air mesh's SHA-256, the level, the infinite-element
-//! order), the band's centre and edges and [`AERO_VERSION`]), and the accumulator's state at
+//! order), the band's centre and edges and the stage's code version), and the accumulator's state at
 //! each LES checkpoint under stage `aero_accumulator` ([`ACCUMULATOR_STAGE`]; key: the LES
 //! identity and the step; the last two kept, so the one matching the checkpoint survives a
 //! kill between the two writes). The LES checkpoint itself is the flow crate's
