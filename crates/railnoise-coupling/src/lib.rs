@@ -34,7 +34,17 @@
 //! correction, so −Σ_i g_i = Q_structure to round-off (tested). Both surfaces
 //! must describe the same surface: a point of either one farther than
 //! `max_gap_ratio` × its face size from the other is an
-//! [`CouplingError::InterfaceGap`]. [`OneWayTransfer::source`] gives, per
+//! [`CouplingError::InterfaceGap`]. A structure set longer than the air (the
+//! seed's 8-span track under a 2-span air) is cut by
+//! `TransferOptions::structure_window`, an axis-aligned [`Window`]: the
+//! structure's quadrature points outside it are left out of Q and of the gap
+//! check (a face straddling the window's edge is cut at its quadrature points:
+//! exact where the structure has element boundaries there, as the seed track
+//! has at ±1 span). On a closed body (rail, wheel) the net Q is a small
+//! residual of the flux ∫|v_n| dS; the conservation holds to round-off of the
+//! flux (tested on a closed non-conforming sphere pair), and a smooth field's
+//! v_n converges at rate 3 in h on quadratic faces (measured 3.3, octant
+//! sphere, structure hex20 4 → 8 cells per 90°, air Q2 6 → 12). [`OneWayTransfer::source`] gives, per
 //! frequency and per component, a [`SurfaceVelocitySource`]: an
 //! `railnoise_fem::AcousticSource` whose right-hand side is a sparse scatter.
 //!
@@ -119,7 +129,7 @@ pub mod shell;
 pub mod strong;
 
 pub use error::CouplingError;
-pub use one_way::{OneWayTransfer, SurfaceMotion, SurfaceVelocitySource, TransferOptions};
+pub use one_way::{OneWayTransfer, SurfaceMotion, SurfaceVelocitySource, TransferOptions, Window};
 
 /// The README's code sample, compiled and run as a doctest.
 #[cfg(doctest)]

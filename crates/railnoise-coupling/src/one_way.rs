@@ -51,6 +51,35 @@ pub struct TransferOptions {
     /// Extra quadrature degree on the air faces beyond 2 × their order (the
     /// transferred field is only piecewise smooth on them). Range 0..=8.
     pub extra_quadrature_degree: usize,
+    /// The part of the structure face set the air faces: structure quadrature
+    /// points outside this box radiate into no part of this air (a track
+    /// longer than the air domain) and are left out of the volume velocity
+    /// and of the structure → air gap check. `None`: all of the set.
+    pub structure_window: Option<Window>,
+}
+
+/// An axis-aligned box [lower, upper] (m; ±∞ for an open side), closed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    /// Lower corner, m.
+    pub lower: [f64; 3],
+    /// Upper corner, m.
+    pub upper: [f64; 3],
+}
+
+impl Window {
+    /// The slab lower ≤ x ≤ upper (all y, z).
+    pub fn x_range(lower: f64, upper: f64) -> Self {
+        Window {
+            lower: [lower, f64::NEG_INFINITY, f64::NEG_INFINITY],
+            upper: [upper, f64::INFINITY, f64::INFINITY],
+        }
+    }
+
+    /// Whether `p` lies in the box.
+    pub fn contains(&self, p: [f64; 3]) -> bool {
+        (0..3).all(|d| p[d] >= self.lower[d] && p[d] <= self.upper[d])
+    }
 }
 
 impl Default for TransferOptions {
@@ -58,6 +87,7 @@ impl Default for TransferOptions {
         TransferOptions {
             max_gap_ratio: DEFAULT_MAX_GAP_RATIO,
             extra_quadrature_degree: 2,
+            structure_window: None,
         }
     }
 }
@@ -91,6 +121,10 @@ pub struct OneWayTransfer {
     n_air_dofs: usize,
     /// Per air quadrature point: unit normal out of the fluid.
     normals: Vec<[f64; 3]>,
+    /// Per air quadrature point: |J| w, m².
+    air_jxw: Vec<f64>,
+    /// Per air quadrature point: its position, m.
+    air_points: Vec<[f64; 3]>,
     /// Per air quadrature point q: structure nodes and weights in
     /// `rows[row_ptr[q]..row_ptr[q + 1]]`.
     row_ptr: Vec<usize>,
@@ -178,6 +212,32 @@ struct FacePoints {
     /// (node, N) per point, flat with `ptr`.
     ptr: Vec<usize>,
     shapes: Vec<(usize, f64)>,
+}
+
+impl FacePoints {
+    /// Keep the points where `keep` holds.
+    fn retain(&mut self, keep: impl Fn([f64; 3]) -> bool) {
+        let mut out = FacePoints {
+            points: Vec::new(),
+            normals: Vec::new(),
+            jxw: Vec::new(),
+            sizes: Vec::new(),
+            ptr: vec![0],
+            shapes: Vec::new(),
+        };
+        for q in 0..self.points.len() {
+            if keep(self.points[q]) {
+                out.points.push(self.points[q]);
+                out.normals.push(self.normals[q]);
+                out.jxw.push(self.jxw[q]);
+                out.sizes.push(self.sizes[q]);
+                out.shapes
+                    .extend_from_slice(&self.shapes[self.ptr[q]..self.ptr[q + 1]]);
+                out.ptr.push(out.shapes.len());
+            }
+        }
+        *self = out;
+    }
 }
 
 fn face_points(space: &FeSpace, set: &str, extra: usize) -> Result<FacePoints, CouplingError> {
@@ -281,7 +341,20 @@ impl OneWayTransfer {
         }
         let ratio = options.max_gap_ratio;
         let air_pts = face_points(air, air_set, options.extra_quadrature_degree)?;
-        let st_pts = face_points(structure, structure_set, 2)?;
+        let mut st_pts = face_points(structure, structure_set, 2)?;
+        if let Some(w) = &options.structure_window {
+            st_pts.retain(|p| w.contains(p));
+            if st_pts.points.is_empty() {
+                return Err(CouplingError::OutOfRange {
+                    field: format!("structure_window of face set {structure_set:?}"),
+                    value: f64::NAN,
+                    allowed: format!(
+                        "a box holding part of the set (lower {:?}, upper {:?} m holds none)",
+                        w.lower, w.upper
+                    ),
+                });
+            }
+        }
         // memory of the per-point tables (the transfer rows have as many
         // entries as a structure face has nodes)
         let n_q = air_pts.points.len();
@@ -389,6 +462,8 @@ impl OneWayTransfer {
             n_air_nodes: air.n_nodes(),
             n_air_dofs: air.n_dofs(),
             normals: air_pts.normals,
+            air_jxw: air_pts.jxw,
+            air_points: air_pts.points,
             row_ptr,
             rows,
             load_ptr,
@@ -504,7 +579,19 @@ impl OneWayTransfer {
     /// g_i = ∫ N_i v_n dS before the correction (n out of the fluid).
     fn raw_load(&self, v: &Velocity) -> Vec<c64> {
         let mut g = vec![c64::new(0.0, 0.0); self.n_air_dofs];
+        for (q, vn) in self.point_normal_velocities(v).into_iter().enumerate() {
+            for &(dof, nw) in &self.loads[self.load_ptr[q]..self.load_ptr[q + 1]] {
+                g[dof] += vn * nw;
+            }
+        }
+        g
+    }
+
+    /// v_n (n out of the fluid) at every air quadrature point, before the
+    /// correction.
+    fn point_normal_velocities(&self, v: &Velocity) -> Vec<c64> {
         let nc = self.structure_components;
+        let mut out = Vec::with_capacity(self.normals.len());
         for q in 0..self.normals.len() {
             let row = &self.rows[self.row_ptr[q]..self.row_ptr[q + 1]];
             let vn = if v.vector {
@@ -519,11 +606,34 @@ impl OneWayTransfer {
                 // the structure's outward normal is minus the air's
                 -row.iter().map(|&(node, w)| v.data[node] * w).sum::<c64>()
             } * v.scale;
-            for &(dof, nw) in &self.loads[self.load_ptr[q]..self.load_ptr[q + 1]] {
-                g[dof] += vn * nw;
-            }
+            out.push(vn);
         }
-        g
+        out
+    }
+
+    /// The transferred normal velocity (n out of the fluid, after the
+    /// conservation correction) at every air quadrature point: (point, |J| w,
+    /// v_n), for measuring the transfer against a known field.
+    pub fn air_normal_velocity(
+        &self,
+        omega: f64,
+        motion: SurfaceMotion<'_>,
+    ) -> Result<Vec<([f64; 3], f64, c64)>, CouplingError> {
+        let v = self.velocity(omega, motion)?;
+        let vn = self.point_normal_velocities(&v);
+        let raw: c64 = vn.iter().zip(&self.air_jxw).map(|(x, &w)| *x * w).sum();
+        let c = if self.air_area > 0.0 {
+            (self.structure_q(&v) + raw) / self.air_area
+        } else {
+            c64::new(0.0, 0.0)
+        };
+        Ok(self
+            .air_points
+            .iter()
+            .zip(&self.air_jxw)
+            .zip(vn)
+            .map(|((&p, &w), x)| (p, w, x - c))
+            .collect())
     }
 
     /// The acoustic source of `motion` at angular frequency `omega` (rad/s):
@@ -535,14 +645,29 @@ impl OneWayTransfer {
     ) -> Result<SurfaceVelocitySource, CouplingError> {
         check_range("omega", omega, 0.0, 1e8)?;
         let v = self.velocity(omega, motion)?;
-        let mut g = self.raw_load(&v);
+        let vn = self.point_normal_velocities(&v);
+        let mut g = vec![c64::new(0.0, 0.0); self.n_air_dofs];
+        for (q, &x) in vn.iter().enumerate() {
+            for &(dof, nw) in &self.loads[self.load_ptr[q]..self.load_ptr[q + 1]] {
+                g[dof] += x * nw;
+            }
+        }
         let q_s = self.structure_q(&v);
         let defect = q_s + g.iter().sum::<c64>();
-        if self.air_area > 0.0 {
-            let c = defect / self.air_area;
-            for &(i, m) in &self.air_mass {
-                g[i] -= c * m;
-            }
+        let c = if self.air_area > 0.0 {
+            defect / self.air_area
+        } else {
+            c64::new(0.0, 0.0)
+        };
+        for &(i, m) in &self.air_mass {
+            g[i] -= c * m;
+        }
+        // the corrected v_n at the points: v_n − c (Σ_i N_i = 1)
+        let (mut abs_q, mut energy) = (0.0, 0.0);
+        for (x, &w) in vn.iter().zip(&self.air_jxw) {
+            let y = *x - c;
+            abs_q += y.norm() * w;
+            energy += y.norm_sqr() * w;
         }
         let load: Vec<(usize, c64)> = g
             .into_iter()
@@ -556,6 +681,8 @@ impl OneWayTransfer {
             n_air_nodes: self.n_air_nodes,
             load,
             volume_velocity: q_s,
+            absolute_volume_velocity: abs_q,
+            normal_velocity_energy: energy,
         })
     }
 }
@@ -578,6 +705,8 @@ pub struct SurfaceVelocitySource {
     /// (air DOF, ∫ N_i v_n dS), m³/s.
     load: Vec<(usize, c64)>,
     volume_velocity: c64,
+    absolute_volume_velocity: f64,
+    normal_velocity_energy: f64,
 }
 
 impl SurfaceVelocitySource {
@@ -600,6 +729,19 @@ impl SurfaceVelocitySource {
     /// The air nodal load (DOF, ∫ N_i v_n dS), m³/s.
     pub fn load(&self) -> &[(usize, c64)] {
         &self.load
+    }
+
+    /// ∫ |v_n| dS of the transferred (corrected) normal velocity over the air
+    /// set, m³/s: the flux that does not cancel, the scale of the volume
+    /// velocity's round-off on a closed body whose net Q is small.
+    pub fn absolute_volume_velocity(&self) -> f64 {
+        self.absolute_volume_velocity
+    }
+
+    /// ∫ |v_n|² dS of the transferred (corrected) normal velocity over the
+    /// air set, m⁴/s².
+    pub fn normal_velocity_energy(&self) -> f64 {
+        self.normal_velocity_energy
     }
 }
 

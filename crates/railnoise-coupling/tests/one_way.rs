@@ -3,7 +3,7 @@
 //! end-to-end pulsating sphere, and the error variants.
 
 use railnoise_core::{c64, Air, ExactSolution};
-use railnoise_coupling::{CouplingError, OneWayTransfer, SurfaceMotion, TransferOptions};
+use railnoise_coupling::{CouplingError, OneWayTransfer, SurfaceMotion, TransferOptions, Window};
 use railnoise_fem::{AcousticSource, FeSpace, Par, SourceError};
 use railnoise_helmholtz::exact::{Harmonic, PulsatingSphere};
 use railnoise_helmholtz::infinite::Envelope;
@@ -380,4 +380,150 @@ fn seed_rail_onto_the_seed_air_domain() {
         "{q_raw} vs {q_s}, scale {scale:e}"
     );
     assert!((src.air_volume_velocity() - q_s).norm() < 1e-12 * scale);
+}
+
+/// A closed steel sphere (serendipity hex20 shell, `n_s` cells per 90°) inside a Q2 air
+/// shell of other divisions (`n_a`): the structure's `outer` and the air's `inner`.
+fn spheres(n_s: usize, n_a: usize, sector: SphereSector) -> (FeSpace, FeSpace) {
+    let a = 0.5;
+    let st = spherical_shell(0.9 * a, a, n_s, 1, sector, CellType::Hex20).unwrap();
+    let air = spherical_shell(a, 1.5 * a, n_a, 1, sector, CellType::Hex27).unwrap();
+    (
+        FeSpace::from_mesh(&st, 3).unwrap(),
+        fe_space_from_mesh(&air).unwrap(),
+    )
+}
+
+#[test]
+fn a_closed_body_keeps_its_volume_velocity_to_round_off_of_its_flux() {
+    // A rigid translation and a shear v = x (1 + 3y²) ẑ of a closed sphere, each with a
+    // small swelling (z + 0.3)² ẑ: the first two have no net Q (by symmetry), the swelling a
+    // small one, far below the flux ∫|v_n| dS, so conservation is measured against the
+    // flux, as the chain's rail and wheel need it.
+    let omega = 2.0 * std::f64::consts::PI * 800.0;
+    let (st, air) = spheres(4, 6, SphereSector::Full);
+    let t = OneWayTransfer::new(&st, "outer", &air, "inner", 1.2).unwrap();
+    for name in ["translation", "shear"] {
+        let mut v = vec![c64::new(0.0, 0.0); st.n_dofs()];
+        for (i, p) in st.nodes().iter().enumerate() {
+            let swell = (p[2] + 0.3) * (p[2] + 0.3);
+            let field = if name == "translation" {
+                [100.0, 30.0, -20.0 + swell]
+            } else {
+                [0.0, 0.0, 100.0 * p[0] * (1.0 + 3.0 * p[1] * p[1]) + swell]
+            };
+            for d in 0..3 {
+                v[st.dof(i, d)] = c64::new(field[d], 0.1 * field[d]);
+            }
+        }
+        let src = t.source(omega, SurfaceMotion::Velocity(&v)).unwrap();
+        let flux = src.absolute_volume_velocity();
+        let dq = (src.air_volume_velocity() - src.volume_velocity()).norm();
+        let net = src.volume_velocity().norm() / flux;
+        eprintln!(
+            "{name}: ∫|v_n| dS {flux:.4e}, |Q|/flux {net:.2e}, ΔQ/flux {:.2e}",
+            dq / flux
+        );
+        assert!(flux > 1.0 && net < 0.05, "{name}: flux {flux}, net {net}");
+        assert!(dq <= 1e-12 * flux, "{name}: ΔQ {dq:e} of flux {flux:e}");
+        // the raw (uncorrected) air side differs by more than round-off: the correction
+        // is what conserves
+        let (q_s, q_raw) = t
+            .volume_velocities(omega, SurfaceMotion::Velocity(&v))
+            .unwrap();
+        assert!(
+            (q_raw - q_s).norm() > 1e3 * dq,
+            "{name}: raw {q_raw} vs {q_s}"
+        );
+    }
+}
+
+#[test]
+fn a_window_keeps_the_part_of_a_longer_structure_the_air_faces() {
+    // the structure plate runs over x ∈ [−0.5, 1] and the air face over [0, 1]: without a
+    // window the extra structure is an InterfaceGap (error_variants); with the window x ∈
+    // [0, 1] its volume velocity over the window is carried exactly
+    let (st, air) = boxes(CellType::Hex8, [0.0, 0.0], 5);
+    drop(st);
+    let big = box_mesh(
+        &Axis::uniform(-0.5, 1.0, 6).unwrap(),
+        &Axis::uniform(0.0, 0.6, 3).unwrap(),
+        &Axis::uniform(-0.1, 0.0, 1).unwrap(),
+        CellType::Hex8,
+        "steel",
+    )
+    .unwrap();
+    let big = FeSpace::from_mesh(&big, 3).unwrap();
+    let opts = TransferOptions {
+        structure_window: Some(Window::x_range(0.0, 1.0)),
+        ..Default::default()
+    };
+    let t = OneWayTransfer::with_options(&big, "z_max", &air, "z_min", 1.2, &opts).unwrap();
+    assert!(
+        (t.structure_area() - 0.6).abs() < 1e-12,
+        "{}",
+        t.structure_area()
+    );
+    let omega = 100.0;
+    // bilinear: exact on hex8 faces; u_z = f(x, y) + 0.5 i f(y, x)
+    let u = displacement(&big, |x, y| 1.0 + 2.0 * x - y);
+    let src = t.source(omega, SurfaceMotion::Displacement(&u)).unwrap();
+    let q_exact = I * omega * c64::new(1.02, 0.33);
+    assert!(
+        (src.volume_velocity() - q_exact).norm() < 1e-12 * q_exact.norm(),
+        "{} vs {q_exact}",
+        src.volume_velocity()
+    );
+    assert!((src.air_volume_velocity() - q_exact).norm() < 1e-12 * q_exact.norm());
+    // a window holding none of the set names the option
+    let none = TransferOptions {
+        structure_window: Some(Window::x_range(5.0, 6.0)),
+        ..Default::default()
+    };
+    match OneWayTransfer::with_options(&big, "z_max", &air, "z_min", 1.2, &none) {
+        Err(CouplingError::OutOfRange { field, .. }) => {
+            assert!(field.contains("structure_window"), "{field}")
+        }
+        other => panic!("expected OutOfRange, got {other:?}"),
+    }
+}
+
+/// L2 error of the transferred v_n of v = g(x) r̂ against the exact g(p) r̂(p)·n(p) at the air
+/// points, over the exact field's L2 norm.
+fn sphere_transfer_error(n_s: usize, n_a: usize) -> f64 {
+    let (st, air) = spheres(n_s, n_a, SphereSector::Octant);
+    let t = OneWayTransfer::new(&st, "outer", &air, "inner", 1.2).unwrap();
+    let g = |p: &[f64; 3]| (3.0 * p[0]).cos() + 2.0 * p[1] * p[2];
+    let mut v = vec![c64::new(0.0, 0.0); st.n_dofs()];
+    for (i, p) in st.nodes().iter().enumerate() {
+        let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        for d in 0..3 {
+            v[st.dof(i, d)] = c64::new(g(p) * p[d] / r, 0.0);
+        }
+    }
+    let omega = 1000.0;
+    let pts = t
+        .air_normal_velocity(omega, SurfaceMotion::Velocity(&v))
+        .unwrap();
+    let (mut e2, mut n2) = (0.0, 0.0);
+    for (p, w, vn) in pts {
+        // n out of the fluid at the air's inner sphere: −r̂
+        let exact = -g(&p);
+        e2 += (vn - exact).norm_sqr() * w;
+        n2 += exact * exact * w;
+    }
+    (e2 / n2).sqrt()
+}
+
+#[test]
+fn a_smooth_field_converges_at_the_quadratic_rate_on_non_conforming_spheres() {
+    // both meshes refined together (structure 2:3 against the air): the closest-point
+    // interpolant of a smooth v = g(x) r̂ on serendipity faces and the two surfaces' O(h³)
+    // geometric gap both converge at rate 3
+    let e1 = sphere_transfer_error(4, 6);
+    let e2 = sphere_transfer_error(8, 12);
+    let rate = (e1 / e2).log2();
+    eprintln!("v_n L2 error {e1:.3e} → {e2:.3e}, rate {rate:.2}");
+    assert!(e2 < 1e-3, "{e2:e}");
+    assert!(rate > 2.7, "rate {rate}");
 }
