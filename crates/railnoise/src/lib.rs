@@ -98,11 +98,15 @@
 //!   budget only the bands up to about 250 Hz (level 0) and 500 Hz (level 1, ~80 k DOFs) reach
 //!   3 P2 elements per wavelength; the bands above are computed on the finest affordable
 //!   mesh and flagged unresolved, so the 5 kHz accuracy of the seed's 5-million-element mesh is
-//!   out of reach. The band level is the centre frequency's. The transfer is closest-point
-//!   (not volume-velocity conservative; `railnoise-coupling`'s transfer should replace
-//!   [`fe_chain::transfer::SurfaceMap`]); `contact.model = "hertz"` is not used by the FE
-//!   chain (it takes `contact.receptance`). Kirchhoff–Helmholtz (eq. 7) is not yet compared
-//!   with the IE field. The end-to-end resume test is gated by `RAILNOISE_SLOW_TESTS` (about
+//!   out of reach. The band level is the centre frequency's. The transfer
+//!   ([`fe_chain::transfer::SurfaceMap`], `railnoise-coupling`'s `OneWayTransfer`) is
+//!   closest-point interpolation plus a per-face-set volume-velocity correction, not a
+//!   mortar projection: local v_n carries the two surfaces' geometric difference (the
+//!   fixture's wheel sits 1 mm low); `contact.model = "hertz"` is not used by the FE
+//!   chain (it takes `contact.receptance`). Beyond the arc the report puts the infinite
+//!   elements beside the Kirchhoff–Helmholtz integral (eq. 7, [`fe_chain::kirchhoff`]) at up
+//!   to 12 receivers: the cylindrical infinite elements expand each axial mode of the
+//!   rigid-ended air in the free k, so they drift from the integral far from the track. The end-to-end resume test is gated by `RAILNOISE_SLOW_TESTS` (about
 //!   110 s of CPU in the dev profile).
 //! * The pipeline runs only the stages whose crates have landed; see
 //!   `docs/architecture.md` for the stage list. `railnoise run` runs the analytic rolling

@@ -156,6 +156,19 @@ fn fe_chain_runs_end_to_end_and_an_interrupted_run_resumes_to_the_same_result() 
     ] {
         assert!(out.join(f).exists(), "{f}");
     }
+    // the transfer conserves each face set's volume velocity to round-off of ∫|v_n| dS
+    let csv = std::fs::read_to_string(out.join("acoustic_bands.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for row in lines {
+        let cells: Vec<&str> = row.split(',').collect();
+        for part in ["rail", "wheel", "slab"] {
+            let col = format!("volume_velocity_defect_{part}");
+            let i = head.iter().position(|h| *h == col).expect("defect column");
+            let d: f64 = cells[i].parse().unwrap();
+            assert!(d < 1e-12, "{part}: {d:e} in {row}");
+        }
+    }
     // a third run computes nothing and gives the same receivers, bit for bit
     let before = receivers(&out);
     let o = run(&scenario, &out, None);
@@ -209,4 +222,145 @@ fn a_missing_gmsh_is_a_clear_error() {
     assert!(matches!(e, FeChainError::GmshMissing { .. }), "{e:?}");
     assert!(e.to_string().contains("pip install gmsh"));
     assert!(std::error::Error::source(&e).is_some());
+}
+
+/// The Kirchhoff–Helmholtz integral of the chain (the rigid-ended duct's Green function over
+/// the arc) against exact fields of the chain's kind of domain: a quarter annulus
+/// 0.3 ≤ r ≤ 0.8 m about the x axis between rigid ends 0.6 m apart, the planes y = 0 and
+/// z = 0 rigid, closed by cylindrical infinite elements (order 6) on r = 0.8 m, k = 8/m
+/// (axial modes 0 and 1 propagate), driven on its inner wall by the exact normal velocity of
+/// p = H₀⁽²⁾(kr)/H₀⁽²⁾(ka) + b cos(π(x + L/2)/L) H₀⁽²⁾(k₁r)/H₀⁽²⁾(k₁a), k₁ = √(k² − (π/L)²).
+///
+/// * b = 0 (a pulsating cylinder, the chain's mode 0): the integral over the FE field on the
+///   arc and the infinite elements agree with the exact field beyond the arc (1.2, 2.5, 6 m).
+///   The integral's error is the FE gradient's ∂p/∂n on the arc: 2.8e-2 → 7.0e-3 (rate 2.0)
+///   from 10×6 to 20×12 cells per 90° × radius; the infinite elements' 4.8e-4 → 3.0e-5.
+/// * b = 1: the integral of the *exact* arc field reproduces it to round-off at every
+///   distance (the Green function and its mode sum are right); the FE field itself is off by
+///   tens of % (the integral of it: 0.25 at 1.2 m), because the infinite elements expand
+///   mode 1 in k, not k₁, and reflect it (their error 0.08 at 1.2 m, 0.27 at 2.5 m, 0.62 at
+///   6 m): the disagreement the report's table shows in the chain's upper bands.
+#[test]
+fn kirchhoff_helmholtz_over_the_arc_against_exact_duct_fields() {
+    use railnoise::fe_chain::kirchhoff::DuctGreen;
+    use railnoise_core::{c64, Air};
+    use railnoise_fem::Par;
+    use railnoise_helmholtz::exact::hankel2;
+    use railnoise_helmholtz::field::surface_samples;
+    use railnoise_helmholtz::infinite::Envelope;
+    use railnoise_helmholtz::model::{
+        fe_space_from_mesh, AcousticModel, InfiniteBoundary, ModelSpec,
+    };
+    use railnoise_helmholtz::sources::NormalVelocity;
+    use railnoise_mesh::{cylindrical_shell, Axis, CellType};
+
+    let (a, r_arc, l, k) = (0.3, 0.8, 0.6, 8.0);
+    let air = Air::default();
+    let rho = air.density;
+    let f = k * air.speed_of_sound / (2.0 * std::f64::consts::PI);
+    let omega = 2.0 * std::f64::consts::PI * f;
+    let q1 = std::f64::consts::PI / l;
+    let k1 = (k * k - q1 * q1).sqrt();
+    let h = |n: f64, z: f64| hankel2(n, c64::new(z, 0.0)).unwrap();
+    let (n0, n1) = (h(0.0, k * a), h(0.0, k1 * a));
+    let psi = move |x: f64| (q1 * (x + 0.5 * l)).cos();
+    let exact = move |b: f64, x: [f64; 3]| {
+        let r = x[1].hypot(x[2]);
+        h(0.0, k * r) / n0 + b * psi(x[0]) * h(0.0, k1 * r) / n1
+    };
+    let dpdr = move |b: f64, x: [f64; 3]| {
+        let r = x[1].hypot(x[2]);
+        -k * h(1.0, k * r) / n0 - b * psi(x[0]) * k1 * h(1.0, k1 * r) / n1
+    };
+    let i = c64::new(0.0, 1.0);
+    let model_of = |n_theta: usize, n_radial: usize| {
+        let mesh = cylindrical_shell(
+            a,
+            r_arc,
+            std::f64::consts::FRAC_PI_2,
+            n_theta,
+            n_radial,
+            &Axis::uniform(-0.5 * l, 0.5 * l, 6).unwrap(),
+            CellType::Hex27,
+        )
+        .unwrap();
+        AcousticModel::new(
+            fe_space_from_mesh(&mesh).unwrap(),
+            ModelSpec {
+                air,
+                absorption_np_per_m: 0.0,
+                admittance: vec![],
+                infinite: Some(InfiniteBoundary {
+                    face_set: "outer".into(),
+                    envelope: Envelope::cylinder_along_x(0.0, 0.0),
+                    order: 6,
+                }),
+            },
+        )
+        .unwrap()
+    };
+    let receivers = [(1.2, 30.0, 0.1), (2.5, 60.0, 0.1), (6.0, 45.0, -0.2)];
+    // worst KH and IE error of b = 0 per mesh
+    let mut worst = Vec::new();
+    for (b, n_theta, n_radial) in [(0.0, 10, 6), (0.0, 20, 12), (1.0, 10, 6)] {
+        let model = model_of(n_theta, n_radial);
+        let mut solver = model.analysed_solver(Par::Seq).unwrap();
+        // n out of the fluid is −r̂ on the inner wall: v_n = ∂p/∂n/(−iωρ) = ∂p/∂r/(iωρ)
+        let src = NormalVelocity {
+            face_set: "inner".into(),
+            density: rho,
+            velocity: move |x: [f64; 3], _n: [f64; 3]| dpdr(b, x) / (i * omega * rho),
+        };
+        let sol = model.solve(f, &[&src], &mut solver).unwrap();
+        let samples = surface_samples(&model, &sol, "outer", 1.0, None).unwrap();
+        // the same arc samples with the exact p and ∂p/∂n
+        let exact_samples: Vec<_> = samples
+            .iter()
+            .map(|s| {
+                let mut t = *s;
+                let r = s.x[1].hypot(s.x[2]);
+                t.p = exact(b, s.x);
+                t.dpdn = dpdr(b, s.x) * (s.normal[1] * s.x[1] + s.normal[2] * s.x[2]) / r;
+                t
+            })
+            .collect();
+        let (mut w_kh, mut w_ie) = (0.0f64, 0.0f64);
+        for (r, theta_deg, x) in receivers {
+            let t = f64::to_radians(theta_deg);
+            let p = [x, r * t.cos(), r * t.sin()];
+            let green = DuctGreen::new(c64::new(k, 0.0), l, 0.0, r - r_arc).unwrap();
+            let pe = exact(b, p);
+            let rel = |q: c64| (q - pe).norm() / pe.norm();
+            let kh = green.integrate(&samples, p).unwrap();
+            let ie = model.evaluate(&sol, p).unwrap();
+            let kh_exact = green.integrate(&exact_samples, p).unwrap();
+            eprintln!(
+                "b = {b}, {n_theta}×{n_radial} cells, r = {r} m ({} modes): KH of the FE field \
+                 {:.2e}, IE {:.2e}, KH of the exact arc field {:.2e}",
+                green.n_modes(),
+                rel(kh),
+                rel(ie),
+                rel(kh_exact)
+            );
+            assert!(
+                rel(kh_exact) < 1e-9,
+                "b = {b}, r = {r}: {:e}",
+                rel(kh_exact)
+            );
+            w_kh = w_kh.max(rel(kh));
+            w_ie = w_ie.max(rel(ie));
+        }
+        if b == 0.0 {
+            worst.push((w_kh, w_ie));
+        }
+    }
+    // b = 0: the integral's error is that of the FE gradient ∂p/∂n on the arc, O(h²)
+    let rate = (worst[0].0 / worst[1].0).log2();
+    eprintln!(
+        "b = 0: KH {:.2e} → {:.2e} (rate {rate:.2}), IE {:.2e} → {:.2e}",
+        worst[0].0, worst[1].0, worst[0].1, worst[1].1
+    );
+    assert!(rate > 1.7, "KH rate {rate}");
+    assert!(worst[1].0 < 1e-2, "KH {:e}", worst[1].0);
+    assert!(worst[1].1 < 1e-3, "IE {:e}", worst[1].1);
 }

@@ -71,14 +71,15 @@ fn run_track_option_rejects_an_unknown_model() {
     );
 }
 
-/// The periodic track's span fields through the chain's closest-point transfer onto the
+/// The periodic track's span fields through the chain's conservative transfer onto the
 /// coarse air's rail and slab face sets: the air side's volume velocity ∮ v·n dS (n out of
 /// the air) against the structure's own −∫ v_n dS (n out of the structure) over the air's
 /// stretch of track. The rail is a closed body to both sides (its net volume velocity is
 /// the small compression term), so its difference is measured against the flux that does
 /// not cancel, ∫|v_n| dS; the slab's top is open and is measured against its own. Measured
-/// (400 Hz, mid-span): rail ΔQ 0.5 % of ∫|v_n| dS, slab 0.75 % of Q (the 8-span model
-/// through the same transfer: 0.2 % on the slab).
+/// (400 Hz, mid-span), against the structure's centroid-rule Q: rail ΔQ 1.4e-4 of ∫|v_n| dS,
+/// slab 5e-16 of Q (the closest-point transfer before the correction: 0.5 % and 0.75 %);
+/// against the transfer's own quadrature of the structure's Q, round-off.
 #[test]
 fn periodic_surface_velocity_reaches_the_air_with_its_volume_velocity() {
     let mut s = Scenario::seed();
@@ -94,7 +95,7 @@ fn periodic_surface_velocity_reaches_the_air_with_its_volume_velocity() {
     for &contact in contacts {
         s.track.contact = contact;
         let t = ChainTrack::periodic(&s, Some(0.2), g.length, false).unwrap();
-        let maps = t.maps(&space, [RAIL_SET, SLAB_SET]).unwrap();
+        let maps = t.maps(&space, [RAIL_SET, SLAB_SET], 1.2, half).unwrap();
         let f = 400.0;
         let omega = 2.0 * std::f64::consts::PI * f;
         let band = t.band(f).unwrap();
@@ -102,8 +103,9 @@ fn periodic_surface_velocity_reaches_the_air_with_its_volume_velocity() {
         let force = c64::new(-1.0, 0.0);
         let u = band.displacement(force);
         for (k, map) in maps.iter().enumerate() {
-            let air = map.source(&u, omega, 1.2, space.n_nodes());
-            let q_air = air.volume_velocity(&space).unwrap();
+            let air = map.source(&u, omega).unwrap();
+            // n out of the air, as the structure's −∫ v_n dS below
+            let q_air = -air.air_volume_velocity();
             let q_struct = -band.volume_velocity(k, force, half);
             let flux: f64 = band
                 .faces(k)
@@ -111,7 +113,7 @@ fn periodic_surface_velocity_reaches_the_air_with_its_volume_velocity() {
                 .filter(|x| x.centroid[0].abs() <= half)
                 .map(|x| x.normal_velocity.norm() * x.area)
                 .sum();
-            let e_air = air.normal_velocity_energy(&space).unwrap();
+            let e_air = air.normal_velocity_energy();
             let e_struct = band.normal_velocity_energy(k, 1.0, half);
             let scale = if k == 0 { flux } else { q_struct.norm() };
             let rel = (q_air - q_struct).norm() / scale;
@@ -123,6 +125,12 @@ fn periodic_surface_velocity_reaches_the_air_with_its_volume_velocity() {
                 map.max_gap
             );
             assert!(rel < 0.02, "{contact:?} set {k}: {rel}");
+            // the transfer's own books: the structure's quadrature Q restored to round-off
+            assert!(
+                air.volume_velocity_defect < 1e-12,
+                "{contact:?} set {k}: {:e}",
+                air.volume_velocity_defect
+            );
             // the centroid rule of the structure's faces against the air's quadrature: 1.03
             // (rail) and 1.23 (slab) here, 1.09 and 1.17 for the 8-span model
             assert!((e_air / e_struct - 1.0).abs() < 0.35, "{contact:?} set {k}");

@@ -23,7 +23,8 @@
 //!   under the air laid end to end);
 //! - [`transfer`] maps the wheel's and the track's surface velocity vectors onto the air's
 //!   `wheel_surface_air`, `rail_surface_air` and `track_surface_air` (slab) face sets, the
-//!   same closest-point transfer for both track models;
+//!   same conservative transfer for both track models (closest-point interpolation, then the
+//!   face set's volume velocity over the stretch under the air restored to round-off);
 //! - [`domain::AirDomain`] (a [`crate::band_solver::BandSolver`]) factorises
 //!   A = K + ikC − k²M (+ infinite elements) once and solves the three right-hand sides;
 //! - p_c at each receiver (rms phasors, Pa) gives L_c = 10 lg(|p_c|²/p_ref²) per component
@@ -34,7 +35,9 @@
 //! every 1.3 m along the track), a quarter cylinder of radius 2.0 m about the centre line at
 //! ground level closed by infinite elements on the arc (the seed: 4.25 m). Receivers beyond
 //! the arc are evaluated in the infinite-element region; receivers at y < 0 (the arc beyond
-//! 90°) are mirrored.
+//! 90°) are mirrored. At up to [`KIRCHHOFF_RECEIVERS`] of them the band also records the
+//! Kirchhoff–Helmholtz integral (eq. 7) over the arc with the Green function of the
+//! rigid-ended region ([`kirchhoff`]), and the report tabulates the two and their difference.
 //!
 //! Each band is meshed at the refinement level of the fixture that reaches the scenario's
 //! elements per wavelength at the band's upper edge within the DOF budget
@@ -67,6 +70,7 @@
 
 pub mod accuracy;
 pub mod domain;
+pub mod kirchhoff;
 pub mod radiation;
 pub mod report;
 pub mod report_track;
@@ -111,6 +115,9 @@ pub enum FeChainError {
     /// The acoustic model failed.
     #[error(transparent)]
     Helmholtz(#[from] railnoise_helmholtz::HelmholtzError),
+    /// The structure → air transfer failed.
+    #[error(transparent)]
+    Coupling(#[from] railnoise_coupling::CouplingError),
     /// A source's load vector failed.
     #[error("acoustic source")]
     Source(#[from] railnoise_fem::SourceError),
@@ -300,6 +307,10 @@ pub struct BandResult {
     /// ∮|v_n|² dS on the air's surface over the structure's own on the same stretch of
     /// track: rail, wheel, slab (1 for a faithful transfer).
     pub transfer_ratio: [f64; 3],
+    /// The transfer's conservation and the Kirchhoff–Helmholtz integral beside the infinite
+    /// elements (the 3-D air only).
+    #[serde(default)]
+    pub checks: BandChecks,
     /// Receiver pressures, rms phasors (Pa): per receiver [rail, wheel, slab].
     pub pressures: Vec<[Phasor; 3]>,
     /// Seconds: building the level (refinement, assembly, symbolic analysis), when this band
@@ -316,6 +327,19 @@ pub struct BandResult {
     /// The periodic and the finite track side by side (runs with `track.model = "periodic"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub track_models: Option<TrackModels>,
+}
+
+/// A band's checks of the 3-D air path.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct BandChecks {
+    /// |Q_air − Q_structure| / ∫|v_n| dS of the conservative transfer: rail, wheel, slab
+    /// (round-off; [`transfer`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volume_velocity_defect: Option<[f64; 3]>,
+    /// The receivers beyond the arc: infinite elements and Kirchhoff–Helmholtz
+    /// ([`kirchhoff`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub kirchhoff: Vec<kirchhoff::KirchhoffReceiver>,
 }
 
 /// The acoustic summary of one band, as `--json` gives it.
@@ -437,7 +461,7 @@ pub struct FeProgress<'a> {
 
 /// The version of the `acoustic_band` artifacts: bump when the chain's numbers change for
 /// the same inputs (every stored band is then recomputed).
-pub const CHAIN_VERSION: u32 = 2;
+pub const CHAIN_VERSION: u32 = 3;
 /// The air mesh of level 0, its geometry and the refinement level of each band, as
 /// [`run_fe`] chooses them (the aero stage solves in the same domains); `work` is where a
 /// `.geo` is meshed.
@@ -549,6 +573,12 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
     }
     h
 }
+
+/// Receivers the Kirchhoff–Helmholtz integral is evaluated at per band: those at least
+/// this far beyond the arc, m.
+pub const KIRCHHOFF_MARGIN: f64 = 0.25;
+/// At most this many of them (the first, in the scenario's order).
+pub const KIRCHHOFF_RECEIVERS: usize = 12;
 
 /// The store stage of one band.
 pub const BAND_STAGE: &str = "acoustic_band";
@@ -741,10 +771,13 @@ fn build_level(
         &s.acoustic_domain.solver.backend(),
     )?;
     let space = domain.model.space();
-    let [rail, slab] = st.track.maps(space, [RAIL_SET, SLAB_SET])?;
+    let rho = s.air.density;
+    let [rail, slab] = st
+        .track
+        .maps(space, [RAIL_SET, SLAB_SET], rho, g.length / 2.0)?;
     let maps = [
         rail,
-        SurfaceMap::new(&st.wheel, &["wheel_surface"], space, WHEEL_SET)?,
+        SurfaceMap::new(&st.wheel, "wheel_surface", space, WHEEL_SET, rho, None)?,
         slab,
     ];
     Ok(Level { domain, maps })
@@ -1148,13 +1181,10 @@ fn run_bands(
         ];
         let structure_s = t0.elapsed().as_secs_f64();
         // air
-        let space = lv.domain.model.space();
-        let n_air = space.n_nodes();
-        let rho = s.air.density;
         let sources = [
-            lv.maps[0].source(&ut, omega, rho, n_air),
-            lv.maps[1].source(&uw, omega, rho, n_air),
-            lv.maps[2].source(&ut, omega, rho, n_air),
+            lv.maps[0].source(&ut, omega)?,
+            lv.maps[1].source(&uw, omega)?,
+            lv.maps[2].source(&ut, omega)?,
         ];
         let half = g.length / 2.0;
         let e_struct = [
@@ -1163,8 +1193,10 @@ fn run_bands(
             tb.normal_velocity_energy(1, force, half),
         ];
         let mut transfer_ratio = [0.0; 3];
+        let mut volume_velocity_defect = [0.0; 3];
         for k in 0..3 {
-            let ea = sources[k].normal_velocity_energy(space)?;
+            volume_velocity_defect[k] = sources[k].volume_velocity_defect;
+            let ea = sources[k].normal_velocity_energy();
             transfer_ratio[k] = if e_struct[k] > 0.0 {
                 ea / e_struct[k]
             } else {
@@ -1173,17 +1205,42 @@ fn run_bands(
         }
         let rhs: Vec<BandRhs<'_>> = sources
             .iter()
-            .map(|src| BandRhs { omega, source: src })
+            .map(|src| BandRhs {
+                omega,
+                source: &src.source,
+            })
             .collect();
         let sols = lv.domain.solve_full(f, &rhs)?;
         let mut pressures = Vec::with_capacity(plain.len());
+        let mut totals = Vec::with_capacity(plain.len());
         for r in &plain {
             let mut p = [[0.0; 2]; 3];
+            let mut t = c64::new(0.0, 0.0);
             for k in 0..3 {
-                p[k] = phasor(lv.domain.pressure_at(&sols[k], r)?);
+                let pk = lv.domain.pressure_at(&sols[k], r)?;
+                t += pk;
+                p[k] = phasor(pk);
             }
             pressures.push(p);
+            totals.push(t);
         }
+        let chosen = kirchhoff::chosen_receivers(
+            &receivers,
+            g.radius,
+            g.ground_z,
+            KIRCHHOFF_MARGIN,
+            KIRCHHOFF_RECEIVERS,
+        );
+        let kirchhoff = kirchhoff::compare(
+            &lv.domain.model,
+            &sols,
+            domain::ARC_SET,
+            g.length,
+            g.ground_z,
+            &plain,
+            &chosen,
+            &totals,
+        )?;
         if let (true, Some(d)) = (o.vtu, out) {
             report::write_band_vtu(d, &b.label(), &lv.domain, &sols)?;
         }
@@ -1204,6 +1261,10 @@ fn run_bands(
             force_rms: force,
             mean_square_velocity,
             transfer_ratio,
+            checks: BandChecks {
+                volume_velocity_defect: Some(volume_velocity_defect),
+                kirchhoff,
+            },
             pressures,
             build_s,
             factorise_s: lv.domain.last.factorise_s,

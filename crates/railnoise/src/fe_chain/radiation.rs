@@ -231,6 +231,7 @@ pub fn run_reduced(
             force_rms: force,
             mean_square_velocity,
             transfer_ratio: [drop("rail"), 1.0 - wr.dropped_fraction, drop("slab")],
+            checks: super::BandChecks::default(),
             pressures,
             build_s: 0.0,
             factorise_s: tr.solve_s + wr.solve_s,

@@ -196,12 +196,18 @@ pub fn write_all(
     let mut t = String::from(
         "band_hz,level,dofs,elements_per_wavelength,elements_per_wavelength_near,expected_rel_error,resolved,\
          build_s,factorise_s,solve_s,structure_s,peak_memory_mb,transfer_ratio_rail,\
-         transfer_ratio_wheel,transfer_ratio_slab\n",
+         transfer_ratio_wheel,transfer_ratio_slab,volume_velocity_defect_rail,\
+         volume_velocity_defect_wheel,volume_velocity_defect_slab\n",
     );
     for b in &r.bands {
+        let defect = |k: usize| {
+            b.checks
+                .volume_velocity_defect
+                .map_or(String::new(), |d| format!("{:.2e}", d[k]))
+        };
         let _ = writeln!(
             t,
-            "{},{},{},{},{},{:.3e},{},{},{},{},{},{:.0},{},{},{}",
+            "{},{},{},{},{},{:.3e},{},{},{},{},{},{:.0},{},{},{},{},{},{}",
             b.band_hz,
             b.level,
             b.dofs,
@@ -217,6 +223,9 @@ pub fn write_all(
             f(b.transfer_ratio[0]),
             f(b.transfer_ratio[1]),
             f(b.transfer_ratio[2]),
+            defect(0),
+            defect(1),
+            defect(2),
         );
     }
     put("acoustic_bands.csv", &t)?;
@@ -387,26 +396,7 @@ fn report_md(r: &FeResults, a: Option<&RollingResults>, title: &str) -> String {
                 .map_or(String::new(), |v| format!("{v:.1}"))
         );
     }
-    let _ = writeln!(m, "\n## Lateral line at rail-top height, overall dB(A)\n");
-    let _ = writeln!(
-        m,
-        "| distance m | FE total | analytic total |\n|---|---|---|"
-    );
-    for x in r.receivers.iter().filter(|x| x.set == "lateral-rail-top") {
-        let an = a.and_then(|a| {
-            a.receivers
-                .iter()
-                .find(|y| y.set == x.set && y.name == x.name)
-        });
-        let _ = writeln!(
-            m,
-            "| {} | {:.1} | {} |",
-            x.y,
-            x.total.overall_dba.unwrap_or(f64::NAN),
-            an.and_then(|y| y.total.overall_dba)
-                .map_or(String::new(), |v| format!("{v:.1}"))
-        );
-    }
+    m.push_str(&lateral_section(r, a));
     // directivity
     let arc: Vec<&super::FeReceiver> = r.receivers.iter().filter(|x| x.set == "arc-2.5m").collect();
     if !arc.is_empty() {
@@ -429,11 +419,9 @@ fn report_md(r: &FeResults, a: Option<&RollingResults>, title: &str) -> String {
             }
             let _ = writeln!(m, "{row}");
         }
-        let _ = writeln!(
-            m,
-            "\nThe seed: directivity notable at 20–30° and 70–90° above 1 kHz."
-        );
+        m.push_str(&directivity_beside_seed(r, &arc, &cols));
     }
+    m.push_str(&kirchhoff_section(r));
     // force and velocities side by side
     let _ = writeln!(
         m,
@@ -501,7 +489,241 @@ fn report_md(r: &FeResults, a: Option<&RollingResults>, title: &str) -> String {
         "\nExpected error: the measured P2 + infinite-element error on the pulsating sphere at \
          the same elements per wavelength (a lower bound: the chain's air is many more \
          wavelengths across). Transfer ratio: ∮|v_n|² dS on the air's surface over the structure's \
-         own on the same stretch of track (1 = faithful transfer)."
+         own on the same stretch of track (1 = faithful transfer); the volume velocity ∫v_n dS of \
+         each face set is conserved by the transfer to round-off of ∫|v_n| dS \
+         (`volume_velocity_defect_*` in `acoustic_bands.csv`)."
     );
     m
+}
+
+/// The seed's lateral decay (§4.3, Fig. 12, A-weighted overall SPL at rail-top height): 81
+/// dB(A) at 7.5 m, about 69 dB(A) at 30 m; "approximately exponential" decay within 7.5 m,
+/// "nearly linear" beyond.
+pub const SEED_LATERAL_DBA: [(f64, f64); 2] = [(7.5, 81.0), (30.0, 69.0)];
+
+fn lateral_section(r: &FeResults, a: Option<&RollingResults>) -> String {
+    let mut m = String::new();
+    let _ = writeln!(m, "\n## Lateral line at rail-top height, overall dB(A)\n");
+    let _ = writeln!(
+        m,
+        "| distance m | seed (Fig. 12) | FE total | analytic total |\n|---|---|---|---|"
+    );
+    let lat: Vec<&super::FeReceiver> = r
+        .receivers
+        .iter()
+        .filter(|x| x.set == "lateral-rail-top")
+        .collect();
+    let an_level = |x: &super::FeReceiver| {
+        a.and_then(|a| {
+            a.receivers
+                .iter()
+                .find(|y| y.set == x.set && y.name == x.name)
+        })
+        .and_then(|y| y.total.overall_dba)
+    };
+    for x in &lat {
+        let seed = SEED_LATERAL_DBA
+            .iter()
+            .find(|(d, _)| (d - x.y).abs() < 1e-9)
+            .map_or(String::new(), |(_, l)| format!("{l:.0}"));
+        let _ = writeln!(
+            m,
+            "| {} | {seed} | {:.1} | {} |",
+            x.y,
+            x.total.overall_dba.unwrap_or(f64::NAN),
+            an_level(x).map_or(String::new(), |v| format!("{v:.1}"))
+        );
+    }
+    // the decay between the seed's two stated distances, per doubling of distance
+    let at = |d: f64| lat.iter().find(|x| (x.y - d).abs() < 1e-9);
+    let [(d1, l1), (d2, l2)] = SEED_LATERAL_DBA;
+    if let (Some(p1), Some(p2)) = (at(d1), at(d2)) {
+        let doublings = (d2 / d1).log2();
+        let per = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => format!(
+                "{:.1} dB ({:.1} dB per doubling)",
+                a - b,
+                (a - b) / doublings
+            ),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            m,
+            "\nDecay from {d1} m to {d2} m: the seed {} ; FE {} ; analytic {}. Untuned. The \
+             FE air has rigid ends two spans apart (the source imaged every 1.3 m along the \
+             track, a line-like source): far from the track it spreads cylindrically \
+             (3 dB per doubling), where a point-like source gives 6.",
+            per(Some(l1), Some(l2)),
+            per(p1.total.overall_dba, p2.total.overall_dba),
+            per(an_level(p1), an_level(p2)),
+        );
+    }
+    m
+}
+
+/// The seed's statements on the 2.5 m arc (§4.4, Fig. 16–17), per band.
+fn seed_directivity(band_hz: f64) -> &'static str {
+    if band_hz <= 1000.0 {
+        "nearly uniform (\"fluctuates around the cylindrical surface\"; the rail's level changes little)"
+    } else if band_hz < 5000.0 {
+        "lobes at 15–20° (20–30° in the abstract) and 70–90°; rail 15–20°, 70–80°, 85–90°; wheel and slab 20° and 75°"
+    } else {
+        "rail mainly vertical (90°); total 20–30° and 70–90°"
+    }
+}
+
+/// Angles (deg) of the local maxima of `levels` over `angles` (ends count against their one
+/// neighbour).
+fn lobes(angles: &[f64], levels: &[f64]) -> Vec<f64> {
+    let n = levels.len();
+    (0..n)
+        .filter(|&i| {
+            let l = levels[i];
+            let left = i == 0 || l > levels[i - 1];
+            let right = i + 1 == n || l > levels[i + 1];
+            n > 1 && left && right
+        })
+        .map(|i| angles[i])
+        .collect()
+}
+
+fn directivity_beside_seed(r: &FeResults, arc: &[&super::FeReceiver], cols: &[usize]) -> String {
+    let mut m = String::new();
+    let _ = writeln!(
+        m,
+        "\n### Directivity beside the seed (untuned)\n\nAngles from the horizontal (+y) on the \
+         arc about the rail-top centre line, 90° straight up. Lobes: local maxima of our level \
+         over the arc; spread: highest minus lowest level.\n\n\
+         | band Hz | the seed | FE total: lobes ° | FE total: spread dB | FE rail: lobes ° |\n|---|---|---|---|---|"
+    );
+    let angles: Vec<f64> = arc
+        .iter()
+        .map(|x| x.z.atan2(x.y).to_degrees().round())
+        .collect();
+    for &c in cols {
+        let col = |f: &dyn Fn(&super::FeReceiver) -> f64| -> Vec<f64> {
+            arc.iter().map(|x| f(x)).collect()
+        };
+        let tot = col(&|x| x.total.levels_db.get(c).copied().unwrap_or(f64::NAN));
+        let rail = col(&|x| x.rail.levels_db.get(c).copied().unwrap_or(f64::NAN));
+        let fmt = |v: Vec<f64>| {
+            v.iter()
+                .map(|a| format!("{a:.0}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let (hi, lo) = tot
+            .iter()
+            .fold((f64::NEG_INFINITY, f64::INFINITY), |(h, l), &v| {
+                (h.max(v), l.min(v))
+            });
+        let _ = writeln!(
+            m,
+            "| {} | {} | {} | {:.1} | {} |",
+            r.bands_hz[c],
+            seed_directivity(r.bands_hz[c]),
+            fmt(lobes(&angles, &tot)),
+            hi - lo,
+            fmt(lobes(&angles, &rail)),
+        );
+    }
+    m
+}
+
+fn kirchhoff_section(r: &FeResults) -> String {
+    let mut m = String::new();
+    let chosen: Vec<usize> = r
+        .bands
+        .iter()
+        .find(|b| !b.checks.kirchhoff.is_empty())
+        .map(|b| b.checks.kirchhoff.iter().map(|k| k.receiver).collect())
+        .unwrap_or_default();
+    if chosen.is_empty() {
+        return m;
+    }
+    let db = |p: super::Phasor| 20.0 * (complex(p).norm() / 2e-5).log10();
+    let _ = writeln!(
+        m,
+        "\n## Beyond the arc: infinite elements against Kirchhoff–Helmholtz (eq. 7)\n\n\
+         Total (rail + wheel + slab) band level, dB re 20 µPa, unweighted, from the \
+         Astley–Leis infinite elements and from the Kirchhoff–Helmholtz integral over the arc \
+         with the Green function of the rigid-ended duct (ground and symmetry plane \
+         included). The infinite elements expand every axial mode in the free wavenumber k; \
+         mode m travels radially with k_m < k, so far from the arc the two part. First three \
+         receivers:\n"
+    );
+    let show: Vec<usize> = chosen.iter().copied().take(3).collect();
+    let mut h = String::from("| band Hz |");
+    let mut sep = String::from("|---|");
+    for &i in &show {
+        let name = r
+            .receivers
+            .get(i)
+            .map_or(String::new(), |x| format!("{} {}", x.set, x.name));
+        let name = railnoise_core::fmt::escape_markdown(&name);
+        let _ = write!(h, " {name}: IE | KH | KH − IE |");
+        sep.push_str("---|---|---|");
+    }
+    let _ = write!(h, " largest abs(KH − IE) of {} receivers |", chosen.len());
+    sep.push_str("---|");
+    let _ = writeln!(m, "{h}\n{sep}");
+    for b in &r.bands {
+        if b.checks.kirchhoff.is_empty() {
+            continue;
+        }
+        let mut row = format!("| {} |", b.band_hz);
+        for &i in &show {
+            match b.checks.kirchhoff.iter().find(|k| k.receiver == i) {
+                Some(k) => {
+                    let (ie, kh) = (db(k.infinite_elements), db(k.kirchhoff));
+                    let _ = write!(row, " {ie:.1} | {kh:.1} | {:+.2} |", kh - ie);
+                }
+                None => row.push_str(" | | |"),
+            }
+        }
+        let worst = b
+            .checks
+            .kirchhoff
+            .iter()
+            .map(|k| {
+                let d = db(k.kirchhoff) - db(k.infinite_elements);
+                (d, k.receiver)
+            })
+            .max_by(|p, q| p.0.abs().total_cmp(&q.0.abs()));
+        if let Some((d, i)) = worst {
+            let name = r.receivers.get(i).map_or("", |x| x.name.as_str());
+            let _ = write!(
+                row,
+                " {d:+.2} dB at {} |",
+                railnoise_core::fmt::escape_markdown(name)
+            );
+        }
+        let _ = writeln!(m, "{row}");
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{lobes, seed_directivity};
+
+    #[test]
+    fn lobes_are_the_local_maxima_of_the_arc_levels() {
+        let angles = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0];
+        assert_eq!(
+            lobes(&angles, &[60.0, 62.0, 61.0, 63.0, 64.0, 63.5]),
+            vec![10.0, 40.0]
+        );
+        // an end above its neighbour is a lobe; a flat stretch is none
+        assert_eq!(lobes(&angles[..3], &[70.0, 65.0, 66.0]), vec![0.0, 20.0]);
+        assert!(lobes(&angles[..3], &[1.0, 1.0, 1.0]).is_empty());
+        assert!(lobes(&angles[..1], &[1.0]).is_empty());
+    }
+
+    #[test]
+    fn the_seed_directivity_text_follows_its_bands() {
+        assert!(seed_directivity(1000.0).contains("uniform"));
+        assert!(seed_directivity(2000.0).contains("70–90°"));
+        assert!(seed_directivity(5000.0).contains("vertical"));
+    }
 }

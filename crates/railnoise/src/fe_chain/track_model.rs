@@ -13,8 +13,8 @@
 //!   inverse Floquet transform gives each span's full nodal displacement; the spans that
 //!   cover the air's length (two spans today: n = −1, 0 at mid-span, −1..1 above a support)
 //!   are laid end to end as one surface mesh ([`periodic_surface`]), and the air's face sets
-//!   take it through the same closest-point transfer as the finite model
-//!   ([`super::transfer::SurfaceMap::from_surface`]).
+//!   take it through the same conservative transfer as the finite model
+//!   ([`super::transfer::SurfaceMap::from_surface`]), over the stretch under the air.
 //!
 //! A periodic run also evaluates the finite model's a_r and both models' decay rates (EN 15461
 //! estimator on the rail-top transfer receptances; the finite model's sum stops at its end,
@@ -29,6 +29,7 @@
 use std::ops::RangeInclusive;
 
 use railnoise_core::c64;
+use railnoise_coupling::Window;
 use railnoise_fem::FeSpace;
 use railnoise_mesh::{CellBlock, Mesh};
 use railnoise_structure::{FaceVelocity, FloquetMethod, PeriodicTrack, SeedStructure};
@@ -324,17 +325,21 @@ impl ChainTrack {
         }
     }
 
-    /// The closest-point maps of the rail and the slab onto the air's face sets `air_sets`
-    /// (rail, slab) of `air`.
+    /// The conservative maps of the rail and the slab onto the air's face sets `air_sets`
+    /// (rail, slab) of `air` (air density `density`), over the track's stretch |x| ≤
+    /// `half_length` under the air.
     pub fn maps(
         &self,
         air: &FeSpace,
         air_sets: [&str; 2],
+        density: f64,
+        half_length: f64,
     ) -> Result<[SurfaceMap; 2], FeChainError> {
+        let w = Some(Window::x_range(-half_length, half_length));
         match self {
             ChainTrack::Finite(t) => Ok([
-                SurfaceMap::new(&t.structure, &[RAIL_FACES], air, air_sets[0])?,
-                SurfaceMap::new(&t.structure, &[SLAB_FACES], air, air_sets[1])?,
+                SurfaceMap::new(&t.structure, RAIL_FACES, air, air_sets[0], density, w)?,
+                SurfaceMap::new(&t.structure, SLAB_FACES, air, air_sets[1], density, w)?,
             ]),
             ChainTrack::Periodic(p) => {
                 let m = periodic_surface(
@@ -344,8 +349,8 @@ impl ChainTrack {
                     -p.x_load,
                 )?;
                 Ok([
-                    SurfaceMap::from_surface(&m, &[RAIL_FACES], air, air_sets[0])?,
-                    SurfaceMap::from_surface(&m, &[SLAB_FACES], air, air_sets[1])?,
+                    SurfaceMap::from_surface(&m, RAIL_FACES, air, air_sets[0], density, w)?,
+                    SurfaceMap::from_surface(&m, SLAB_FACES, air, air_sets[1], density, w)?,
                 ])
             }
         }
