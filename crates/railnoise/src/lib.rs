@@ -104,9 +104,11 @@
 //!   mortar projection: local v_n carries the two surfaces' geometric difference (the
 //!   fixture's wheel sits 1 mm low); `contact.model = "hertz"` is not used by the FE
 //!   chain (it takes `contact.receptance`). Beyond the arc the report puts the infinite
-//!   elements beside the Kirchhoff–Helmholtz integral (eq. 7, [`fe_chain::kirchhoff`]) at up
-//!   to 12 receivers: the cylindrical infinite elements expand each axial mode of the
-//!   rigid-ended air in the free k, so they drift from the integral far from the track. The end-to-end resume test is gated by `RAILNOISE_SLOW_TESTS` (about
+//!   elements beside the Kirchhoff–Helmholtz integral (eq. 7, [`fe_chain::kirchhoff`]) at 5
+//!   receivers, on air levels 0 and 1 only (its cost, ~30 µs per arc sample, mode and
+//!   receiver): the cylindrical infinite elements expand each axial mode of the rigid-ended
+//!   air in the free k and reflect the modes m ≥ 1 (measured on an exact duct mode), so the
+//!   two part in the bands where those modes propagate (0.7 dB at 200–250 Hz, level 0). The end-to-end resume test is gated by `RAILNOISE_SLOW_TESTS` (about
 //!   110 s of CPU in the dev profile).
 //! * The pipeline runs only the stages whose crates have landed; see
 //!   `docs/architecture.md` for the stage list. `railnoise run` runs the analytic rolling

@@ -182,8 +182,9 @@ pub struct KirchhoffReceiver {
 }
 
 /// The receivers the integral is evaluated at: those at least `margin` m beyond the arc
-/// (radius `radius` about y = 0, z = `ground_z`), of the seed's 2.5 m arc only 0°, 30°, 60°
-/// and 90°, at most `max` (the first ones); with their distance beyond the arc.
+/// (radius `radius` about y = 0, z = `ground_z`); of the seed's lateral line only 2.5, 7.5
+/// and 30 m, of its 2.5 m arc only 30° and 90°; at most `max` (the first ones); with their
+/// distance beyond the arc.
 pub fn chosen_receivers(
     receivers: &[(String, railnoise_core::Receiver)],
     radius: f64,
@@ -196,9 +197,12 @@ pub fn chosen_receivers(
         .enumerate()
         .filter_map(|(i, (set, r))| {
             let d = r.y.hypot(r.z - ground_z) - radius;
-            let on_arc = set == "arc-2.5m";
             let angle = r.z.atan2(r.y).to_degrees().round();
-            let wanted = !on_arc || [0.0, 30.0, 60.0, 90.0].contains(&angle);
+            let wanted = match set.as_str() {
+                "arc-2.5m" => [30.0, 90.0].contains(&angle),
+                "lateral-rail-top" => [2.5, 7.5, 30.0].iter().any(|d| (r.y - d).abs() < 1e-9),
+                _ => true,
+            };
             (d >= margin && wanted).then_some((i, d))
         })
         .take(max)
@@ -207,7 +211,9 @@ pub fn chosen_receivers(
 
 /// The integral of the summed solution `sols` over the arc face set `arc_set` of `model` at
 /// the receivers `chosen` (index, distance beyond the arc), beside the infinite elements'
-/// pressure `ie[index]`.
+/// pressure `ie[index]`; none (an empty list) where arc samples × modes × receivers exceed
+/// `max_work`.
+#[allow(clippy::too_many_arguments)] // the band's pieces, which the chain holds apart
 pub fn compare(
     model: &AcousticModel,
     sols: &[Solution],
@@ -217,6 +223,7 @@ pub fn compare(
     receivers: &[railnoise_core::Receiver],
     chosen: &[(usize, f64)],
     ie: &[c64],
+    max_work: usize,
 ) -> Result<Vec<KirchhoffReceiver>, FeChainError> {
     let Some(first) = sols.first() else {
         return Ok(Vec::new());
@@ -228,6 +235,10 @@ pub fn compare(
     let green = DuctGreen::new(first.medium.k, length, ground_z, min_d)?;
     // one set of samples of the summed field (the integral is linear)
     let mut samples = surface_samples(model, first, arc_set, 1.0, None)?;
+    let work = samples.len() * green.n_modes() * chosen.len();
+    if work > max_work {
+        return Ok(Vec::new());
+    }
     for s in sols.iter().skip(1) {
         let more = surface_samples(model, s, arc_set, 1.0, None)?;
         for (a, b) in samples.iter_mut().zip(more) {

@@ -35,7 +35,8 @@
 //! every 1.3 m along the track), a quarter cylinder of radius 2.0 m about the centre line at
 //! ground level closed by infinite elements on the arc (the seed: 4.25 m). Receivers beyond
 //! the arc are evaluated in the infinite-element region; receivers at y < 0 (the arc beyond
-//! 90°) are mirrored. At up to [`KIRCHHOFF_RECEIVERS`] of them the band also records the
+//! 90°) are mirrored. At up to [`KIRCHHOFF_RECEIVERS`] of them (within [`KIRCHHOFF_MAX_WORK`])
+//! the band also records the
 //! Kirchhoff–Helmholtz integral (eq. 7) over the arc with the Green function of the
 //! rigid-ended region ([`kirchhoff`]), and the report tabulates the two and their difference.
 //!
@@ -340,6 +341,9 @@ pub struct BandChecks {
     /// ([`kirchhoff`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub kirchhoff: Vec<kirchhoff::KirchhoffReceiver>,
+    /// Seconds the integral took.
+    #[serde(default)]
+    pub kirchhoff_s: f64,
 }
 
 /// The acoustic summary of one band, as `--json` gives it.
@@ -576,9 +580,14 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 
 /// Receivers the Kirchhoff–Helmholtz integral is evaluated at per band: those at least
 /// this far beyond the arc, m.
-pub const KIRCHHOFF_MARGIN: f64 = 0.25;
+pub const KIRCHHOFF_MARGIN: f64 = 0.5;
 /// At most this many of them (the first, in the scenario's order).
-pub const KIRCHHOFF_RECEIVERS: usize = 12;
+pub const KIRCHHOFF_RECEIVERS: usize = 5;
+/// Largest arc samples × modes × receivers the integral is evaluated for in a band: each
+/// term is four pairs of Hankel functions, about 30 µs (level 0, 5 receivers, ~60 k terms:
+/// 1.8 s per band on this machine), so about 12 s at the limit. Levels 0 and 1 are
+/// evaluated; the finer levels of the upper bands skip it, and the report says so.
+pub const KIRCHHOFF_MAX_WORK: usize = 400_000;
 
 /// The store stage of one band.
 pub const BAND_STAGE: &str = "acoustic_band";
@@ -1231,6 +1240,7 @@ fn run_bands(
             KIRCHHOFF_MARGIN,
             KIRCHHOFF_RECEIVERS,
         );
+        let t_kh = Instant::now();
         let kirchhoff = kirchhoff::compare(
             &lv.domain.model,
             &sols,
@@ -1240,6 +1250,7 @@ fn run_bands(
             &plain,
             &chosen,
             &totals,
+            KIRCHHOFF_MAX_WORK,
         )?;
         if let (true, Some(d)) = (o.vtu, out) {
             report::write_band_vtu(d, &b.label(), &lv.domain, &sols)?;
@@ -1264,6 +1275,7 @@ fn run_bands(
             checks: BandChecks {
                 volume_velocity_defect: Some(volume_velocity_defect),
                 kirchhoff,
+                kirchhoff_s: t_kh.elapsed().as_secs_f64(),
             },
             pressures,
             build_s,

@@ -641,6 +641,12 @@ fn kirchhoff_section(r: &FeResults) -> String {
     if chosen.is_empty() {
         return m;
     }
+    let skipped: Vec<String> = r
+        .bands
+        .iter()
+        .filter(|b| b.checks.kirchhoff.is_empty())
+        .map(|b| b.band_hz.to_string())
+        .collect();
     let db = |p: super::Phasor| 20.0 * (complex(p).norm() / 2e-5).log10();
     let _ = writeln!(
         m,
@@ -664,8 +670,12 @@ fn kirchhoff_section(r: &FeResults) -> String {
         let _ = write!(h, " {name}: IE | KH | KH − IE |");
         sep.push_str("---|---|---|");
     }
-    let _ = write!(h, " largest abs(KH − IE) of {} receivers |", chosen.len());
-    sep.push_str("---|");
+    let _ = write!(
+        h,
+        " largest abs(KH − IE) of {} receivers | KH s |",
+        chosen.len()
+    );
+    sep.push_str("---|---|");
     let _ = writeln!(m, "{h}\n{sep}");
     for b in &r.bands {
         if b.checks.kirchhoff.is_empty() {
@@ -698,7 +708,16 @@ fn kirchhoff_section(r: &FeResults) -> String {
                 railnoise_core::fmt::escape_markdown(name)
             );
         }
+        let _ = write!(row, " {:.1} |", b.checks.kirchhoff_s);
         let _ = writeln!(m, "{row}");
+    }
+    if !skipped.is_empty() {
+        let _ = writeln!(
+            m,
+            "\nNot evaluated (arc samples × modes × receivers above the chain's budget \
+             `KIRCHHOFF_MAX_WORK`): {} Hz.",
+            skipped.join(", ")
+        );
     }
     m
 }
