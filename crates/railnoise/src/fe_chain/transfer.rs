@@ -14,7 +14,7 @@
 //!    L2 norm. After it the air side's volume velocity equals the structure's to round-off
 //!    *relative to ∫|v_n| dS* (the rail and the wheel are closed bodies: their net Q is a small
 //!    residual of their flux), which [`SurfaceMap::source`] checks and each band records
-//!    ([`super::BandResult::volume_velocity_defect`]).
+//!    ([`super::BandChecks::volume_velocity_defect`]).
 //!
 //! Not a mortar projection: where the two surfaces' geometry differ (the fixture's wheel sits
 //! 1 mm lower than the structure's, its faceted rail a few mm off the profile) the local v_n
