@@ -324,6 +324,139 @@ pub fn polar_svg(path: &Path, title: &str, curves: &[PolarCurve<'_>]) -> Result<
     root.present().map_err(|e| plot_err(path, e))
 }
 
+/// One series of an [`xy_svg`] plot.
+pub struct XySeries<'a> {
+    /// Legend label.
+    pub name: &'a str,
+    /// Abscissae.
+    pub x: &'a [f64],
+    /// Ordinates (non-finite points are skipped).
+    pub y: &'a [f64],
+    /// Markers only (a reference's few stated values), else a line through markers.
+    pub markers_only: bool,
+}
+
+/// A level against a distance or height: linear axes, or a logarithmic x axis (the lateral
+/// decay) with ticks at 1, 2, 5 × 10^k.
+pub fn xy_svg(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    log_x: bool,
+    series: &[XySeries<'_>],
+) -> Result<(), String> {
+    let pts = |s: &XySeries<'_>| -> Vec<(f64, f64)> {
+        s.x.iter()
+            .zip(s.y)
+            .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_x || **x > 0.0))
+            .map(|(x, y)| (*x, *y))
+            .collect()
+    };
+    let all: Vec<(f64, f64)> = series.iter().flat_map(pts).collect();
+    let fold = |f: fn(&(f64, f64)) -> f64| {
+        all.iter()
+            .map(f)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
+    };
+    let (x0, x1) = fold(|p| p.0);
+    let (y0, y1) = fold(|p| p.1);
+    let (y0, y1) = if y0.is_finite() {
+        (
+            (y0 / 5.0).floor() * 5.0 - 5.0,
+            (y1 / 5.0).ceil() * 5.0 + 5.0,
+        )
+    } else {
+        (0.0, 100.0)
+    };
+    let (x0, x1) = if !x0.is_finite() {
+        (0.0, 1.0)
+    } else if log_x {
+        (x0 / 1.3, x1 * 1.3)
+    } else {
+        let pad = 0.05 * (x1 - x0).max(1e-9);
+        (x0 - pad, x1 + pad)
+    };
+    let root = SVGBackend::new(path, (800, 500)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
+    let mut builder = ChartBuilder::on(&root);
+    builder
+        .caption(title, ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60);
+    // the two axis kinds are different types: draw through one generic helper
+    fn draw<'a, 'b: 'a, X>(
+        path: &Path,
+        mut chart: ChartContext<
+            'a,
+            SVGBackend<'b>,
+            Cartesian2d<X, plotters::coord::types::RangedCoordf64>,
+        >,
+        x_label: &str,
+        y_label: &str,
+        series: &[XySeries<'_>],
+        pts: &dyn Fn(&XySeries<'_>) -> Vec<(f64, f64)>,
+    ) -> Result<(), String>
+    where
+        X: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
+    {
+        chart
+            .configure_mesh()
+            .light_line_style(WHITE)
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .draw()
+            .map_err(|e| plot_err(path, e))?;
+        for (i, s) in series.iter().enumerate() {
+            let colour = COLOURS[i % COLOURS.len()];
+            let p = pts(s);
+            if s.markers_only {
+                chart
+                    .draw_series(p.iter().map(|q| Cross::new(*q, 6, colour.stroke_width(2))))
+                    .map_err(|e| plot_err(path, e))?
+                    .label(s.name)
+                    .legend(move |(x, y)| Cross::new((x + 10, y), 6, colour.stroke_width(2)));
+            } else {
+                chart
+                    .draw_series(LineSeries::new(p.clone(), colour.stroke_width(2)))
+                    .map_err(|e| plot_err(path, e))?
+                    .label(s.name)
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                    });
+                chart
+                    .draw_series(p.iter().map(|q| Circle::new(*q, 3, colour.filled())))
+                    .map_err(|e| plot_err(path, e))?;
+            }
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| plot_err(path, e))
+    }
+    if log_x {
+        let ticks: Vec<f64> = (-3..=4)
+            .flat_map(|k| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(k)))
+            .filter(|t| (x0..=x1).contains(t))
+            .collect();
+        let chart = builder
+            .build_cartesian_2d((x0..x1).log_scale().with_key_points(ticks), y0..y1)
+            .map_err(|e| plot_err(path, e))?;
+        draw(path, chart, x_label, y_label, series, &pts)?;
+    } else {
+        let chart = builder
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| plot_err(path, e))?;
+        draw(path, chart, x_label, y_label, series, &pts)?;
+    }
+    root.present().map_err(|e| plot_err(path, e))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

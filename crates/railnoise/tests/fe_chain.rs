@@ -151,11 +151,19 @@ fn fe_chain_runs_end_to_end_and_an_interrupted_run_resumes_to_the_same_result() 
         "acoustic_bands.csv",
         "response.csv",
         "report.md",
+        "report.html",
         "p_100.vtu",
         "p_125.vtu",
+        "spectra.svg",
+        "vertical.svg",
+        "lateral.svg",
+        "components.svg",
+        "directivity.svg",
     ] {
         assert!(out.join(f).exists(), "{f}");
     }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("![") && report.contains("(directivity.svg)"));
     // the transfer conserves each face set's volume velocity to round-off of ∫|v_n| dS
     let csv = std::fs::read_to_string(out.join("acoustic_bands.csv")).unwrap();
     let mut lines = csv.lines();

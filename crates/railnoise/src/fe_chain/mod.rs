@@ -74,6 +74,7 @@ pub mod domain;
 pub mod kirchhoff;
 pub mod radiation;
 pub mod report;
+pub mod report_plots;
 pub mod report_track;
 pub mod track_model;
 pub mod transfer;

@@ -264,6 +264,20 @@ pub fn write_all(
     sum.track_models = track.clone();
     put("summary.json", &json_text(&sum, &p)?)?;
     let mut md = report_md(r, analytic, title);
+    // the seed's figures as plots, after the headline (before the first table section)
+    let figures = super::report_plots::write(dir, r)?;
+    if !figures.is_empty() {
+        let mut sec = String::from("## Plots\n\n");
+        for (p, caption) in &figures {
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+            sec.push_str(&format!("{caption}:\n\n![{caption}]({name})\n\n"));
+        }
+        let at = md
+            .find("## Vertical line 1 m from the centre line")
+            .unwrap_or(md.len());
+        md.insert_str(at, &sec);
+        plots.extend(figures.into_iter().map(|(p, _)| p));
+    }
     if let Some(rows) = &track {
         md.push_str(&super::report_track::markdown(rows));
     }
