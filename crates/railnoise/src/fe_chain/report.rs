@@ -510,10 +510,7 @@ fn report_md(r: &FeResults, a: Option<&RollingResults>, title: &str) -> String {
     m
 }
 
-/// The seed's lateral decay (§4.3, Fig. 12, A-weighted overall SPL at rail-top height): 81
-/// dB(A) at 7.5 m, about 69 dB(A) at 30 m; "approximately exponential" decay within 7.5 m,
-/// "nearly linear" beyond.
-pub const SEED_LATERAL_DBA: [(f64, f64); 2] = [(7.5, 81.0), (30.0, 69.0)];
+pub use super::report_plots::SEED_LATERAL_DBA;
 
 fn lateral_section(r: &FeResults, a: Option<&RollingResults>) -> String {
     let mut m = String::new();

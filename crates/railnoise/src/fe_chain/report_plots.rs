@@ -19,6 +19,11 @@ use crate::plots::{polar_svg, shares_svg, spectra_svg, xy_svg, Curve, PolarCurve
 /// minimum, 114.25 dB(A) at 0.2 m; the only two values the text gives.
 pub const SEED_VERTICAL_DBA: [(f64, f64); 2] = [(0.502, 128.05), (0.2, 114.25)];
 
+/// The seed's lateral decay (§4.3, Fig. 12, A-weighted overall SPL at rail-top height): 81
+/// dB(A) at 7.5 m, about 69 dB(A) at 30 m; "approximately exponential" decay within 7.5 m,
+/// "nearly linear" beyond.
+pub const SEED_LATERAL_DBA: [(f64, f64); 2] = [(7.5, 81.0), (30.0, 69.0)];
+
 fn plot_error(path: &Path, message: String) -> FeChainError {
     FeChainError::Io {
         file: path.display().to_string(),
@@ -110,8 +115,7 @@ pub fn write(dir: &Path, r: &FeResults) -> Result<Vec<(PathBuf, String)>, FeChai
         let p = dir.join("lateral.svg");
         let y: Vec<f64> = lateral.iter().map(|x| x.y).collect();
         let total: Vec<f64> = lateral.iter().map(|x| overall(&x.total)).collect();
-        let (sy, sl): (Vec<f64>, Vec<f64>) =
-            super::report::SEED_LATERAL_DBA.iter().copied().unzip();
+        let (sy, sl): (Vec<f64>, Vec<f64>) = SEED_LATERAL_DBA.iter().copied().unzip();
         xy_svg(
             &p,
             "Lateral line at rail-top height",
