@@ -52,10 +52,12 @@ impl StructuralMatrices {
 /// The sparse direct solver of the complex-symmetric dynamic stiffness.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum HarmonicSolver {
-    /// fem's [`SparseLblt`] (symmetric indefinite, on the real equivalent).
+    /// fem's [`SparseLblt`] (symmetric indefinite, on the real equivalent); the default: on
+    /// a 9 939-DOF wheel at 1 kHz it factorises and solves in 0.61 s against LU's 1.56 s,
+    /// agreeing to 7e-11 (`cargo bench -p railnoise-benches --bench structure -- harmonic`).
+    #[default]
     Lblt,
     /// fem's [`SparseLu`] (partial pivoting).
-    #[default]
     Lu,
 }
 
