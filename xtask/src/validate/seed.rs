@@ -4,8 +4,8 @@
 //! the FE-derived and the illustrative wheel modal sets.
 //!
 //! `cargo xtask validate --only seed` writes `seed_validation.csv`, `seed_component_shares.csv`
-//! and the report section. The near-field row comes from the analytic path: the FE chain
-//! (`railnoise run --model fe`) is not on main yet.
+//! and the report section. The near-field row comes from the analytic path: the FE chain's row
+//! (`railnoise run --model fe --radiation 2.5d` at 225 km/h, about 5 min) is not yet part of it.
 
 use super::{Comparison, Section, Table};
 use railnoise::axle_box::{
@@ -138,7 +138,7 @@ pub fn sections() -> Result<Vec<Section>, String> {
             f1(total.overall_db),
             f1(total.overall_db),
             "dB re 20 µPa".into(),
-            "ANALYTIC; rolling only (FE chain not on main)".into(),
+            "ANALYTIC; rolling only (the FE row is not yet in this table)".into(),
         ],
         vec![
             "near-field spectrum peaks".into(),
@@ -148,7 +148,7 @@ pub fn sections() -> Result<Vec<Section>, String> {
             peak_text.join("; "),
             peak_text.join("; "),
             "Hz".into(),
-            "ANALYTIC; rolling only (FE chain not on main)".into(),
+            "ANALYTIC; rolling only (the FE row is not yet in this table)".into(),
         ],
     ];
 
@@ -238,8 +238,9 @@ pub fn sections() -> Result<Vec<Section>, String> {
          measurement: the default is off by {:+.1} dB, ISO-only by {:+.1} dB.\n\n\
          **Near field.** Rolling noise only (the seed's total adds the aerodynamic part, dominant \
          below 300 Hz in its Fig. 6), analytic path (TWINS-style radiation, hemispherical \
-         spreading) at receiver V5, 1 m from the centre line at axle height; the FE chain \
-         (`railnoise run --model fe`) is not on main, so this row is **analytic**. Above 200 Hz at \
+         spreading) at receiver V5, 1 m from the centre line at axle height: this row is **analytic**; \
+         the FE chain's (`railnoise run --model fe --radiation 2.5d` at 225 km/h) is not yet in \
+         this table. Above 200 Hz at \
          225 km/h the roughness wavelengths are below 0.31 m, where the irregularity is not added.\n\n\
          **Component shares** (A-weighted sound power of one contact, seed scenario at 350 km/h, \
          100–5000 Hz) for the wheel modal sets: `fe-seed` (the default, from the FE wheel's modes, \
