@@ -153,6 +153,17 @@ pub fn shares_svg(
     shares: &[Vec<f64>],
 ) -> Result<(), String> {
     let n = labels.len();
+    // shares[component][band]: one row per name, one value per band label
+    if shares.len() != names.len() || shares.iter().any(|r| r.len() != n) {
+        return Err(format!(
+            "{}: the share table is {} rows of {:?} values, expected {} rows (one per component) \
+             of {n} (one per band)",
+            path.display(),
+            shares.len(),
+            shares.iter().map(Vec::len).collect::<Vec<_>>(),
+            names.len()
+        ));
+    }
     let root = SVGBackend::new(path, (800, 500)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
     let mut chart = ChartBuilder::on(&root)
@@ -489,5 +500,18 @@ mod tests {
         assert_eq!(hz_label(3.15), "3.15");
         assert_eq!(hz_label(12500.0), "12.5k");
         assert_eq!(hz_label(1258.925), "1.26k");
+    }
+
+    #[test]
+    fn a_share_table_of_the_wrong_shape_is_an_error_not_a_panic() {
+        let p = std::env::temp_dir().join(format!("railnoise-shares-{}.svg", std::process::id()));
+        let labels: Vec<String> = ["100", "125", "160", "200"].map(String::from).to_vec();
+        // [band][component] where [component][band] is expected
+        let wrong = vec![vec![50.0, 40.0, 10.0]; 4];
+        let e = shares_svg(&p, "t", &labels, &["rail", "wheel", "slab"], &wrong).unwrap_err();
+        assert!(e.contains("expected 3 rows") && e.contains("of 4"), "{e}");
+        let right = vec![vec![50.0; 4], vec![40.0; 4], vec![10.0; 4]];
+        shares_svg(&p, "t", &labels, &["rail", "wheel", "slab"], &right).unwrap();
+        std::fs::remove_file(&p).ok();
     }
 }

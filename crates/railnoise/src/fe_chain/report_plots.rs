@@ -31,6 +31,40 @@ fn plot_error(path: &Path, message: String) -> FeChainError {
     }
 }
 
+/// Each rolling component's share (%) of the band energy summed over every receiver, as
+/// `shares[component][band]` for rail, wheel, slab (the order `shares_svg` draws).
+pub fn component_shares(r: &FeResults) -> Vec<Vec<f64>> {
+    let n = r.bands_hz.len();
+    // e[c][i]: component c's energy in band i, summed over the receivers
+    let e: Vec<Vec<f64>> = (0..3)
+        .map(|c| {
+            (0..n)
+                .map(|i| {
+                    r.receivers
+                        .iter()
+                        .filter_map(|x| components(x)[c].1.levels_db.get(i))
+                        .map(|l| 10f64.powf(l / 10.0))
+                        .sum::<f64>()
+                })
+                .collect()
+        })
+        .collect();
+    (0..3)
+        .map(|c| {
+            (0..n)
+                .map(|i| {
+                    let t = e[0][i] + e[1][i] + e[2][i];
+                    if t > 0.0 {
+                        100.0 * e[c][i] / t
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
 fn overall(c: &LabelledSpectrum) -> f64 {
     c.overall_dba.unwrap_or(f64::NAN)
 }
@@ -144,24 +178,7 @@ pub fn write(dir: &Path, r: &FeResults) -> Result<Vec<(PathBuf, String)>, FeChai
         ));
     }
     if !r.receivers.is_empty() {
-        // each component's share of the band energy, summed over every receiver
-        let shares: Vec<Vec<f64>> = (0..r.bands_hz.len())
-            .map(|i| {
-                let e: Vec<f64> = (0..3)
-                    .map(|k| {
-                        r.receivers
-                            .iter()
-                            .filter_map(|x| components(x)[k].1.levels_db.get(i))
-                            .map(|l| 10f64.powf(l / 10.0))
-                            .sum::<f64>()
-                    })
-                    .collect();
-                let t: f64 = e.iter().sum();
-                e.iter()
-                    .map(|x| if t > 0.0 { 100.0 * x / t } else { 0.0 })
-                    .collect()
-            })
-            .collect();
+        let shares = component_shares(r);
         let labels: Vec<String> = r
             .bands_hz
             .iter()
@@ -229,16 +246,17 @@ mod tests {
             name: name.into(),
             y,
             z,
-            rail: spectrum("rail", &[base, base + 3.0, base + 1.0]),
-            wheel: spectrum("wheel", &[base - 10.0, base, base + 2.0]),
-            slab: spectrum("slab", &[base - 30.0; 3]),
-            total: spectrum("total", &[base + 0.5, base + 4.8, base + 4.6]),
+            rail: spectrum("rail", &[base, base + 3.0, base + 1.0, base]),
+            wheel: spectrum("wheel", &[base - 10.0, base, base + 2.0, base]),
+            slab: spectrum("slab", &[base - 30.0; 4]),
+            total: spectrum("total", &[base + 0.5, base + 4.8, base + 4.6, base + 3.0]),
         }
     }
 
     fn results(receivers: Vec<FeReceiver>) -> FeResults {
         FeResults {
-            bands_hz: vec![1000.0, 1250.0, 1600.0],
+            // four bands, not three: a band × component mix-up must not pass unnoticed
+            bands_hz: vec![1000.0, 1250.0, 1600.0, 2000.0],
             bands: Vec::new(),
             receivers,
             shares: super::super::Shares {
@@ -248,7 +266,7 @@ mod tests {
             },
             radius_m: 1.3,
             ie_order: 6,
-            computed_bands: 3,
+            computed_bands: 4,
             elapsed_s: 0.0,
             radiation: "3d".into(),
             reduced: Vec::new(),
@@ -319,6 +337,20 @@ mod tests {
         let l = std::fs::read_to_string(dir.join("lateral.svg")).unwrap();
         assert!(l.contains("seed") && l.contains("FE chain"));
         // only the vertical line: its two plots, plus the split, and nothing else
+        // the split per band, per component: at one receiver band 0 is rail : wheel : slab
+        // = 1 : 0.1 : 0.001 (levels base, base − 10, base − 30), band 3 rail = wheel
+        let one = results(vec![receiver("vertical-1m", "V1", 1.0, 0.0, 90.0)]);
+        let sh = component_shares(&one);
+        assert_eq!((sh.len(), sh[0].len()), (3, 4));
+        let t = 1.0 + 0.1 + 0.001;
+        assert!((sh[0][0] - 100.0 / t).abs() < 1e-9, "{sh:?}");
+        assert!((sh[1][0] - 10.0 / t).abs() < 1e-9, "{sh:?}");
+        assert!((sh[2][0] - 0.1 / t).abs() < 1e-9, "{sh:?}");
+        assert!((sh[0][3] - sh[1][3]).abs() < 1e-9, "{sh:?}");
+        for i in 0..4 {
+            let sum: f64 = (0..3).map(|c| sh[c][i]).sum();
+            assert!((sum - 100.0).abs() < 1e-9, "band {i}: {sum}");
+        }
         let only = vec![receiver("vertical-1m", "V1", 1.0, 0.0, 90.0)];
         let figures = write(&dir, &results(only)).unwrap();
         assert_eq!(figures.len(), 2, "{figures:?}");
