@@ -137,7 +137,7 @@ fn run_stages_as(a: &RunArgs, shard: Option<Shard>, quiet: bool) -> CliResult {
     let fe = scenario.model == ModelChoice::Fe;
     if fe && a.dry_run {
         if a.fe.radiation(&scenario) == railnoise::scenario::RadiationChoice::TwoPointFiveD {
-            return dry_run_reduced(&scenario, a);
+            return dry_run_reduced(&scenario, &base, a);
         }
         return dry_run_fe(&scenario, &base, a, shard);
     }
@@ -249,23 +249,34 @@ fn analytic_shard(
     ))
 }
 
-/// `--dry-run` of `--radiation 2.5d`: one line per band, the 2-D problems' sizes.
-fn dry_run_reduced(scenario: &Scenario, a: &RunArgs) -> CliResult {
-    let bands = railnoise::fe_chain::radiation::plan_reduced(scenario, &a.fe.reduced_options())?;
+/// `--dry-run` of `--radiation 2.5d`: one line per band, the 2-D problems' sizes, the key
+/// and whether OUT/store holds it.
+fn dry_run_reduced(scenario: &Scenario, base: &std::path::Path, a: &RunArgs) -> CliResult {
+    // the keys as the run computes them (with `--track` applied)
+    let mut owned = None;
+    let scenario = super::run_fe::with_track(scenario, &a.fe, &mut owned)?;
+    let bands = railnoise::fe_chain::radiation::plan_reduced(
+        scenario,
+        base,
+        Some(&a.out),
+        &a.fe.reduced_options(),
+    )?;
     if a.json {
         return super::print_json(&DryRun { stages: bands });
     }
     let mut text = String::new();
     for b in &bands {
         text.push_str(&format!(
-            "{:<14} {:>7} Hz  track ~{:>6} DOFs × {:>4} κ ({} in the quadrature)  wheel {:>6} nodes  {:.1} P2/λ  to compute\n",
+            "{:<14} {:>7} Hz  track ~{:>6} DOFs × {:>4} κ ({} in the quadrature)  wheel {:>6} nodes  {:.1} P2/λ  {}  {}\n",
             b.name,
             b.band_hz,
             b.track_dofs,
             b.n_kappa,
             b.n_kappa_quadrature,
             b.wheel_nodes,
-            b.elements_per_wavelength
+            b.elements_per_wavelength,
+            b.key.get(..12).unwrap_or(&b.key),
+            if b.cached { "cached" } else { "to compute" }
         ));
     }
     super::print_text(&text)

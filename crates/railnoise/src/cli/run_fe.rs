@@ -1,5 +1,6 @@
 //! `railnoise run --model fe`: the FE rolling-noise chain (`railnoise::fe_chain`), with a
-//! progress bar, resume from the artifact store (`OUT/store`, stage `acoustic_band`), shards
+//! progress bar, resume from the artifact store (`OUT/store`, stage `acoustic_band`, or
+//! `reduced_band` with `--radiation 2.5d`), shards
 //! (`--shard`), and the analytic path beside it in the report.
 
 use std::path::{Path, PathBuf};
@@ -113,7 +114,7 @@ fn show(bar: &indicatif::ProgressBar, p: FeProgress<'_>) {
 }
 
 /// The scenario with `--track` applied (validated when it changes anything).
-fn with_track<'a>(
+pub(super) fn with_track<'a>(
     scenario: &'a Scenario,
     a: &FeArgs,
     owned: &'a mut Option<Scenario>,
@@ -195,9 +196,14 @@ pub fn run(
             run_fe(&rolling_s, base, Some(out), &a.options(), &progress)?
         }
         railnoise::scenario::RadiationChoice::TwoPointFiveD => {
-            // the 3-D path creates OUT with its store; this one writes only the tables
             std::fs::create_dir_all(out)?;
-            super::run_radiation::run_reduced(&rolling_s, base, &a.reduced_options(), &progress)?
+            super::run_radiation::run_reduced(
+                &rolling_s,
+                base,
+                out,
+                &a.reduced_options(),
+                &progress,
+            )?
         }
         other => return Err(format!("radiation model {other:?} is not supported by run").into()),
     };

@@ -7,14 +7,16 @@ use railnoise::fe_chain::radiation::{run_reduced as run, ReducedOptions};
 use railnoise::fe_chain::{FeChainError, FeProgress, FeResults};
 use railnoise::Scenario;
 
-/// The reduced-radiation run with options `o`.
+/// The reduced-radiation run with options `o` into `out` (its bands in `out/store`, stage
+/// `reduced_band`: a rerun resumes).
 pub fn run_reduced(
     scenario: &Scenario,
     base: &Path,
+    out: &Path,
     o: &ReducedOptions,
     progress: &dyn Fn(FeProgress<'_>),
 ) -> Result<FeResults, FeChainError> {
-    run(scenario, base, o, progress)
+    run(scenario, base, Some(out), o, progress)
 }
 
 /// `--compare-3d`: the 3-D path on the same scenario into `<out>/3d/`, and the comparison

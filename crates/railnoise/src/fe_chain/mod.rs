@@ -581,6 +581,9 @@ pub const KIRCHHOFF_MAX_WORK: usize = 400_000;
 
 /// The store stage of one band.
 pub const BAND_STAGE: &str = "acoustic_band";
+/// The store stage of one band of the reduced (2.5D + axisymmetric) radiation
+/// ([`radiation::run_reduced`]).
+pub const REDUCED_BAND_STAGE: &str = "reduced_band";
 
 fn peak_memory_mb() -> f64 {
     std::fs::read_to_string("/proc/self/status")
@@ -797,6 +800,23 @@ struct BandInputs<'a> {
     structure_h: (Option<f64>, Option<f64>),
 }
 
+/// The scenario as a rolling band's key reads it (stage `stage`, for the error): without
+/// `title` and `bands` (a band does not read the other bands) and `aero` (the rolling bands
+/// do not read the aero stage's settings).
+fn band_key_scenario(s: &Scenario, stage: &str) -> Result<serde_json::Value, FeChainError> {
+    let mut scenario = serde_json::to_value(s).map_err(|e| StoreError::Serialize {
+        stage: stage.into(),
+        what: "inputs",
+        source: e.into(),
+    })?;
+    if let Some(m) = scenario.as_object_mut() {
+        m.remove("title");
+        m.remove("bands");
+        m.remove("aero");
+    }
+    Ok(scenario)
+}
+
 /// The `acoustic_band` keys of every band.
 fn band_keys(
     s: &Scenario,
@@ -806,17 +826,7 @@ fn band_keys(
     levels: &[usize],
     r_ms: &[f64],
 ) -> Result<Vec<StageKey>, FeChainError> {
-    let mut scenario = serde_json::to_value(s).map_err(|e| StoreError::Serialize {
-        stage: BAND_STAGE.into(),
-        what: "inputs",
-        source: e.into(),
-    })?;
-    if let Some(m) = scenario.as_object_mut() {
-        m.remove("title");
-        m.remove("bands");
-        // the rolling bands do not read the aero stage's settings
-        m.remove("aero");
-    }
+    let scenario = band_key_scenario(s, BAND_STAGE)?;
     let mesh = content_hash(mesh0)?;
     let air = match o.air {
         AirSource::Fixture { .. } => "fixture",
@@ -857,16 +867,47 @@ fn band_store(
 }
 
 /// The stored bands (`None`: absent, or corrupted and moved aside with a warning).
-fn load_bands(
+fn load_bands<T: serde::de::DeserializeOwned>(
     store: Option<&ArtifactStore>,
     keys: &[StageKey],
-) -> Result<Vec<Option<BandResult>>, FeChainError> {
+) -> Result<Vec<Option<T>>, FeChainError> {
     keys.iter()
         .map(|k| match store {
-            Some(st) => Ok(st.get::<BandResult>(k)?),
+            Some(st) => Ok(st.get::<T>(k)?),
             None => Ok(None),
         })
         .collect()
+}
+
+/// The store of `out` for a dry run: opened only if it exists (a dry run creates nothing),
+/// with a shared lock (it reads).
+fn existing_store(out: Option<&Path>) -> Result<Option<ArtifactStore>, FeChainError> {
+    Ok(match out.map(|d| d.join("store")) {
+        Some(d) if d.is_dir() => Some(ArtifactStore::open_shared(&d)?),
+        _ => None,
+    })
+}
+
+/// `RAILNOISE_FE_STOP_AFTER`: stop after this many computed bands (tests of the resume).
+fn stop_after() -> Option<usize> {
+    std::env::var("RAILNOISE_FE_STOP_AFTER")
+        .ok()
+        .and_then(|v| v.parse().ok())
+}
+
+/// Before computing band `b` (`computed` bands computed so far in this run): stop with
+/// [`FeChainError::Stopped`] at `RAILNOISE_FE_STOP_AFTER`, or with
+/// [`FeChainError::Interrupted`] after SIGINT/SIGTERM (the bands before are stored).
+fn before_band(
+    b: &railnoise_core::Band,
+    computed: usize,
+    stop_after: Option<usize>,
+) -> Result<(), FeChainError> {
+    if stop_after.is_some_and(|n| computed >= n) {
+        return Err(FeChainError::Stopped { bands: computed });
+    }
+    crate::interrupt::check(|| format!("before the {} Hz band ({computed} computed)", b.label()))?;
+    Ok(())
 }
 
 /// The owner shard of each band: greedy LPT on the expected cost of its level's DOFs.
@@ -972,10 +1013,7 @@ pub fn plan_fe(
     shards: usize,
 ) -> Result<Vec<FeBandStatus>, FeChainError> {
     let p = plan_bands(s, base_dir, out, o)?;
-    let store = match out.map(|d| d.join("store")) {
-        Some(d) if d.is_dir() => Some(ArtifactStore::open_shared(&d)?),
-        _ => None,
-    };
+    let store = existing_store(out)?;
     let owners = band_owners(&p.levels, &p.est, shards);
     let cost = |l: usize| shard::band_cost(p.est.get(l).copied().unwrap_or(0));
     let cheapest = p
@@ -1092,16 +1130,14 @@ fn run_bands(
     let c = s.air.speed_of_sound;
     let ie_order = s.acoustic_domain.infinite_element_order as usize;
     let store = band_store(out, shard)?;
-    let mut results = load_bands(store.as_ref(), &keys)?;
+    let mut results: Vec<Option<BandResult>> = load_bands(store.as_ref(), &keys)?;
     let owners = band_owners(&levels, &est, shard.map_or(1, Shard::count));
     let mine = |i: usize| shard.is_none_or(|sh| sh.owns(&owners, i));
     let cached_before: Vec<bool> = results.iter().map(Option::is_some).collect();
     let to_compute = (0..bands.len())
         .filter(|&i| results[i].is_none() && mine(i))
         .count();
-    let stop_after: Option<usize> = std::env::var("RAILNOISE_FE_STOP_AFTER")
-        .ok()
-        .and_then(|v| v.parse().ok());
+    let stop_after = stop_after();
 
     let mut structures: Option<Structures> = None;
     let mut level: Option<Level> = None;
@@ -1116,12 +1152,7 @@ fn run_bands(
             });
             continue;
         }
-        if stop_after.is_some_and(|n| computed >= n) {
-            return Err(FeChainError::Stopped { bands: computed });
-        }
-        crate::interrupt::check(|| {
-            format!("before the {} Hz band ({computed} computed)", b.label())
-        })?;
+        before_band(&b, computed, stop_after)?;
         let f = b.centre_hz;
         let omega = 2.0 * std::f64::consts::PI * f;
         if structures.is_none() {

@@ -60,17 +60,21 @@
 use std::path::Path;
 use std::time::Instant;
 
-use railnoise_core::{c64, Receiver};
+use railnoise_core::{c64, Band, BandSet, Receiver};
+use railnoise_mesh::TrackSpec;
+use railnoise_structure::SeedStructure;
 use serde::{Deserialize, Serialize};
 
 use super::{
     accuracy, assemble, peak_memory_mb, phasor, BandResult, FeChainError, FeProgress, FeResults,
+    CHAIN_VERSION, REDUCED_BAND_STAGE,
 };
 use crate::pipeline::{effective_roughness_bands, PipelineError};
 use crate::radiation_2p5d::{
     seed_track_spec, track_pressure_from, Radiation2p5dError, TrackRadiationOptions,
 };
 use crate::radiation_axisym::{wheel_pressure_from, WheelRadiationOptions};
+use crate::store::StageKey;
 use crate::structures::{seed_track, seed_wheel, TrackFoundation};
 use crate::Scenario;
 
@@ -99,7 +103,7 @@ pub struct ReducedBand {
 }
 
 /// Options of the reduced (2.5D + axisymmetric) radiation.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct ReducedOptions {
     /// The track's 2.5D model.
     pub track: TrackRadiationOptions,
@@ -119,11 +123,91 @@ impl From<Radiation2p5dError> for FeChainError {
     }
 }
 
+/// One stored band of [`run_reduced`] (stage [`REDUCED_BAND_STAGE`]): its row of the
+/// tables and what the reduced models did.
+type StoredBand = (BandResult, ReducedBand);
+
+/// Everything one reduced band's result depends on (its [`StageKey`]'s inputs).
+#[derive(Serialize)]
+struct ReducedBandInputs<'a> {
+    /// The scenario without `title`, `bands` and `aero` (as the 3-D path's bands).
+    scenario: &'a serde_json::Value,
+    /// Nominal, exact centre, lower and upper edge, Hz.
+    band_hz: [f64; 4],
+    /// Mean-square effective roughness of the band, m² (the roughness files' content).
+    mean_square_roughness: f64,
+    /// The track's and the wheel's options and the FE element sizes.
+    options: &'a ReducedOptions,
+}
+
+/// The bands of `s`, their mean-square effective roughness and their
+/// [`REDUCED_BAND_STAGE`] keys (nothing heavy: the roughness spectrum).
+fn reduced_keys(
+    s: &Scenario,
+    base_dir: &Path,
+    o: &ReducedOptions,
+) -> Result<(BandSet, Vec<f64>, Vec<StageKey>), FeChainError> {
+    let bands = s.bands.band_set().map_err(PipelineError::from)?;
+    let rf = effective_roughness_bands(s, base_dir, s.operation.speed_m_per_s(), &bands)?;
+    let r_ms = rf.spectrum.energies();
+    let scenario = super::band_key_scenario(s, REDUCED_BAND_STAGE)?;
+    let keys = bands
+        .iter()
+        .zip(&r_ms)
+        .map(|(b, &ms)| {
+            let inputs = ReducedBandInputs {
+                scenario: &scenario,
+                band_hz: [b.nominal_hz, b.centre_hz, b.lower_hz, b.upper_hz],
+                mean_square_roughness: ms,
+                options: o,
+            };
+            Ok(StageKey::new(
+                REDUCED_BAND_STAGE,
+                CHAIN_VERSION,
+                &inputs,
+                &[],
+            )?)
+        })
+        .collect::<Result<Vec<_>, FeChainError>>()?;
+    Ok((bands, r_ms, keys))
+}
+
+/// The FE wheel and track of a reduced run with their Krylov models.
+struct Structures {
+    wheel: SeedStructure,
+    track: SeedStructure,
+    /// Seconds of the two Krylov models (booked to the first computed band's
+    /// `structure_s`).
+    setup_s: f64,
+}
+
+impl Structures {
+    fn build(s: &Scenario, o: &ReducedOptions) -> Result<Structures, FeChainError> {
+        let wheel = seed_wheel(s, o.structure_h.0)?;
+        let track = seed_track(s, o.structure_h.1, TrackFoundation::Slab)?;
+        // the two Krylov models (most of the structure's cost: one factorisation and the
+        // Arnoldi solves each, largely sequential) are built side by side on the two cores
+        let t_setup = Instant::now();
+        let (wk, tk) = rayon::join(|| wheel.krylov_model(), || track.krylov_model());
+        wk?;
+        tk?;
+        Ok(Structures {
+            wheel,
+            track,
+            setup_s: t_setup.elapsed().as_secs_f64(),
+        })
+    }
+}
+
 /// Run the FE chain with the reduced radiation on scenario `s` (`base_dir` resolves
-/// relative roughness files).
+/// relative roughness files). With `out`, every finished band goes into `out/store`
+/// (stage [`REDUCED_BAND_STAGE`]) at once, and a rerun loads the stored bands and computes
+/// only the missing ones (the FE wheel and track only if one is missing); see the module
+/// documentation.
 pub fn run_reduced(
     s: &Scenario,
     base_dir: &Path,
+    out: Option<&Path>,
     o: &ReducedOptions,
     progress: &dyn Fn(FeProgress<'_>),
 ) -> Result<FeResults, FeChainError> {
@@ -137,145 +221,63 @@ pub fn run_reduced(
             allowed: "fe-8-span (the periodic track is not yet a 2.5D source)".into(),
         });
     }
-    let bands = s.bands.band_set().map_err(PipelineError::from)?;
-    let c = s.air.speed_of_sound;
-    let epw = o.track.elements_per_wavelength;
+    let (bands, r_ms, keys) = reduced_keys(s, base_dir, o)?;
     let receivers: Vec<(String, Receiver)> = s.named_receivers();
     let points: Vec<[f64; 3]> = receivers.iter().map(|(_, r)| r.position()).collect();
-    let rf = effective_roughness_bands(s, base_dir, s.operation.speed_m_per_s(), &bands)?;
-    let r_ms = rf.spectrum.energies();
-    progress(FeProgress {
-        done: 0,
-        total: bands.len(),
-        to_compute: bands.len(),
-        message: "FE wheel and track",
-    });
-    let wheel = seed_wheel(s, o.structure_h.0)?;
-    let track = seed_track(s, o.structure_h.1, TrackFoundation::Slab)?;
     let spec = seed_track_spec(s);
-    // the two Krylov models (most of the structure's cost: one factorisation and the Arnoldi
-    // solves each, largely sequential) are built side by side on the two cores
-    // (their time is booked to the first band's `structure_s`, where the lazy build was)
-    let t_setup = Instant::now();
-    let (wk, tk) = rayon::join(|| wheel.krylov_model(), || track.krylov_model());
-    wk?;
-    tk?;
-    let mut setup_s = t_setup.elapsed().as_secs_f64();
-    let mut rows = Vec::with_capacity(bands.len());
-    let mut reduced = Vec::with_capacity(bands.len());
+    let store = super::band_store(out, None)?;
+    let mut stored: Vec<Option<StoredBand>> = super::load_bands(store.as_ref(), &keys)?;
+    let to_compute = stored.iter().filter(|b| b.is_none()).count();
+    let stop_after = super::stop_after();
+    // built on the first band to compute (never, if every band is stored)
+    let mut structures: Option<Structures> = None;
+    let mut computed = 0usize;
     for (i, b) in bands.iter().enumerate() {
-        let f = b.centre_hz;
+        if stored[i].is_some() {
+            progress(FeProgress {
+                done: i + 1,
+                total: bands.len(),
+                to_compute: to_compute - computed,
+                message: "loaded",
+            });
+            continue;
+        }
+        super::before_band(&b, computed, stop_after)?;
+        let st = match &mut structures {
+            Some(st) => st,
+            None => {
+                progress(FeProgress {
+                    done: i,
+                    total: bands.len(),
+                    to_compute: to_compute - computed,
+                    message: "FE wheel and track",
+                });
+                structures.insert(Structures::build(s, o)?)
+            }
+        };
         progress(FeProgress {
             done: i,
             total: bands.len(),
-            to_compute: bands.len() - i,
+            to_compute: to_compute - computed,
             message: "solving",
         });
-        let t0 = Instant::now();
-        // one solve per structure: the receptance and the displacement per newton
-        let (aw, mut uw) = wheel.unit_response(f)?;
-        let (ar, mut ut) = track.unit_response(f)?;
-        let force =
-            r_ms[i].sqrt() * railnoise_rolling::contact_force(aw, ar, s.contact.receptance).norm();
-        uw.iter_mut().for_each(|u| *u *= force);
-        ut.iter_mut().for_each(|u| *u *= -force);
-        let ms = |st: &railnoise_structure::SeedStructure, set: &str, u: &[c64]| {
-            super::surface_mean_square_velocity(st, set, f, u)
-        };
-        let mean_square_velocity = [
-            ms(&wheel, "wheel_surface", &uw)?,
-            ms(&track, "rail_surface", &ut)?,
-            ms(&track, "track_surface", &ut)?,
-        ];
-        let structure_s = t0.elapsed().as_secs_f64() + std::mem::take(&mut setup_s);
-        // the section's element size at the band's upper edge
-        let to = TrackRadiationOptions {
-            elements_per_wavelength: epw * b.upper_hz / f,
-            ..o.track.clone()
-        };
-        let wo = WheelRadiationOptions {
-            elements_per_wavelength: epw * b.upper_hz / f,
-            ..o.wheel.clone()
-        };
-        let tr = track_pressure_from(&track, &spec, f, &ut, &points, &to)?;
-        let wr = wheel_pressure_from(&wheel, &spec, f, &uw, &points, &wo)?;
-        let comp = |name: &str| {
-            tr.components
-                .iter()
-                .find(|(n, _)| n == name)
-                .map(|(_, p)| p.clone())
-                .unwrap_or_else(|| vec![c64::new(0.0, 0.0); points.len()])
-        };
-        let (pr, ps) = (comp("rail"), comp("slab"));
-        let drop = |name: &str| {
-            tr.components
-                .iter()
-                .position(|(n, _)| n == name)
-                .and_then(|k| tr.dropped_fraction.get(k))
-                .map_or(f64::NAN, |d| 1.0 - d)
-        };
-        let pressures = (0..points.len())
-            .map(|j| [phasor(pr[j]), phasor(wr.pressures[j]), phasor(ps[j])])
-            .collect();
-        // the coarser of the two meshes sets the band's resolution
-        let h = tr
-            .element_size
-            .max((c / f / wo.elements_per_wavelength).min(wo.radius / 6.0));
-        let achieved = c / (b.upper_hz * h);
-        let expected = accuracy::expected_rel_error(achieved);
-        rows.push(BandResult {
-            key: String::new(),
-            band_hz: b.nominal_hz,
-            frequency_hz: f,
-            level: 0,
-            dofs: tr.ndof + wr.ndof,
-            elements_per_wavelength: achieved,
-            elements_per_wavelength_near: achieved,
-            expected_rel_error: expected,
-            resolved: expected <= accuracy::RESOLVED_ERROR,
-            wheel_receptance: phasor(aw),
-            rail_receptance: phasor(ar),
-            track_models: None,
-            force_rms: force,
-            mean_square_velocity,
-            transfer_ratio: [drop("rail"), 1.0 - wr.dropped_fraction, drop("slab")],
-            checks: super::BandChecks::default(),
-            pressures,
-            build_s: 0.0,
-            factorise_s: tr.solve_s + wr.solve_s,
-            solve_s: 0.0,
-            structure_s,
-            peak_memory_mb: peak_memory_mb(),
+        let (mut row, red) = solve_band(s, st, &spec, &b, r_ms[i], &points, o)?;
+        row.key = keys[i].hash().to_string();
+        row.structure_s += std::mem::take(&mut st.setup_s);
+        let band = (row, red);
+        if let Some(store) = &store {
+            store.put(&keys[i], &band)?;
+        }
+        stored[i] = Some(band);
+        computed += 1;
+        progress(FeProgress {
+            done: i + 1,
+            total: bands.len(),
+            to_compute: to_compute - computed,
+            message: "solved",
         });
-        reduced.push(ReducedBand {
-            band_hz: b.nominal_hz,
-            track_dofs: tr.ndof,
-            n_kappa: tr.n_kappa,
-            n_kappa_quadrature: tr.n_kappa_quadrature,
-            wheel_dofs: wr.ndof,
-            n_orders: wr.n_orders,
-            wheel_energy_left_out: wr.energy_left_out,
-            track_s: tr.solve_s,
-            wheel_s: wr.solve_s,
-        });
-        tracing::info!(
-            "2.5D band {} Hz: track {} DOFs × {} κ in {:.1} s, wheel {} DOFs × {} n in {:.1} s",
-            b.nominal_hz,
-            tr.ndof,
-            tr.n_kappa,
-            tr.solve_s,
-            wr.ndof,
-            wr.n_orders,
-            wr.solve_s
-        );
     }
-    progress(FeProgress {
-        done: bands.len(),
-        total: bands.len(),
-        to_compute: 0,
-        message: "solved",
-    });
-    let n = bands.len();
+    let (rows, reduced): (Vec<BandResult>, Vec<ReducedBand>) = stored.into_iter().flatten().unzip();
     let mut r = assemble(
         s,
         &bands,
@@ -283,12 +285,126 @@ pub fn run_reduced(
         rows,
         o.track.radius,
         o.track.ie_order,
-        n,
+        computed,
         start,
     )?;
     r.reduced = reduced;
     r.radiation = "2.5d".into();
     Ok(r)
+}
+
+/// One band of [`run_reduced`]: the structure's response, the contact force and both
+/// reduced radiation models (`key` empty: the caller's).
+fn solve_band(
+    s: &Scenario,
+    st: &Structures,
+    spec: &TrackSpec,
+    b: &Band,
+    r_ms: f64,
+    points: &[[f64; 3]],
+    o: &ReducedOptions,
+) -> Result<StoredBand, FeChainError> {
+    let (wheel, track) = (&st.wheel, &st.track);
+    let c = s.air.speed_of_sound;
+    let epw = o.track.elements_per_wavelength;
+    let f = b.centre_hz;
+    let t0 = Instant::now();
+    // one solve per structure: the receptance and the displacement per newton
+    let (aw, mut uw) = wheel.unit_response(f)?;
+    let (ar, mut ut) = track.unit_response(f)?;
+    let force = r_ms.sqrt() * railnoise_rolling::contact_force(aw, ar, s.contact.receptance).norm();
+    uw.iter_mut().for_each(|u| *u *= force);
+    ut.iter_mut().for_each(|u| *u *= -force);
+    let ms = |st: &SeedStructure, set: &str, u: &[c64]| {
+        super::surface_mean_square_velocity(st, set, f, u)
+    };
+    let mean_square_velocity = [
+        ms(wheel, "wheel_surface", &uw)?,
+        ms(track, "rail_surface", &ut)?,
+        ms(track, "track_surface", &ut)?,
+    ];
+    let structure_s = t0.elapsed().as_secs_f64();
+    // the section's element size at the band's upper edge
+    let to = TrackRadiationOptions {
+        elements_per_wavelength: epw * b.upper_hz / f,
+        ..o.track.clone()
+    };
+    let wo = WheelRadiationOptions {
+        elements_per_wavelength: epw * b.upper_hz / f,
+        ..o.wheel.clone()
+    };
+    let tr = track_pressure_from(track, spec, f, &ut, points, &to)?;
+    let wr = wheel_pressure_from(wheel, spec, f, &uw, points, &wo)?;
+    let comp = |name: &str| {
+        tr.components
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, p)| p.clone())
+            .unwrap_or_else(|| vec![c64::new(0.0, 0.0); points.len()])
+    };
+    let (pr, ps) = (comp("rail"), comp("slab"));
+    let drop = |name: &str| {
+        tr.components
+            .iter()
+            .position(|(n, _)| n == name)
+            .and_then(|k| tr.dropped_fraction.get(k))
+            .map_or(f64::NAN, |d| 1.0 - d)
+    };
+    let pressures = (0..points.len())
+        .map(|j| [phasor(pr[j]), phasor(wr.pressures[j]), phasor(ps[j])])
+        .collect();
+    // the coarser of the two meshes sets the band's resolution
+    let h = tr
+        .element_size
+        .max((c / f / wo.elements_per_wavelength).min(wo.radius / 6.0));
+    let achieved = c / (b.upper_hz * h);
+    let expected = accuracy::expected_rel_error(achieved);
+    let row = BandResult {
+        key: String::new(),
+        band_hz: b.nominal_hz,
+        frequency_hz: f,
+        level: 0,
+        dofs: tr.ndof + wr.ndof,
+        elements_per_wavelength: achieved,
+        elements_per_wavelength_near: achieved,
+        expected_rel_error: expected,
+        resolved: expected <= accuracy::RESOLVED_ERROR,
+        wheel_receptance: phasor(aw),
+        rail_receptance: phasor(ar),
+        track_models: None,
+        force_rms: force,
+        mean_square_velocity,
+        transfer_ratio: [drop("rail"), 1.0 - wr.dropped_fraction, drop("slab")],
+        checks: super::BandChecks::default(),
+        pressures,
+        build_s: 0.0,
+        factorise_s: tr.solve_s + wr.solve_s,
+        solve_s: 0.0,
+        structure_s,
+        peak_memory_mb: peak_memory_mb(),
+    };
+    let reduced = ReducedBand {
+        band_hz: b.nominal_hz,
+        track_dofs: tr.ndof,
+        n_kappa: tr.n_kappa,
+        n_kappa_quadrature: tr.n_kappa_quadrature,
+        wheel_dofs: wr.ndof,
+        n_orders: wr.n_orders,
+        wheel_energy_left_out: wr.energy_left_out,
+        track_s: tr.solve_s,
+        wheel_s: wr.solve_s,
+    };
+    tracing::info!(
+        "2.5D band {} Hz: track {} DOFs × {} κ in {:.1} s, wheel {} DOFs × {} n in {:.1} s",
+        b.nominal_hz,
+        tr.ndof,
+        tr.n_kappa,
+        tr.solve_s,
+        wr.ndof,
+        wr.n_orders,
+        wr.solve_s
+    );
+    Ok((row, reduced))
 }
 
 /// One band of a `--radiation 2.5d` run as `--dry-run` lists it (the sizes are known before
@@ -298,6 +414,10 @@ pub fn run_reduced(
 pub struct ReducedBandPlan {
     /// The stage, `reduced_band`.
     pub name: String,
+    /// The key's hash (64 hex digits).
+    pub key: String,
+    /// Whether the run's store holds it (a rerun loads it instead of computing it).
+    pub cached: bool,
     /// Nominal centre, Hz.
     pub band_hz: f64,
     /// Unknowns of the 2-D track section.
@@ -312,13 +432,18 @@ pub struct ReducedBandPlan {
     pub elements_per_wavelength: f64,
 }
 
-/// What [`run_reduced`] would solve per band of `s` (meshes only: no structure, no solve).
+/// What [`run_reduced`] on `s` into `out` would solve per band (meshes only: no structure,
+/// no solve), each band's key and whether `out/store` holds it (opened only if it exists,
+/// with a shared lock: a dry run writes nothing).
 pub fn plan_reduced(
     s: &Scenario,
+    base_dir: &Path,
+    out: Option<&Path>,
     o: &ReducedOptions,
 ) -> Result<Vec<ReducedBandPlan>, FeChainError> {
     s.validate().map_err(PipelineError::from)?;
-    let bands = s.bands.band_set().map_err(PipelineError::from)?;
+    let (bands, _, keys) = reduced_keys(s, base_dir, o)?;
+    let store = super::existing_store(out)?;
     let c = s.air.speed_of_sound;
     let spec = seed_track_spec(s);
     let points: Vec<[f64; 3]> = s
@@ -326,8 +451,8 @@ pub fn plan_reduced(
         .iter()
         .flat_map(|set| set.receivers.iter().map(|r| r.position()))
         .collect();
-    let mut out = Vec::with_capacity(bands.len());
-    for b in bands.iter() {
+    let mut plan = Vec::with_capacity(bands.len());
+    for (b, k) in bands.iter().zip(&keys) {
         let f = b.centre_hz;
         let epw = o.track.elements_per_wavelength * b.upper_hz / f;
         let to = TrackRadiationOptions {
@@ -336,14 +461,16 @@ pub fn plan_reduced(
         };
         let (track_dofs, n_kappa, n_kappa_quadrature, h) =
             crate::radiation_2p5d::track_band_plan(&spec, f, &points, &to)?;
-        let k = 2.0 * std::f64::consts::PI * f / c;
-        let hw = (2.0 * std::f64::consts::PI / k / epw).min(o.wheel.radius / 6.0);
+        let k_air = 2.0 * std::f64::consts::PI * f / c;
+        let hw = (2.0 * std::f64::consts::PI / k_air / epw).min(o.wheel.radius / 6.0);
         let wheel_nodes =
             crate::radiation_axisym::wheel_meridian(o.wheel.radius, hw, o.wheel.h_wheel)
                 .map_err(Radiation2p5dError::from)?
                 .n_nodes();
-        out.push(ReducedBandPlan {
-            name: "reduced_band".into(),
+        plan.push(ReducedBandPlan {
+            name: REDUCED_BAND_STAGE.into(),
+            key: k.hash().to_string(),
+            cached: store.as_ref().is_some_and(|st| st.contains(k)),
             band_hz: b.nominal_hz,
             track_dofs,
             n_kappa,
@@ -352,7 +479,7 @@ pub fn plan_reduced(
             elements_per_wavelength: c / (b.upper_hz * h.max(hw)),
         });
     }
-    Ok(out)
+    Ok(plan)
 }
 
 /// The report's description of the reduced radiation and its per-band cost (the section
