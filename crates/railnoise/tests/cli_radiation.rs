@@ -96,3 +96,276 @@ fn dry_run_lists_the_reduced_bands() {
         "{text}"
     );
 }
+
+/// A folder removed at the end of the test.
+struct TempDir(std::path::PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> TempDir {
+        let p = std::env::temp_dir().join(format!("railnoise-2p5d-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).expect("temp dir");
+        TempDir(p)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// The 2.5D run of the resume test: coarse FE wheel and rail (as the 3-D resume test).
+const REDUCED_ARGS: [&str; 9] = [
+    "run",
+    "--model",
+    "fe",
+    "--radiation",
+    "2.5d",
+    "--wheel-h",
+    "0.08",
+    "--rail-h",
+    "0.2",
+];
+
+/// `scenario` with two low bands on a 2-span track (the FE track's Krylov model is most of
+/// a run's time in the dev profile: 8 spans ≈ 27 s, 2 spans ≈ 10 s a run).
+fn tiny_reduced(
+    dir: &std::path::Path,
+    name: &str,
+    edit: impl FnOnce(&mut railnoise::Scenario),
+) -> std::path::PathBuf {
+    let mut s = railnoise::Scenario::seed();
+    s.bands.from_hz = 100.0;
+    s.bands.to_hz = 125.0;
+    s.slab_track.spans = 2;
+    edit(&mut s);
+    let p = dir.join(format!("{name}.toml"));
+    std::fs::write(&p, toml::to_string(&s).expect("toml")).expect("write");
+    p
+}
+
+/// `run … --json` into `out` (stopped after `stop_after` computed bands).
+fn run_reduced(
+    scenario: &std::path::Path,
+    out: &std::path::Path,
+    stop_after: Option<usize>,
+) -> std::process::Output {
+    let mut c = railnoise();
+    c.args(REDUCED_ARGS)
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .arg("--json");
+    match stop_after {
+        Some(n) => c.env("RAILNOISE_FE_STOP_AFTER", n.to_string()),
+        None => c.env_remove("RAILNOISE_FE_STOP_AFTER"),
+    };
+    c.output().expect("runs")
+}
+
+/// `run … --dry-run --json`: the `reduced_band`s.
+fn planned_reduced(scenario: &std::path::Path, out: &std::path::Path) -> Vec<serde_json::Value> {
+    let o = railnoise()
+        .args(REDUCED_ARGS)
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .args(["--dry-run", "--json"])
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    j["stages"].as_array().expect("stages").clone()
+}
+
+fn reduced_artifact(out: &std::path::Path, band: &serde_json::Value) -> std::path::PathBuf {
+    out.join("store/reduced_band")
+        .join(format!("{}.art", band["key"].as_str().expect("key")))
+}
+
+/// `summary.json` of a successful run's stdout.
+fn summary(o: &std::process::Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).expect("json")
+}
+
+/// `results.json` without what a run's clock and memory decide (elapsed, the per-band
+/// seconds and peak memory) and the count of bands computed in it: the numbers.
+fn results_numbers(out: &std::path::Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(out.join("results.json")).expect("results.json");
+    let mut v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let m = v.as_object_mut().expect("object");
+    m.remove("elapsed_s");
+    m.remove("computed_bands");
+    for b in m["bands"].as_array_mut().expect("bands") {
+        for k in [
+            "build_s",
+            "factorise_s",
+            "solve_s",
+            "structure_s",
+            "peak_memory_mb",
+        ] {
+            b.as_object_mut().expect("band").remove(k);
+        }
+    }
+    for b in m["reduced"].as_array_mut().expect("reduced") {
+        for k in ["track_s", "wheel_s"] {
+            b.as_object_mut().expect("band").remove(k);
+        }
+    }
+    v
+}
+
+/// `run --model fe --radiation 2.5d` keeps each finished band in OUT/store (stage
+/// `reduced_band`): a stopped run resumes to the bytes of an uninterrupted one, a rerun
+/// computes nothing (and builds no FE structure), a field the bands read changes every key
+/// and those they do not read (the title, the 3-D air domain's) none, and a corrupted
+/// artifact is recomputed with a warning. Four runs build the structures: 44 s in the dev
+/// profile on this 2-core machine.
+#[test]
+fn reduced_run_stores_its_bands_and_resumes_to_the_same_result() {
+    let dir = TempDir::new("resume");
+    let scenario = tiny_reduced(&dir.0, "tiny", |_| {});
+    let out = dir.0.join("run");
+    // stopped after the first band
+    let o = run_reduced(&scenario, &out, Some(1));
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("stopped after 1 bands"), "{e}");
+    let plan = planned_reduced(&scenario, &out);
+    assert_eq!(plan.len(), 2);
+    assert_eq!(plan[0]["name"], "reduced_band");
+    assert_eq!(
+        plan[0]["key"].as_str().map(str::len),
+        Some(64),
+        "{}",
+        plan[0]
+    );
+    assert_eq!(plan[0]["cached"], true);
+    assert_eq!(plan[1]["cached"], false);
+    assert!(reduced_artifact(&out, &plan[0]).exists());
+    assert!(!reduced_artifact(&out, &plan[1]).exists());
+    let first = std::fs::read(reduced_artifact(&out, &plan[0])).expect("artifact");
+    let text = railnoise()
+        .args(REDUCED_ARGS)
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&out)
+        .arg("--dry-run")
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&text.stdout);
+    let short = plan[0]["key"]
+        .as_str()
+        .and_then(|k| k.get(..12))
+        .expect("key");
+    assert!(
+        text.contains(short) && text.contains("cached") && text.contains("to compute"),
+        "{text}"
+    );
+
+    // the resume computes the second band only
+    let j = summary(&run_reduced(&scenario, &out, None));
+    assert_eq!(j["computed_bands"], 1, "{j}");
+    assert_eq!(
+        std::fs::read(reduced_artifact(&out, &plan[0])).expect("artifact"),
+        first
+    );
+    assert!(planned_reduced(&scenario, &out)
+        .iter()
+        .all(|b| b["cached"] == true));
+    let csv = std::fs::read(out.join("receivers.csv")).expect("receivers.csv");
+    let numbers = results_numbers(&out);
+    let full = std::fs::read_to_string(out.join("results.json")).expect("results.json");
+
+    // a rerun computes nothing: the same tables, timings included (they are the stored ones)
+    let t = std::time::Instant::now();
+    let j = summary(&run_reduced(&scenario, &out, None));
+    let rerun_s = t.elapsed().as_secs_f64();
+    assert_eq!(j["computed_bands"], 0, "{j}");
+    assert_eq!(std::fs::read(out.join("receivers.csv")).expect("csv"), csv);
+    let mut again: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
+            .expect("json");
+    let mut before: serde_json::Value = serde_json::from_str(&full).expect("json");
+    for v in [&mut again, &mut before] {
+        let m = v.as_object_mut().expect("object");
+        m.remove("elapsed_s");
+        m.remove("computed_bands");
+    }
+    assert_eq!(again, before);
+    // … and builds no FE wheel or track (the library's progress says which steps ran)
+    let s = railnoise::Scenario::from_file(&scenario).expect("scenario");
+    let o = railnoise::fe_chain::radiation::ReducedOptions {
+        structure_h: (Some(0.08), Some(0.2)),
+        ..Default::default()
+    };
+    let steps = std::sync::Mutex::new(Vec::<String>::new());
+    let r = railnoise::fe_chain::radiation::run_reduced(&s, &dir.0, Some(&out), &o, &|p| {
+        steps.lock().expect("lock").push(p.message.to_string())
+    })
+    .expect("loads");
+    let steps = steps.into_inner().expect("lock");
+    assert_eq!(r.computed_bands, 0);
+    assert!(
+        !steps.iter().any(|m| m == "FE wheel and track"),
+        "{steps:?}"
+    );
+    assert_eq!(
+        steps.iter().filter(|m| *m == "loaded").count(),
+        2,
+        "{steps:?}"
+    );
+    assert_eq!(r.bands.len(), 2);
+    assert_eq!(r.reduced.len(), 2);
+    println!("rerun with every band stored: {rerun_s:.2} s");
+
+    // an uninterrupted run in a fresh folder: the same numbers, bit for bit
+    let fresh = dir.0.join("fresh");
+    let j = summary(&run_reduced(&scenario, &fresh, None));
+    assert_eq!(j["computed_bands"], 2, "{j}");
+    assert_eq!(
+        std::fs::read(fresh.join("receivers.csv")).expect("csv"),
+        csv
+    );
+    assert_eq!(results_numbers(&fresh), numbers);
+
+    // a field the bands read (the pad stiffness, the speed) changes every key; the title none
+    for changed in [
+        tiny_reduced(&dir.0, "stiffer", |s| s.fastener.stiffness *= 2.0),
+        tiny_reduced(&dir.0, "faster", |s| {
+            s.operation.speed_kmh += 10.0;
+            s.title.push_str(" at +10 km/h");
+        }),
+    ] {
+        let p = planned_reduced(&changed, &out);
+        assert!(p.iter().all(|b| b["cached"] == false), "{p:?}");
+        assert!(p.iter().zip(&plan).all(|(a, b)| a["key"] != b["key"]));
+    }
+    // … nor the 3-D air domain's settings (`--radiation 2.5d` or the scenario's: one key)
+    let renamed = tiny_reduced(&dir.0, "renamed", |s| {
+        s.title = "renamed, same bands".into();
+        s.acoustic_domain.radiation = railnoise::scenario::RadiationChoice::TwoPointFiveD;
+        s.acoustic_domain.elements_per_wavelength += 2.0;
+    });
+    let p = planned_reduced(&renamed, &out);
+    assert!(p.iter().all(|b| b["cached"] == true), "{p:?}");
+    assert!(p.iter().zip(&plan).all(|(a, b)| a["key"] == b["key"]));
+
+    // a corrupted artifact: warned, moved aside, recomputed to the same bytes
+    let second = reduced_artifact(&out, &plan[1]);
+    let mut bytes = std::fs::read(&second).expect("artifact");
+    let last = bytes.len() - 1;
+    bytes[last] ^= 0x5a;
+    std::fs::write(&second, &bytes).expect("write");
+    let o = run_reduced(&scenario, &out, None);
+    let e = String::from_utf8_lossy(&o.stderr).to_string();
+    let j = summary(&o);
+    assert!(e.contains("corrupted"), "{e}");
+    assert_eq!(j["computed_bands"], 1, "{j}");
+    assert!(second.with_extension("art.corrupt").exists());
+    assert!(second.exists());
+    assert_eq!(std::fs::read(out.join("receivers.csv")).expect("csv"), csv);
+    assert_eq!(results_numbers(&out), numbers);
+}

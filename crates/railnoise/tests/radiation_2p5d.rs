@@ -237,8 +237,9 @@ fn reduced_against_3d_chain_in_the_resolved_bands() {
     s.bands.from_hz = 100.0;
     s.bands.to_hz = 200.0;
     let base = std::path::Path::new(".");
-    let r2 = railnoise::fe_chain::radiation::run_reduced(&s, base, &Default::default(), &|_| {})
-        .expect("reduced");
+    let r2 =
+        railnoise::fe_chain::radiation::run_reduced(&s, base, None, &Default::default(), &|_| {})
+            .expect("reduced");
     let o = railnoise::fe_chain::FeOptions {
         vtu: false,
         ..Default::default()

@@ -130,7 +130,8 @@ type StoredBand = (BandResult, ReducedBand);
 /// Everything one reduced band's result depends on (its [`StageKey`]'s inputs).
 #[derive(Serialize)]
 struct ReducedBandInputs<'a> {
-    /// The scenario without `title`, `bands` and `aero` (as the 3-D path's bands).
+    /// The scenario without `title`, `bands` and `aero` (as the 3-D path's bands), and
+    /// without `model` and `acoustic_domain` (the 3-D air domain's; not read here).
     scenario: &'a serde_json::Value,
     /// Nominal, exact centre, lower and upper edge, Hz.
     band_hz: [f64; 4],
@@ -150,7 +151,15 @@ fn reduced_keys(
     let bands = s.bands.band_set().map_err(PipelineError::from)?;
     let rf = effective_roughness_bands(s, base_dir, s.operation.speed_m_per_s(), &bands)?;
     let r_ms = rf.spectrum.energies();
-    let scenario = super::band_key_scenario(s, REDUCED_BAND_STAGE)?;
+    let mut scenario = super::band_key_scenario(s, REDUCED_BAND_STAGE)?;
+    if let Some(m) = scenario.as_object_mut() {
+        // not read by a reduced band: the chain (`model`, set by `run --model fe`) and the
+        // 3-D air domain (`acoustic_domain`: its size, IE order, solver, and `radiation`, which
+        // `--radiation 2.5d` overrides; the reduced models' own are in `ReducedOptions`), so
+        // `--radiation 2.5d` and `radiation = "2.5d"` in the scenario share the bands
+        m.remove("model");
+        m.remove("acoustic_domain");
+    }
     let keys = bands
         .iter()
         .zip(&r_ms)
