@@ -58,7 +58,9 @@
 //! [`run_fe_shard`] computes only one shard's bands ([`crate::shard`]: greedy LPT on the
 //! expected cost `N_dofs²` of each band's level) and assembles nothing; a later [`run_fe`] on
 //! the same store computes what is missing and assembles the results. The VTU files are
-//! written beside the store as before, by whichever process computes the band.
+//! written beside the store as before, by whichever process computes the band. The 2.5D +
+//! axisymmetric path ([`radiation::run_reduced`]) stores and resumes its bands the same way
+//! (stage [`REDUCED_BAND_STAGE`]; its module documentation lists the key).
 //!
 //! With the periodic track, each band also records the finite model's a_r and both models'
 //! decay rates ([`track_model::TrackModels`]), and the report compares them with the analytic
@@ -464,8 +466,8 @@ pub struct FeProgress<'a> {
     pub message: &'a str,
 }
 
-/// The version of the `acoustic_band` artifacts: bump when the chain's numbers change for
-/// the same inputs (every stored band is then recomputed).
+/// The version of the `acoustic_band` and `reduced_band` artifacts: bump when the chain's
+/// numbers change for the same inputs (every stored band is then recomputed).
 pub const CHAIN_VERSION: u32 = 3;
 /// The air mesh of level 0, its geometry and the refinement level of each band, as
 /// [`run_fe`] chooses them (the aero stage solves in the same domains); `work` is where a

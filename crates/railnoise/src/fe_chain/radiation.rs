@@ -13,6 +13,23 @@
 //! (the scenario's `acoustic_domain.elements_per_wavelength` is the 3-D domain's); DOFs grow
 //! as f² and the κ count as f.
 //!
+//! ## Store and resume
+//!
+//! With an output folder (`railnoise run` always gives one), every finished band — its
+//! [`BandResult`] row and its [`ReducedBand`] — is stored at once in `OUT/store` (stage
+//! [`super::REDUCED_BAND_STAGE`], [`crate::store`]) under a [`StageKey`] of everything the
+//! band reads: the scenario without its title, band range, aero, `model` and
+//! `acoustic_domain` (the 3-D air domain's settings), the band's nominal, centre and edge
+//! frequencies, its mean-square effective roughness, the [`ReducedOptions`] (track and wheel
+//! models, FE element sizes) and [`CHAIN_VERSION`]. A rerun loads the stored bands and
+//! computes only the missing ones; the FE wheel and track and their Krylov models are built
+//! on the first missing band, so a rerun with every band stored builds no structure. Loaded
+//! bands keep their stored numbers and timings, so a resumed run's tables are those of an
+//! uninterrupted one. A corrupted artifact is warned about, moved aside and recomputed. The
+//! run stops between bands on SIGINT/SIGTERM ([`crate::interrupt`]: exit 130, the finished
+//! bands stored). [`plan_reduced`] (`run --dry-run`) lists each band's key and whether the
+//! store holds it.
+//!
 //! ## Cost (measured)
 //!
 //! `railnoise run --model fe --radiation 2.5d --json` (release, seed scenario, 36
@@ -54,6 +71,8 @@
 //! * Cost above (the 5-minute target not demonstrated; no full run to 5 kHz yet).
 //! * The structural response is computed by this path itself: with `--compare-3d` the 3-D
 //!   run computes it again (once per band per path, not shared across the two paths).
+//! * Only the bands are stored: a rerun with a band missing builds the FE wheel and track
+//!   and their Krylov models again.
 //! * The limitations of [`crate::radiation_2p5d`] (slab-top baffle) and
 //!   [`crate::radiation_axisym`] (rail below the wheel ignored).
 
