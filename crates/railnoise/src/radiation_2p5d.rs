@@ -117,6 +117,14 @@ pub enum SectionShape {
     Compact,
 }
 
+/// Decades of evanescent decay at the nearest receiver where the track's κ tail is cut
+/// by default. The tail beyond the cut falls with the decades as 2.7·10⁻³, 6.4·10⁻⁵ at 2,
+/// 4 decades (relative to the nearest receiver's field, point over the plane: the test
+/// `evanescent_cut_converges_with_the_decades`), so 6 decades leave about 10⁻⁶ (10⁻⁵ dB).
+/// The verification's cut ([`railnoise_helmholtz::two_half_d::EVANESCENT_DECADES`], 12)
+/// doubles the evanescent solves, which were about 250 of the solved κ in every band.
+pub const TRACK_EVANESCENT_DECADES: f64 = 6.0;
+
 /// Options of the 2.5D track radiation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrackRadiationOptions {
@@ -154,7 +162,7 @@ impl Default for TrackRadiationOptions {
             ie_order: 6,
             kappa_per_radian: 0.6,
             kappa_per_radian_solved: 1.0,
-            evanescent_decades: railnoise_helmholtz::two_half_d::EVANESCENT_DECADES,
+            evanescent_decades: TRACK_EVANESCENT_DECADES,
             min_kappa: 24,
         }
     }
