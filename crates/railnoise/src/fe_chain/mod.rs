@@ -466,8 +466,9 @@ pub struct FeProgress<'a> {
     pub message: &'a str,
 }
 
-/// The version of the `acoustic_band` and `reduced_band` artifacts: bump when the chain's
-/// numbers change for the same inputs (every stored band is then recomputed).
+/// The version of the `acoustic_band` artifacts and of the structural side the
+/// `reduced_band` artifacts share ([`radiation::REDUCED_VERSION`] is theirs alone): bump when
+/// the chain's numbers change for the same inputs (every stored band is then recomputed).
 pub const CHAIN_VERSION: u32 = 3;
 /// The air mesh of level 0, its geometry and the refinement level of each band, as
 /// [`run_fe`] chooses them (the aero stage solves in the same domains); `work` is where a

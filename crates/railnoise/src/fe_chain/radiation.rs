@@ -21,7 +21,7 @@
 //! band reads: the scenario without its title, band range, aero, `model` and
 //! `acoustic_domain` (the 3-D air domain's settings), the band's nominal, centre and edge
 //! frequencies, its mean-square effective roughness, the [`ReducedOptions`] (track and wheel
-//! models, FE element sizes) and [`CHAIN_VERSION`]. A rerun loads the stored bands and
+//! models, FE element sizes), [`CHAIN_VERSION`] and [`REDUCED_VERSION`]. A rerun loads the stored bands and
 //! computes only the missing ones; the FE wheel and track and their Krylov models are built
 //! on the first missing band, so a rerun with every band stored builds no structure. Loaded
 //! bands keep their stored numbers and timings, so a resumed run's tables are those of an
@@ -158,7 +158,15 @@ struct ReducedBandInputs<'a> {
     mean_square_roughness: f64,
     /// The track's and the wheel's options and the FE element sizes.
     options: &'a ReducedOptions,
+    /// [`CHAIN_VERSION`]: the structural side and the contact force shared with the 3-D path.
+    chain_version: u32,
 }
+
+/// The version of the `reduced_band` artifacts' own numerics (the 2.5D and axisymmetric
+/// radiation): bump when they change for the same inputs and [`ReducedOptions`]; a bump of
+/// [`CHAIN_VERSION`] (the shared structural side) also invalidates them, the 3-D bands are
+/// kept by a bump of this one.
+pub const REDUCED_VERSION: u32 = 1;
 
 /// The bands of `s`, their mean-square effective roughness and their
 /// [`REDUCED_BAND_STAGE`] keys (nothing heavy: the roughness spectrum).
@@ -188,10 +196,11 @@ fn reduced_keys(
                 band_hz: [b.nominal_hz, b.centre_hz, b.lower_hz, b.upper_hz],
                 mean_square_roughness: ms,
                 options: o,
+                chain_version: CHAIN_VERSION,
             };
             Ok(StageKey::new(
                 REDUCED_BAND_STAGE,
-                CHAIN_VERSION,
+                REDUCED_VERSION,
                 &inputs,
                 &[],
             )?)
