@@ -33,7 +33,8 @@
 //! the envelope where its phase is taken out (≈ 0.6 m instead of 30.75 m: 6–10× fewer
 //! LUs); evanescent points on [k, κ_max] (solved): `kappa_per_radian` × (κ_max − k)(L/2 +
 //! |x|_max). The tail is cut at κ_max where the slowest decay, e^{−√(κ²−k²) s_min} (s_min:
-//! nearest receiver to the rail surface), has fallen by `evanescent_decades` decades.
+//! nearest receiver to the rail surface), has fallen by `evanescent_decades` decades
+//! ([`TRACK_EVANESCENT_DECADES`], 6, by default).
 //!
 //! ## The two sections ([`SectionShape`])
 //!

@@ -4,8 +4,11 @@
 //! the FE-derived and the illustrative wheel modal sets.
 //!
 //! `cargo xtask validate --only seed` writes `seed_validation.csv`, `seed_component_shares.csv`
-//! and the report section. The near-field row comes from the analytic path: the FE chain's row
-//! (`railnoise run --model fe --radiation 2.5d` at 225 km/h, about 5 min) is not yet part of it.
+//! and the report section. The near-field rows come from both paths: the analytic (TWINS-style)
+//! path and the FE chain with the reduced radiation (`railnoise run --model fe --radiation 2.5d`
+//! at 225 km/h, 200–4000 Hz: FE receptances, force, FE surface vibration, 2.5D track and
+//! axisymmetric wheel radiation). The FE chain's shares come from the same path on the seed
+//! scenario at 350 km/h, 100–5000 Hz (the whole `--radiation 2.5d` run, a few minutes).
 
 use super::{Comparison, Section, Table};
 use railnoise::axle_box::{
@@ -44,6 +47,32 @@ fn rolling(s: &Scenario) -> Result<RollingResults, String> {
     run_rolling(s, std::path::Path::new("."), &mut w).map_err(|e| e.to_string())
 }
 
+/// The FE chain with the reduced radiation on `s` (rolling noise only; no store).
+fn fe_reduced(s: &Scenario) -> Result<railnoise::fe_chain::FeResults, String> {
+    railnoise::fe_chain::radiation::run_reduced(
+        s,
+        std::path::Path::new("."),
+        None,
+        &railnoise::fe_chain::radiation::ReducedOptions::default(),
+        &|_| {},
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// The two highest local maxima of a band spectrum, as "f1; f2" (Hz).
+fn peaks(bands_hz: &[f64], levels_db: &[f64]) -> String {
+    let mut p: Vec<(f64, f64)> = (1..levels_db.len().saturating_sub(1))
+        .filter(|&i| levels_db[i] > levels_db[i - 1] && levels_db[i] > levels_db[i + 1])
+        .map(|i| (bands_hz[i], levels_db[i]))
+        .collect();
+    p.sort_by(|a, b| b.1.total_cmp(&a.1));
+    p.iter()
+        .take(2)
+        .map(|p| format!("{}", p.0))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 fn f1(x: f64) -> String {
     format!("{x:.1}")
 }
@@ -78,15 +107,25 @@ pub fn sections() -> Result<Vec<Section>, String> {
         .find(|r| r.set == "vertical-1m" && r.name == "V5")
         .ok_or("no receiver vertical-1m V5")?;
     let total = &v5.total;
-    let mut peaks: Vec<(f64, f64)> = (1..total.levels_db.len().saturating_sub(1))
-        .filter(|&i| {
-            total.levels_db[i] > total.levels_db[i - 1]
-                && total.levels_db[i] > total.levels_db[i + 1]
-        })
-        .map(|i| (near.bands_hz[i], total.levels_db[i]))
+    let peak_text = peaks(&near.bands_hz, &total.levels_db);
+
+    // The same receiver from the FE chain (reduced radiation), same scenario.
+    let fe_near = fe_reduced(&s)?;
+    let fe_v5 = fe_near
+        .receivers
+        .iter()
+        .find(|r| r.set == "vertical-1m" && r.name == "V5")
+        .ok_or("FE chain: no receiver vertical-1m V5")?;
+    let fe_total = &fe_v5.total;
+    let fe_peak_text = peaks(&fe_near.bands_hz, &fe_total.levels_db);
+    let fe_unresolved: Vec<String> = fe_near
+        .bands
+        .iter()
+        .filter(|b| !b.resolved)
+        .map(|b| format!("{}", b.band_hz))
         .collect();
-    peaks.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let peak_text: Vec<String> = peaks.iter().take(2).map(|p| format!("{}", p.0)).collect();
+    // The FE chain's shares at the seed's 350 km/h, 100–5000 Hz (the seed's §4.3.2 case).
+    let fe_seed = fe_reduced(&Scenario::seed())?;
 
     let peaks_seed = NEAR_FIELD_PEAKS_HZ.map(|f| f.to_string()).join("; ");
     let headers = [
@@ -138,17 +177,38 @@ pub fn sections() -> Result<Vec<Section>, String> {
             f1(total.overall_db),
             f1(total.overall_db),
             "dB re 20 µPa".into(),
-            "ANALYTIC; rolling only (the FE row is not yet in this table)".into(),
+            "ANALYTIC; rolling only".into(),
         ],
         vec![
             "near-field spectrum peaks".into(),
             peaks_seed.clone(),
             peaks_seed.clone(),
-            peak_text.join("; "),
-            peak_text.join("; "),
-            peak_text.join("; "),
+            peak_text.clone(),
+            peak_text.clone(),
+            peak_text.clone(),
             "Hz".into(),
-            "ANALYTIC; rolling only (the FE row is not yet in this table)".into(),
+            "ANALYTIC; rolling only".into(),
+        ],
+        vec![
+            "near-field SPL 200–4000 Hz (y 1 m; z 0.502 m)".into(),
+            f1(NEAR_FIELD_MEASURED_DB),
+            f1(NEAR_FIELD_SIMULATED_DB),
+            f1(fe_total.overall_db),
+            f1(fe_total.overall_db),
+            f1(fe_total.overall_db),
+            "dB re 20 µPa".into(),
+            "FE chain (FE receptances, 2.5D track + axisymmetric wheel radiation); rolling only"
+                .into(),
+        ],
+        vec![
+            "near-field spectrum peaks".into(),
+            peaks_seed.clone(),
+            peaks_seed.clone(),
+            fe_peak_text.clone(),
+            fe_peak_text.clone(),
+            fe_peak_text.clone(),
+            "Hz".into(),
+            "FE chain (2.5D + axisymmetric); rolling only".into(),
         ],
     ];
 
@@ -186,6 +246,23 @@ pub fn sections() -> Result<Vec<Section>, String> {
             source: "seed §2.2, Fig. 6".into(),
             tolerance: None,
         },
+        Comparison {
+            quantity: "near-field SPL 200–4000 Hz (FE chain, 2.5D, rolling only) vs measured"
+                .into(),
+            measured: fe_total.overall_db,
+            reference: NEAR_FIELD_MEASURED_DB,
+            unit: "dB re 20 µPa".into(),
+            source: "seed §2.2, Fig. 6".into(),
+            tolerance: None,
+        },
+        Comparison {
+            quantity: "near-field SPL 200–4000 Hz (FE chain, 2.5D, rolling only) vs seed".into(),
+            measured: fe_total.overall_db,
+            reference: NEAR_FIELD_SIMULATED_DB,
+            unit: "dB re 20 µPa".into(),
+            source: "seed §2.2, Fig. 6".into(),
+            tolerance: None,
+        },
     ];
 
     // Component shares of the rolling sound power at the seed's 350 km/h, per wheel modal set.
@@ -195,7 +272,28 @@ pub fn sections() -> Result<Vec<Section>, String> {
         "25–26".into(),
         "0.1".into(),
     ]];
+    let fe_sh = [
+        100.0 * fe_seed.shares.rail,
+        100.0 * fe_seed.shares.wheel,
+        100.0 * fe_seed.shares.slab,
+    ];
+    share_rows.push(vec![
+        "railnoise FE chain (2.5D track + axisymmetric wheel; energy at the receivers)".to_string(),
+        format!("{:.1}", fe_sh[0]),
+        format!("{:.1}", fe_sh[1]),
+        format!("{:.3}", fe_sh[2]),
+    ]);
     let mut share_cmp = Vec::new();
+    for (k, name) in ["rail", "wheel", "slab"].iter().enumerate() {
+        share_cmp.push(Comparison {
+            quantity: format!("{name} share of the rolling energy, 350 km/h, FE chain (2.5D)"),
+            measured: fe_sh[k],
+            reference: SEED_SHARES[k],
+            unit: "%".into(),
+            source: "seed §4.3.2".into(),
+            tolerance: None,
+        });
+    }
     for set in WheelModalSet::ALL {
         let mut s = Scenario::seed();
         s.rolling.wheel_modal_set = set;
@@ -237,16 +335,27 @@ pub fn sections() -> Result<Vec<Section>, String> {
          vibration level\" (taken as 20–5000 Hz). The seed's own acceptance is |Δ| < 3 dB against \
          measurement: the default is off by {:+.1} dB, ISO-only by {:+.1} dB.\n\n\
          **Near field.** Rolling noise only (the seed's total adds the aerodynamic part, dominant \
-         below 300 Hz in its Fig. 6), analytic path (TWINS-style radiation, hemispherical \
-         spreading) at receiver V5, 1 m from the centre line at axle height: this row is **analytic**; \
-         the FE chain's (`railnoise run --model fe --radiation 2.5d` at 225 km/h) is not yet in \
-         this table. Above 200 Hz at \
+         below 300 Hz in its Fig. 6) at receiver V5, 1 m from the centre line at axle height: one \
+         row from the **analytic** path (TWINS-style radiation, hemispherical spreading), one \
+         from the **FE chain** with the reduced radiation (`railnoise run --model fe --radiation 2.5d` \
+         on the seed scenario at 225 km/h, 200–4000 Hz; the 2.5D track section has no wheel in it and \
+         the wheel's meridian no rail, see `railnoise::radiation_2p5d`){}. Above 200 Hz at \
          225 km/h the roughness wavelengths are below 0.31 m, where the irregularity is not added.\n\n\
          **Component shares** (A-weighted sound power of one contact, seed scenario at 350 km/h, \
          100–5000 Hz) for the wheel modal sets: `fe-seed` (the default, from the FE wheel's modes, \
-         `crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv`) and `illustrative-920mm` (literature pattern).",
+         `crates/railnoise-rolling/data/wheel/fe_seed_wheel_modes.csv`) and `illustrative-920mm` (literature pattern); \
+         and the FE chain's shares of the rolling sound energy at the receivers (`shares` of \
+         `railnoise run --model fe --radiation 2.5d --json` on the seed scenario, 350 km/h, 100–5000 Hz).",
         low.overall_db - SEED_MEASURED_DB,
         iso.overall_db - SEED_MEASURED_DB,
+        if fe_unresolved.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; bands below the resolution target: {} Hz",
+                fe_unresolved.join(", ")
+            )
+        },
     );
     let mut comparisons = comparisons;
     comparisons.extend(share_cmp);

@@ -32,43 +32,39 @@
 //!
 //! ## Cost (measured)
 //!
-//! `railnoise run --model fe --radiation 2.5d --json` (release, seed scenario, 36
-//! receivers, 8 P2/λ at each band's upper edge), on this 2-core machine at load 17–19 (the
-//! process got 20–25 % of a core): the FE wheel and track with their Krylov models ≈ 390 s
-//! wall, then per band
+//! `railnoise run --model fe --radiation 2.5d --json --no-vtu` (release, seed scenario, 36
+//! receivers, 18 bands 100–5000 Hz, 8 P2/λ at each band's upper edge in both reduced
+//! models, no band unresolved), alone on this 2-core machine: **1 min 50 s wall** (184 % of
+//! the two cores, peak RSS 2.2 GB), of which the FE wheel and track with their Krylov models
+//! (built side by side) 21.7 s and the band solves 84.3 s:
 //!
-//! | band Hz | track DOFs | κ | wheel DOFs | n | track s | wheel s |
-//! |---|---|---|---|---|---|---|
-//! | 100 | 2 384 | 283 | 2 046 | 6 | 9.8 | 0.3 |
-//! | 200 | 2 384 | 317 | 2 046 | 5 | 13.6 | 0.3 |
-//! | 400 | 2 384 | 385 | 2 066 | 29 | 16.3 | 0.9 |
-//! | 630 | 2 752 | 465 | 2 807 | 30 | 26.1 | 3.0 |
-//! | 800 | 3 223 | 521 | 3 470 | 29 | 60.8 | 5.8 |
-//! | 1000 | 3 970 | 591 | 4 573 | 19 | 101.8 | 5.0 |
-//! | 1250 | 5 152 | 681 | 6 160 | 20 | 151.8 | 8.1 |
+//! | band Hz | track DOFs | κ solved | κ quadrature | wheel DOFs | n | track s | wheel s |
+//! |---|---|---|---|---|---|---|---|
+//! | 100 | 2 384 | 146 | 159 | 2 046 | 6 | 0.2 | 0.0 |
+//! | 400 | 2 384 | 138 | 262 | 2 066 | 29 | 0.2 | 0.1 |
+//! | 1000 | 3 970 | 157 | 469 | 4 573 | 19 | 0.6 | 0.1 |
+//! | 1600 | 6 953 | 178 | 674 | 8 882 | 4 | 1.4 | 0.1 |
+//! | 2000 | 9 975 | 195 | 818 | 13 038 | 6 | 2.5 | 0.2 |
+//! | 2500 | 14 571 | 216 | 1 001 | 19 696 | 6 | 4.5 | 0.4 |
+//! | 3150 | 21 829 | 245 | 1 233 | 29 749 | 6 | 8.0 | 0.7 |
+//! | 4000 | 33 623 | 284 | 1 528 | 45 672 | 11 | 17.8 | 1.7 |
+//! | 5000 | 52 147 | 334 | 1 900 | 71 290 | 11 | 38.8 | 3.1 |
 //!
-//! (that run had 0.6 k(L/2 + s_max) propagating κ, every one solved). Since then
-//! (issue 20, stop 5): the far receivers' phase is taken out and only the amplitudes are
-//! solved on k(L/2 + s_near) (s_near ≈ 0.6 m instead of 30.75 m) and interpolated
-//! ([`railnoise_helmholtz::two_half_d::InterpolatedRule`]); the loads are one sparse product
-//! per κ; the receivers' functionals are located once per band; one matrix workspace per
-//! thread; the wheel's orders run in parallel. `railnoise run --model fe --radiation 2.5d
-//! --dry-run` (release) lists the solved κ per band: 100 Hz 2 384 DOFs × 270 κ (283 in the
-//! quadrature), 1 kHz 3 970 × 279 (591), 2.5 kHz 14 571 × 331 (1 116), 5 kHz 52 147 × 431
-//! (1 997) — from 1 kHz up 2–4.6× fewer LUs. The solved count is now dominated by the
-//! evanescent tail (κ_max ≈ 160–360 rad/m from the 12-decade cut at V1, 0.17 m from the
-//! rail: ≈ 250 κ in every band). A full 18-band run was started at load 20 (10 % of a core
-//! per process) and did not finish in the session: **the 5-minute target is still not
-//! demonstrated**. The structure set-up (FE wheel and track, Krylov models) is not cached
-//! by this path and is outside the 5 minutes. Next levers, by measurement: the evanescent
-//! cut (`evanescent_decades`; the tail's truncation error is 2.7·10⁻³ at 2 decades,
-//! 6·10⁻⁵ at 4 on the point over the plane) and the compact radius (0.3 m: 2.9× fewer DOFs;
-//! `RAILNOISE_SLOW_TESTS=1 cargo test -p railnoise --test radiation_2p5d
-//! compact_options_on_the_rail_wave` prints both against the reference).
+//! (every band in `docs/performance.md`). The cost grows with the 2-D DOFs (∝ f²) times the
+//! solved κ (∝ k(L/2 + s_near) plus the evanescent tail) times the 2-D LU's cost per DOF: the
+//! 5 kHz band alone is 46 % of the band solves. The same binary with the verification's
+//! 12-decade evanescent cut instead of the default 6 ([`TRACK_EVANESCENT_DECADES`](crate::radiation_2p5d::TRACK_EVANESCENT_DECADES)) took 2 min 15 s
+//! (band solves 110.2 s; 5 353 κ solved against 3 208), with every level of every receiver,
+//! component and band within 5.3·10⁻⁵ dB of the default's. Further levers, by measurement:
+//! the compact radius (0.3 m: 2.9× fewer DOFs; `RAILNOISE_SLOW_TESTS=1 cargo test -p
+//! railnoise --test radiation_2p5d compact_options_on_the_rail_wave` prints it against the
+//! reference) and the solved-κ density (`kappa_per_radian_solved`).
 //!
 //! # Current limitations
 //!
-//! * Cost above (the 5-minute target not demonstrated; no full run to 5 kHz yet).
+//! * The periodic track is not a 2.5D source (the run refuses `track.model = "periodic"`):
+//!   the infinite track's transform along x has the rail's free-wave poles close to the real
+//!   κ axis, which the κ rule here does not place nodes for.
 //! * The structural response is computed by this path itself: with `--compare-3d` the 3-D
 //!   run computes it again (once per band per path, not shared across the two paths).
 //! * Only the bands are stored: a rerun with a band missing builds the FE wheel and track
