@@ -43,6 +43,38 @@ fn bad_options_name_the_option() {
 /// `run --model fe --radiation 2.5d --dry-run` lists the 2.5D bands (the 2-D problems'
 /// sizes and κ counts), not the 3-D air domain's.
 #[test]
+fn a_sharded_reduced_run_is_refused_not_run_as_3d() {
+    let dir = std::env::temp_dir().join(format!("railnoise-shard-2p5d-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = railnoise()
+        .args([
+            "run",
+            "--model",
+            "fe",
+            "--radiation",
+            "2.5d",
+            "--shard",
+            "0/2",
+        ])
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("--shard 0/2") && err.contains("--radiation 2.5d"),
+        "{err}"
+    );
+    // nothing computed: no band of either path in the store
+    let stored = std::fs::read_dir(dir.join("store"))
+        .map(|d| d.count())
+        .unwrap_or(0);
+    assert_eq!(stored, 0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn dry_run_lists_the_reduced_bands() {
     let dir = std::env::temp_dir().join(format!("railnoise-dry-2p5d-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

@@ -140,6 +140,17 @@ pub fn run_shard(
     shard: Shard,
     quiet: bool,
 ) -> CliResult {
+    if a.radiation(scenario) == railnoise::scenario::RadiationChoice::TwoPointFiveD {
+        // the shards compute 3-D `acoustic_band`s: a 2.5D run must not silently become one
+        return Err(format!(
+            "--shard {shard} (or mpirun) with --radiation 2.5d (acoustic_domain.radiation): the \
+             reduced path is not sharded; its whole 18-band run takes about 2 min on one machine \
+             and keeps its bands in {}/store: run it without --shard (or set radiation = \"3d\" \
+             to shard the 3-D chain)",
+            out.display()
+        )
+        .into());
+    }
     let mut owned = None;
     let scenario = with_track(scenario, a, &mut owned)?;
     let bar = if quiet {
