@@ -372,3 +372,43 @@ fn kirchhoff_helmholtz_over_the_arc_against_exact_duct_fields() {
     assert!(worst[1].0 < 1e-2, "KH {:e}", worst[1].0);
     assert!(worst[1].1 < 1e-3, "IE {:e}", worst[1].1);
 }
+
+/// `--track` reaches the dry run as it reaches the run: its keys are those of the scenario
+/// that names the same track model, and not those of the default track.
+#[test]
+fn the_dry_run_applies_the_track_option_as_the_run_does() {
+    let tmp = TempDir::new("dry-track");
+    let plain = small_scenario(tmp.path(), 125.0);
+    let keys = |scenario: &Path, extra: &[&str]| -> Vec<String> {
+        let o = railnoise()
+            .args(FE_ARGS)
+            .arg(scenario)
+            .args(extra)
+            .arg("--out")
+            .arg(tmp.path().join("out"))
+            .args(["--dry-run", "--json"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        j["stages"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|b| b["key"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let mut s = Scenario::seed();
+    s.bands.from_hz = 100.0;
+    s.bands.to_hz = 125.0;
+    s.acoustic_domain.infinite_element_order = 2;
+    s.track.model = railnoise::scenario::FeTrackModel::Periodic;
+    let periodic = tmp.path().join("periodic.toml");
+    std::fs::write(&periodic, toml::to_string(&s).unwrap()).unwrap();
+    let by_option = keys(&plain, &["--track", "periodic"]);
+    let by_scenario = keys(&periodic, &[]);
+    let finite = keys(&plain, &[]);
+    assert_eq!(by_option.len(), 2);
+    assert_eq!(by_option, by_scenario);
+    assert!(by_option.iter().zip(&finite).all(|(a, b)| a != b));
+}
