@@ -322,9 +322,17 @@ fn report_md(r: &FeResults, a: Option<&RollingResults>, title: &str) -> String {
             m,
             "**Not resolved on this machine's budget** (expected error above {}, i.e. more than \
              about 1 dB; fewer than about 3 P2 elements per wavelength): {} Hz. Their levels are \
-             computed and included, but they are not accurate; see the table below.\n",
+             computed and included, but they are not accurate; see the table below.{}\n",
             accuracy::RESOLVED_ERROR,
-            unresolved.join(", ")
+            unresolved.join(", "),
+            if r.radiation == "2.5d" {
+                ""
+            } else {
+                " For these bands run `railnoise run --model fe --radiation 2.5d`: the rail and \
+                 slab by 2.5D and the wheel by axisymmetric radiation, 8 P2 elements per \
+                 wavelength in every band to 5 kHz in about 2 minutes on two cores (without the \
+                 wheel–rail acoustic interaction only the 3-D air has)."
+            }
         );
     }
     // headline
