@@ -5,7 +5,9 @@
 //! - `lateral.svg`: the decay along the rail-top line to 30 m (Fig. 12), with the seed's values;
 //! - `components.svg`: each component's share of the band energy over all receivers
 //!   (Fig. 13–16);
-//! - `directivity.svg`: overall dB(A) on the 2.5 m arc per component, as a polar plot (Fig. 17).
+//! - `directivity.svg`: overall dB(A) on the 2.5 m arc per component, as a polar plot (Fig. 17);
+//! - `directivity_bands.svg`: the total's band level on the arc at 1, 2, 4 and 5 kHz (the
+//!   bands the seed's Fig. 17 draws; those of them the run has).
 //!
 //! A plot whose receiver set the scenario lacks is left out (and so is its line in the report).
 
@@ -23,6 +25,9 @@ pub const SEED_VERTICAL_DBA: [(f64, f64); 2] = [(0.502, 128.05), (0.2, 114.25)];
 /// dB(A) at 7.5 m, about 69 dB(A) at 30 m; "approximately exponential" decay within 7.5 m,
 /// "nearly linear" beyond.
 pub const SEED_LATERAL_DBA: [(f64, f64); 2] = [(7.5, 81.0), (30.0, 69.0)];
+
+/// Seed §4.4 (Fig. 16–17): the bands whose directivity on the 2.5 m arc the seed draws, Hz.
+pub const DIRECTIVITY_BANDS_HZ: [f64; 4] = [1000.0, 2000.0, 4000.0, 5000.0];
 
 fn plot_error(path: &Path, message: String) -> FeChainError {
     FeChainError::Io {
@@ -218,6 +223,46 @@ pub fn write(dir: &Path, r: &FeResults) -> Result<Vec<(PathBuf, String)>, FeChai
         polar_svg(&p, "Directivity on the 2.5 m arc, overall dB(A)", &curves)
             .map_err(|m| plot_error(&p, m))?;
         out.push((p, "Directivity on the 2.5 m arc (seed Fig. 17)".into()));
+        // the seed's Fig. 17 bands: the total's band level on the arc, one curve per band
+        let bands: Vec<(f64, usize)> = DIRECTIVITY_BANDS_HZ
+            .iter()
+            .filter_map(|f| r.bands_hz.iter().position(|b| b == f).map(|i| (*f, i)))
+            .collect();
+        if !bands.is_empty() {
+            let p = dir.join("directivity_bands.svg");
+            let names: Vec<String> = bands
+                .iter()
+                .map(|(f, _)| format!("{} Hz", crate::plots::hz_label(*f)))
+                .collect();
+            let levels: Vec<Vec<f64>> = bands
+                .iter()
+                .map(|&(_, i)| {
+                    arc.iter()
+                        .map(|x| x.total.levels_db.get(i).copied().unwrap_or(f64::NAN))
+                        .collect()
+                })
+                .collect();
+            let curves: Vec<PolarCurve<'_>> = names
+                .iter()
+                .zip(&levels)
+                .map(|(n, l)| PolarCurve {
+                    name: n,
+                    angles_deg: &angles,
+                    levels: l,
+                })
+                .collect();
+            polar_svg(
+                &p,
+                "Directivity on the 2.5 m arc per band, total, dB",
+                &curves,
+            )
+            .map_err(|m| plot_error(&p, m))?;
+            out.push((
+                p,
+                "Directivity on the 2.5 m arc at the seed's bands, 1, 2, 4 and 5 kHz (Fig. 17)"
+                    .into(),
+            ));
+        }
     }
     Ok(out)
 }
@@ -318,9 +363,13 @@ mod tests {
                 "vertical.svg",
                 "lateral.svg",
                 "components.svg",
-                "directivity.svg"
+                "directivity.svg",
+                "directivity_bands.svg"
             ]
         );
+        // the per-band directivity draws the run's bands among 1, 2, 4, 5 kHz: 1k and 2k here
+        let d = std::fs::read_to_string(dir.join("directivity_bands.svg")).unwrap();
+        assert!(d.contains("1k Hz") && d.contains("2k Hz") && !d.contains("4k Hz"));
         for (p, caption) in &figures {
             let svg = std::fs::read_to_string(p).unwrap();
             assert!(
