@@ -71,10 +71,13 @@
 //!
 //! ## The seed case, measured (untuned)
 //!
-//! `railnoise run --model fe --aero --no-vtu` on the seed scenario (dev profile, a machine
-//! shared by other jobs at load 19 on 2 cores): aero stage 1737 s (LES 769 s, 7.3e5
-//! cell-steps/s on 277 200 cells with the wheel, rail and axle immersed; source mapping
-//! 3.3 s once; band solves 955 s). Beside the seed:
+//! `railnoise run --model fe --aero --json --no-vtu` on the seed scenario, release build, the
+//! 2-core machine shared with one compiling job (110 % of a core for this run): whole run
+//! 4 min 47 s wall (the 3-D rolling chain included), peak RSS 2.2 GB; aero stage 217 s (LES
+//! 148 s: 2 036 steps on 277 200 cells with the wheel, rail and axle immersed, 3.8·10⁶
+//! cell-steps/s; band solves and source mapping 69 s). The dev profile at load 19 took
+//! 1737 s for the stage (LES 769 s at 7.3·10⁵ cell-steps/s, band solves 955 s), with the same
+//! levels. Beside the seed:
 //!
 //! | quantity | seed | ours |
 //! |---|---|---|
@@ -91,10 +94,8 @@
 //!
 //! ## Current limitations
 //!
-//! * The default run took 29 min for the aero stage on the loaded machine (dev profile),
-//!   above the 20 min target; the record is already 5 blocks (halving it to 3 blocks would
-//!   save about 40 % of the LES and of the right-hand sides, at a ±3 dB scatter per band).
-//!
+//! * The record is 5 blocks (halving it to 3 blocks would save about 40 % of the LES and
+//!   of the right-hand sides, at a ±3 dB scatter per band).
 //! * The aero pass factorises each band's operator once more (the rolling pass has already
 //!   factorised the same matrix): shared factorisations would save one LU per band.
 //! * The default record (1536 steps, 5 blocks of 256 samples) is far shorter than the
