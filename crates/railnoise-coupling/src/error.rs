@@ -102,6 +102,32 @@ pub enum CouplingError {
         /// The limit, GiB.
         limit_gib: f64,
     },
+    /// The partitioned (block Gauss–Seidel) fixed point of the strong coupling did not reach
+    /// its tolerance: within `max_iterations`, or its change grows (a heavy fluid: the
+    /// iteration diverges).
+    #[error(
+        "partitioned strong coupling did not converge: relative change {change:e} after \
+         {iterations} iterations (tolerance {tolerance:e}, option max_iterations = \
+         {max_iterations}, allowed 1..=1000){}",
+        if *diverging {
+            "; the change grows: the fluid loading is too heavy for the fixed point (use the \
+             monolithic strong coupling on a conforming interface)"
+        } else {
+            ""
+        }
+    )]
+    PartitionedNotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// The option's value.
+        max_iterations: usize,
+        /// The last relative change.
+        change: f64,
+        /// The tolerance.
+        tolerance: f64,
+        /// Whether the change was growing (divergence) rather than converging too slowly.
+        diverging: bool,
+    },
     /// A mesh operation failed.
     #[error("mesh")]
     Mesh(#[from] railnoise_mesh::MeshError),

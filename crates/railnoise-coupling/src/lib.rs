@@ -124,12 +124,14 @@
 
 mod error;
 pub mod one_way;
+pub mod partitioned;
 pub mod piston;
 pub mod shell;
 pub mod strong;
 
 pub use error::CouplingError;
 pub use one_way::{OneWayTransfer, SurfaceMotion, SurfaceVelocitySource, TransferOptions, Window};
+pub use partitioned::{Partitioned, PartitionedOptions};
 
 /// The README's code sample, compiled and run as a doctest.
 #[cfg(doctest)]

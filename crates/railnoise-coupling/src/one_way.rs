@@ -636,6 +636,75 @@ impl OneWayTransfer {
             .collect())
     }
 
+    /// The adjoint of the transfer: the nodal force (N, the structure space's DOFs, 3 per
+    /// node) of the fluid pressure `pressure` (Pa, the air space's nodal DOFs first; further
+    /// entries, e.g. infinite-element DOFs, are ignored) on the structure's face set,
+    /// f = Gᵀ p, where g = G v is the air load [`OneWayTransfer::source`] builds from the
+    /// nodal velocity v (closest-point interpolation, the air normal, the volume-velocity
+    /// correction). So pᵀ g = fᵀ v exactly: the power the discrete air receives is the power
+    /// the discrete structure gives (no second interpolation). With n out of the fluid,
+    /// f_j = ∫ N_j p n dS = −∫ N_j p n_s dS (n_s out of the structure): the traction of the
+    /// fluid on the wetted surface, `−Rᵀp` moved to the right-hand side in [`crate::strong`]'s
+    /// notation.
+    pub fn traction(&self, pressure: &[c64]) -> Result<Vec<c64>, CouplingError> {
+        if self.structure_components != 3 {
+            return Err(CouplingError::FieldLength {
+                what: "components per node of the structure space for a traction".into(),
+                expected: 3,
+                got: self.structure_components,
+            });
+        }
+        if pressure.len() < self.n_air_dofs {
+            return Err(CouplingError::FieldLength {
+                what: format!("nodal pressure of air face set {:?}", self.air_set),
+                expected: self.n_air_dofs,
+                got: pressure.len(),
+            });
+        }
+        let zero = c64::new(0.0, 0.0);
+        // the correction's adjoint: the mean pressure over the air set
+        let mean = if self.air_area > 0.0 {
+            self.air_mass
+                .iter()
+                .map(|&(i, m)| pressure[i] * m)
+                .sum::<c64>()
+                / self.air_area
+        } else {
+            zero
+        };
+        let mut f = vec![zero; self.n_structure_nodes * 3];
+        for q in 0..self.normals.len() {
+            let mut pq = zero;
+            for &(dof, nw) in &self.loads[self.load_ptr[q]..self.load_ptr[q + 1]] {
+                pq += (pressure[dof] - mean) * nw;
+            }
+            let n = self.normals[q];
+            for &(node, w) in &self.rows[self.row_ptr[q]..self.row_ptr[q + 1]] {
+                let b = node * 3;
+                for d in 0..3 {
+                    f[b + d] += pq * (w * n[d]);
+                }
+            }
+        }
+        for &(i, c) in &self.structure_q_vector {
+            f[i] -= mean * c;
+        }
+        Ok(f)
+    }
+
+    /// The structure's DOFs (3 per node) the transfer reads: those of the structure nodes
+    /// interpolated at the air quadrature points, sorted.
+    pub fn structure_surface_dofs(&self) -> Vec<usize> {
+        let mut nodes: Vec<usize> = self.rows.iter().map(|&(n, _)| n).collect();
+        nodes.sort_unstable();
+        nodes.dedup();
+        let nc = self.structure_components;
+        nodes
+            .into_iter()
+            .flat_map(|n| (0..nc).map(move |d| n * nc + d))
+            .collect()
+    }
+
     /// The acoustic source of `motion` at angular frequency `omega` (rad/s):
     /// the air nodal load with the volume velocity of the structure set.
     pub fn source(

@@ -33,7 +33,7 @@ use std::f64::consts::FRAC_PI_2;
 use std::time::Instant;
 
 use railnoise_core::{c64, Air};
-use railnoise_fem::{FaceValues, FeSpace, Par, QuadratureRule, MAX_NODES};
+use railnoise_fem::{FaceValues, FeSpace, LinearSolver, Par, QuadratureRule, MAX_NODES};
 use railnoise_helmholtz::infinite::Envelope;
 use railnoise_helmholtz::model::{fe_space_from_mesh, AcousticModel, InfiniteBoundary, ModelSpec};
 use railnoise_mesh::generate::{cells_for_arc, spherical_shell, SphereSector};
@@ -349,10 +349,47 @@ fn gauss4(mut m: [[c64; 5]; 4]) -> Option<[c64; 4]> {
     Some(x)
 }
 
-/// Run the shell case.
-pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
+/// The shell case's models, load and exact solution.
+struct Case {
+    s_space: FeSpace,
+    assembled: railnoise_structure::AssembledModel,
+    acoustic: AcousticModel,
+    load: Vec<c64>,
+    rho_f: f64,
+    c_f: f64,
+    omega: f64,
+    frequency_hz: f64,
+    a: f64,
+    b: f64,
+    steel: ElasticMaterial,
+    p_in: f64,
+}
+
+impl Case {
+    /// The angular factor of the load and of the exact fields: 1 (n = 0) or cos θ.
+    fn angular(mode: usize, x: [f64; 3]) -> f64 {
+        if mode == 0 {
+            1.0
+        } else {
+            x[0] / (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt()
+        }
+    }
+}
+
+/// The receivers: the FE region (1.25a) and the infinite-element region (10a, 50a).
+fn receiver_points(a: f64) -> Vec<[f64; 3]> {
+    [1.25 * a, 10.0 * a, 50.0 * a]
+        .iter()
+        .map(|&r| {
+            let u: [f64; 3] = [1.0, 0.7, 0.4];
+            let l = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+            [r * u[0] / l, r * u[1] / l, r * u[2] / l]
+        })
+        .collect()
+}
+
+fn setup(o: &ShellOptions) -> Result<Case, CouplingError> {
     check_options(o)?;
-    let t0 = Instant::now();
     let a = SHELL_RADIUS;
     let b = a - a / 25.0;
     let outer = 1.5 * a;
@@ -405,18 +442,11 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
             }),
         },
     )?;
-    let coupled = StrongCoupling::new(&s_space, &assembled, "outer", &acoustic, "inner", rho_f)?;
     // the load: p_in (n = 0) or p_in cos θ (n = 1, θ from the x axis) on the
     // inner surface, whose face normal points to the centre
     let p_in = 1.0;
     let mode = o.mode;
-    let angular = move |x: [f64; 3]| {
-        if mode == 0 {
-            1.0
-        } else {
-            x[0] / (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt()
-        }
-    };
+    let angular = move |x: [f64; 3]| Case::angular(mode, x);
     let mut load = vec![c64::new(0.0, 0.0); s_space.n_dofs()];
     for fb in s_space.face_set("inner")? {
         let et = fb.element();
@@ -439,6 +469,42 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
             }
         }
     }
+    Ok(Case {
+        s_space,
+        assembled,
+        acoustic,
+        load,
+        rho_f,
+        c_f,
+        omega,
+        frequency_hz,
+        a,
+        b,
+        steel,
+        p_in,
+    })
+}
+
+/// Run the shell case.
+pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
+    let t0 = Instant::now();
+    let Case {
+        s_space,
+        assembled,
+        acoustic,
+        load,
+        rho_f,
+        c_f,
+        omega,
+        frequency_hz,
+        a,
+        b,
+        steel,
+        p_in,
+    } = setup(o)?;
+    let coupled = StrongCoupling::new(&s_space, &assembled, "outer", &acoustic, "inner", rho_f)?;
+    let mode = o.mode;
+    let angular = move |x: [f64; 3]| Case::angular(mode, x);
     let assemble_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let mut solver = coupled.analysed_solver(Par::rayon(0))?;
@@ -472,14 +538,9 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
     let one_way = acoustic.solve(frequency_hz, &[&src], &mut a_solver)?;
     let mut err_p: f64 = 0.0;
     let mut db: f64 = 0.0;
-    for r in [1.25 * a, 10.0 * a, 50.0 * a] {
-        let u = [1.0, 0.7, 0.4];
-        let l: f64 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-        let x = [
-            r * u[0] / l.sqrt(),
-            r * u[1] / l.sqrt(),
-            r * u[2] / l.sqrt(),
-        ];
+    let receivers = [1.25 * a, 10.0 * a, 50.0 * a];
+    let points = receiver_points(a);
+    for (&r, &x) in receivers.iter().zip(&points) {
         let p = acoustic.evaluate(&sol.pressure, x)?;
         let pe = exact_p(r) * angular(x);
         err_p = err_p.max((p - pe).norm() / pe.norm());
@@ -496,6 +557,153 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
         dofs: coupled.n_dofs(),
         assemble_s,
         solve_s,
+        options: *o,
+    })
+}
+
+/// The partitioned fixed point ([`crate::partitioned`]) on the shell, against the monolithic
+/// solve of the same (conforming) problem and against the exact solution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PartitionedShellReport {
+    /// Iterations after the one-way solution.
+    pub iterations: usize,
+    /// The relative change of each iteration.
+    pub changes: Vec<f64>,
+    /// Largest |u_partitioned − u_monolithic| over the wetted nodes, relative to the largest
+    /// |u_monolithic| there.
+    pub rel_diff_displacement: f64,
+    /// Largest relative |p_partitioned − p_monolithic| at the receivers.
+    pub rel_diff_pressure: f64,
+    /// Largest relative error of u_r on the wetted surface against the exact solution
+    /// (normalised by the mode's amplitude, as [`ShellReport::rel_error_displacement`]).
+    pub rel_error_displacement: f64,
+    /// Largest relative error of the pressure at the receivers against the exact solution.
+    pub rel_error_pressure: f64,
+    /// The options run.
+    pub options: ShellOptions,
+}
+
+/// The exact u_r(a) and pressure p(r) of the case (the angular factor left out).
+type Exact = (c64, Box<dyn Fn(f64) -> c64>);
+
+fn exact(c: &Case, mode: usize) -> Result<Exact, CouplingError> {
+    Ok(if mode == 0 {
+        let e = Breathing::new(&c.steel, c.b, c.a, c.omega, c.rho_f, c.c_f, c.p_in);
+        (e.u_r(c.a), Box::new(move |r| e.pressure(r)))
+    } else {
+        let e = Oscillating::new(&c.steel, c.b, c.a, c.omega, c.rho_f, c.c_f, c.p_in)?;
+        (e.u_a, Box::new(move |r| e.pressure(r)))
+    })
+}
+
+/// Solve the shell case by the partitioned fixed point with the one-way transfer and its
+/// adjoint ([`OneWayTransfer::traction`]), one factorisation of the shell and one of the
+/// fluid; compare with the monolithic [`StrongCoupling`] and the exact solution. In water
+/// the fixed point diverges: [`CouplingError::PartitionedNotConverged`].
+pub fn run_partitioned(
+    o: &ShellOptions,
+    p: &crate::partitioned::PartitionedOptions,
+) -> Result<PartitionedShellReport, CouplingError> {
+    use crate::partitioned::{fixed_point, AirState, Body};
+    use railnoise_helmholtz::model::Solution;
+    p.check()?;
+    let c = setup(o)?;
+    let mode = o.mode;
+    let angular = move |x: [f64; 3]| Case::angular(mode, x);
+    let transfer = OneWayTransfer::new(&c.s_space, "outer", c.acoustic.space(), "inner", c.rho_f)?;
+    let hs = railnoise_structure::HarmonicSystem::new(&c.assembled.matrices)?;
+    let factor = hs.factorise(c.frequency_hz, Par::rayon(0))?;
+    let red = &c.assembled.reduction;
+    let solve_structure = |f: &[c64]| -> Result<Vec<c64>, CouplingError> {
+        let mut x = red.restrict(f);
+        factor.solve_in_place(&mut x)?;
+        Ok(red.expand(&x))
+    };
+    let u0 = solve_structure(&c.load)?;
+    let receivers = receiver_points(c.a);
+    let mut a_solver = c.acoustic.analysed_solver(Par::rayon(0))?;
+    let mut factorised = false;
+    let air = |u: &[Vec<c64>]| -> Result<AirState<Solution>, CouplingError> {
+        let u = u.first().map_or(&[][..], Vec::as_slice);
+        let src = transfer.source(c.omega, SurfaceMotion::Displacement(u))?;
+        let sol = if factorised {
+            let mut rhs = c.acoustic.rhs(c.frequency_hz, &[&src])?;
+            a_solver.solve_in_place(&mut rhs)?;
+            Solution {
+                p: rhs,
+                medium: c.acoustic.harmonic(c.frequency_hz)?,
+                solve_s: 0.0,
+            }
+        } else {
+            factorised = true;
+            c.acoustic.solve(c.frequency_hz, &[&src], &mut a_solver)?
+        };
+        let at = receivers
+            .iter()
+            .map(|&x| c.acoustic.evaluate(&sol, x))
+            .collect::<Result<Vec<c64>, _>>()?;
+        Ok(AirState {
+            pressure: sol.p.clone(),
+            receivers: at,
+            extra: sol,
+        })
+    };
+    let bodies = [Body {
+        one_way: u0,
+        transfers: vec![&transfer],
+    }];
+    let part = fixed_point(p, &bodies, air, |_, f| solve_structure(f))?;
+    // the monolithic solve of the same problem
+    let coupled = StrongCoupling::new(
+        &c.s_space,
+        &c.assembled,
+        "outer",
+        &c.acoustic,
+        "inner",
+        c.rho_f,
+    )?;
+    let mut solver = coupled.analysed_solver(Par::rayon(0))?;
+    let mono = coupled.solve(
+        &c.acoustic,
+        &c.assembled,
+        c.frequency_hz,
+        &c.load,
+        &[],
+        &mut solver,
+    )?;
+    let (ua, exact_p) = exact(&c, mode)?;
+    let u = &part.displacements[0];
+    let (mut du, mut umax, mut err_u): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for n in c.s_space.face_set_nodes("outer")? {
+        let x = c.s_space.nodes()[n];
+        let r = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+        let (mut d2, mut m2) = (0.0, 0.0);
+        let mut ur = c64::new(0.0, 0.0);
+        for d in 0..3 {
+            let i = c.s_space.dof(n, d);
+            d2 += (u[i] - mono.displacement[i]).norm_sqr();
+            m2 += mono.displacement[i].norm_sqr();
+            ur += u[i] * (x[d] / r);
+        }
+        du = du.max(d2.sqrt());
+        umax = umax.max(m2.sqrt());
+        err_u = err_u.max((ur - ua * angular(x)).norm() / ua.norm());
+    }
+    let (mut dp, mut err_p): (f64, f64) = (0.0, 0.0);
+    for (x, pp) in receivers.iter().zip(&part.air.receivers) {
+        let pm = c.acoustic.evaluate(&mono.pressure, *x)?;
+        dp = dp.max((*pp - pm).norm() / pm.norm());
+        let r = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+        let pe = exact_p(r) * angular(*x);
+        err_p = err_p.max((*pp - pe).norm() / pe.norm());
+    }
+    Ok(PartitionedShellReport {
+        iterations: part.iterations,
+        changes: part.changes,
+        rel_diff_displacement: if umax > 0.0 { du / umax } else { du },
+        rel_diff_pressure: dp,
+        rel_error_displacement: err_u,
+        rel_error_pressure: err_p,
         options: *o,
     })
 }

@@ -527,3 +527,40 @@ fn a_smooth_field_converges_at_the_quadratic_rate_on_non_conforming_spheres() {
     assert!(e2 < 1e-3, "{e2:e}");
     assert!(rate > 2.7, "rate {rate}");
 }
+
+/// The traction is the transfer's adjoint: pᵀ (G v) = (Gᵀ p)ᵀ v for any nodal velocity v
+/// and pressure p, on non-conforming faces (structure Tet10, graded and shifted, under a Q2
+/// air), so the discrete power exchanged is the same on both sides.
+#[test]
+fn the_traction_is_the_adjoint_of_the_transfer() {
+    let omega = 2.0 * std::f64::consts::PI * 300.0;
+    let (st, air) = boxes(CellType::Tet10, [0.0, 0.0], 7);
+    let t = OneWayTransfer::new(&st, "z_max", &air, "z_min", 1.225).unwrap();
+    let v = displacement(&st, |x, y| (3.0 * x).cos() * (2.0 * y).sin() + x * x * y);
+    let p: Vec<c64> = air
+        .nodes()
+        .iter()
+        .map(|x| c64::new((2.0 * x[0]).sin() + x[1], x[0] * x[1] - 0.3))
+        .collect();
+    let src = t.source(omega, SurfaceMotion::Velocity(&v)).unwrap();
+    let air_power: c64 = src.load().iter().map(|&(i, g)| p[i] * g).sum();
+    let f = t.traction(&p).unwrap();
+    assert_eq!(f.len(), st.n_dofs());
+    let structure_power: c64 = f.iter().zip(&v).map(|(a, b)| *a * *b).sum();
+    let scale: f64 = src.load().iter().map(|&(i, g)| (p[i] * g).norm()).sum();
+    assert!(
+        (air_power - structure_power).norm() < 1e-13 * scale,
+        "{air_power} vs {structure_power} (scale {scale})"
+    );
+    // a uniform pressure p = 1 Pa on the structure's top (n_s = +z out of the structure,
+    // area 0.6 m²) pushes it down: the nodal forces sum to f_z = −p A
+    let one = vec![c64::new(1.0, 0.0); air.n_dofs()];
+    let f = t.traction(&one).unwrap();
+    let fz: c64 = (0..st.n_nodes()).map(|n| f[st.dof(n, 2)]).sum();
+    assert!((fz + c64::new(0.6, 0.0)).norm() < 1e-12, "{fz}");
+    // too short a pressure vector is an error naming the field
+    assert!(matches!(
+        t.traction(&one[..3]),
+        Err(CouplingError::FieldLength { .. })
+    ));
+}

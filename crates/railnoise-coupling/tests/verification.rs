@@ -219,3 +219,63 @@ fn fluid_loaded_shell_first_oscillating_mode_against_the_exact_solution() {
         }
     }
 }
+
+/// The partitioned fixed point (one-way transfer and its adjoint) on the conforming shell in
+/// air, against the monolithic solve and the exact solution. Measured (dev profile, defaults:
+/// ka = 2, 8 Q2 cells per 90°): see the assertions' comments.
+#[test]
+fn partitioned_fixed_point_matches_the_monolithic_solve_in_air() {
+    use railnoise_coupling::partitioned::PartitionedOptions;
+    use railnoise_coupling::shell::{run_partitioned, Fluid, ShellOptions};
+    for mode in [0, 1] {
+        let o = ShellOptions {
+            fluid: Fluid::Air,
+            mode,
+            ..Default::default()
+        };
+        let r = run_partitioned(&o, &PartitionedOptions::default()).unwrap();
+        eprintln!("{}", serde_json::to_string(&r).unwrap());
+        assert!(r.iterations >= 2, "{r:?}");
+        assert!(r.changes.last().unwrap() < &1e-8, "{r:?}");
+        assert!(r.rel_diff_displacement <= 1e-6, "{r:?}");
+        assert!(r.rel_diff_pressure <= 1e-6, "{r:?}");
+        // the existing tests' tolerances against the exact solution
+        if mode == 0 {
+            assert!(r.rel_error_displacement < 1e-3, "{r:?}");
+            assert!(r.rel_error_pressure < 2e-4, "{r:?}");
+        } else {
+            assert!(r.rel_error_displacement < 5e-4, "{r:?}");
+            assert!(r.rel_error_pressure < 5e-5, "{r:?}");
+        }
+    }
+}
+
+/// In water the fluid loading is heavy: the fixed point does not converge, and says so.
+#[test]
+fn partitioned_fixed_point_in_water_is_reported_not_converged() {
+    use railnoise_coupling::partitioned::PartitionedOptions;
+    use railnoise_coupling::shell::{run_partitioned, Fluid, ShellOptions};
+    let o = ShellOptions {
+        fluid: Fluid::Water,
+        mode: 1,
+        ..Default::default()
+    };
+    match run_partitioned(&o, &PartitionedOptions::default()) {
+        Err(e @ CouplingError::PartitionedNotConverged { .. }) => {
+            let msg = e.to_string();
+            eprintln!("{msg}");
+            assert!(msg.contains("max_iterations"), "{msg}");
+        }
+        Err(e) => panic!("another error: {e}"),
+        Ok(r) => panic!("converged in water: {r:?}"),
+    }
+    // the option's range is checked and named
+    let bad = PartitionedOptions {
+        max_iterations: 0,
+        ..Default::default()
+    };
+    match run_partitioned(&ShellOptions::default(), &bad) {
+        Err(CouplingError::OutOfRange { field, .. }) => assert_eq!(field, "max_iterations"),
+        other => panic!("{:?}", other.err()),
+    }
+}

@@ -209,6 +209,41 @@ impl HarmonicSystem {
         .map_err(|e| solver_err(&what, e))
     }
 
+    /// The dynamic stiffness at `frequency_hz`, factorised once, for any number of later
+    /// solves with general loads ([`HarmonicFactor::solve_in_place`]; e.g. the fluid traction
+    /// of a partitioned strong coupling, one solve per iteration). `par` is faer's
+    /// parallelism inside the factorisation.
+    pub fn factorise(&self, frequency_hz: f64, par: Par) -> Result<HarmonicFactor, StructureError> {
+        if !frequency_hz.is_finite() || frequency_hz < 0.0 {
+            return Err(StructureError::OutOfRange {
+                field: "frequency_hz".into(),
+                value: frequency_hz,
+                allowed: "[0, inf)".into(),
+            });
+        }
+        let omega = 2.0 * std::f64::consts::PI * frequency_hz;
+        let mut a = SparseMatrix::<c64>::zeros(self.pattern.clone());
+        self.fill(omega, &mut a)?;
+        let what = format!("dynamic stiffness at {frequency_hz} Hz");
+        let solver: Box<dyn LinearSolver<c64>> = match &self.solver {
+            Factor::Lblt(s) => {
+                let mut s = (**s).clone().with_parallelism(par);
+                s.factorise(&a).map_err(|e| solver_err(&what, e))?;
+                Box::new(s)
+            }
+            Factor::Lu(s) => {
+                let mut s = (**s).clone().with_parallelism(par);
+                s.factorise(&a).map_err(|e| solver_err(&what, e))?;
+                Box::new(s)
+            }
+        };
+        Ok(HarmonicFactor {
+            n: self.n,
+            frequency_hz,
+            solver,
+        })
+    }
+
     /// Sweep `frequencies_hz`: for each, solve with `rhs` (column-major
     /// `n × r`), reduce the solution with `extract(f, u)` and pass the result
     /// to `done(index, f, &value)` as soon as it is ready (in any order).
@@ -235,6 +270,34 @@ impl HarmonicSystem {
                 Ok(v)
             })
             .collect()
+    }
+}
+
+/// The dynamic stiffness `K + iK_η + iωC − ω²M` of a [`HarmonicSystem`] factorised at one
+/// frequency ([`HarmonicSystem::factorise`]).
+pub struct HarmonicFactor {
+    n: usize,
+    frequency_hz: f64,
+    solver: Box<dyn LinearSolver<c64>>,
+}
+
+impl HarmonicFactor {
+    /// The frequency it was factorised at, Hz.
+    pub fn frequency_hz(&self) -> f64 {
+        self.frequency_hz
+    }
+
+    /// Reduced unknowns.
+    pub fn n_dofs(&self) -> usize {
+        self.n
+    }
+
+    /// Solve for the load `rhs` (reduced DOFs, N), overwritten by the displacement (m).
+    pub fn solve_in_place(&self, rhs: &mut [c64]) -> Result<(), StructureError> {
+        check_len("harmonic right-hand side", self.n, rhs.len())?;
+        self.solver
+            .solve_in_place(rhs)
+            .map_err(|e| solver_err(&format!("dynamic stiffness at {} Hz", self.frequency_hz), e))
     }
 }
 

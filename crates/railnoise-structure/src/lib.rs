@@ -259,7 +259,7 @@ pub mod timoshenko;
 pub use eigen::{lowest_modes, LanczosOptions, Mode};
 pub use elasticity::{ElasticKernel, ElasticMaterial, ElasticMatrix};
 pub use error::StructureError;
-pub use harmonic::{HarmonicSolver, HarmonicSystem, StructuralMatrices};
+pub use harmonic::{HarmonicFactor, HarmonicSolver, HarmonicSystem, StructuralMatrices};
 pub use model::{AssembledModel, Rayleigh, Reduction, Spring, StructuralModel};
 pub use newmark::{EnergyRecord, NewmarkScheme, NewmarkSolver, NewmarkState};
 pub use periodic::{BlochWave, Condensed, FaceResponse, PeriodicCell};
