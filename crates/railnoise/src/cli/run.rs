@@ -289,6 +289,9 @@ fn dry_run_fe(
     a: &RunArgs,
     shard: Option<Shard>,
 ) -> CliResult {
+    // the keys as the run computes them (with `--track` and `--coupling` applied)
+    let mut owned = None;
+    let scenario = super::run_fe::with_track(scenario, &a.fe, &mut owned)?;
     let mut bands = plan_fe(
         scenario,
         base,

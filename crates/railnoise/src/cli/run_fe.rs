@@ -61,6 +61,13 @@ pub struct FeArgs {
     /// bands where the 3-D mesh has at least 6 P2 elements per wavelength.
     #[arg(long)]
     compare_3d: bool,
+    /// FE chain: structure–air coupling (overrides the scenario's
+    /// `acoustic_domain.coupling`): one-way (the default) or strong (the partitioned fixed
+    /// point of eq. 2 with the fluid traction on the steel; summary.json and report.md then
+    /// give the one-way levels beside it and their largest difference per band; the 3-D air
+    /// and the fe-8-span track only).
+    #[arg(long, value_enum)]
+    coupling: Option<railnoise::scenario::CouplingChoice>,
 }
 
 impl FeArgs {
@@ -113,21 +120,28 @@ fn show(bar: &indicatif::ProgressBar, p: FeProgress<'_>) {
     bar.set_message(format!("band {}/{}: {}", p.done, p.total, p.message));
 }
 
-/// The scenario with `--track` applied (validated when it changes anything).
+/// The scenario with `--track` and `--coupling` applied (validated when they change anything).
 pub(super) fn with_track<'a>(
     scenario: &'a Scenario,
     a: &FeArgs,
     owned: &'a mut Option<Scenario>,
 ) -> Result<&'a Scenario, super::CliError> {
-    match a.track {
-        Some(t) if t != scenario.track.model => {
-            let mut changed = scenario.clone();
-            changed.track.model = t;
-            changed.validate()?;
-            Ok(owned.insert(changed))
-        }
-        _ => Ok(scenario),
+    let track = a.track.filter(|t| *t != scenario.track.model);
+    let coupling = a
+        .coupling
+        .filter(|c| *c != scenario.acoustic_domain.coupling);
+    if track.is_none() && coupling.is_none() {
+        return Ok(scenario);
     }
+    let mut changed = scenario.clone();
+    if let Some(t) = track {
+        changed.track.model = t;
+    }
+    if let Some(c) = coupling {
+        changed.acoustic_domain.coupling = c;
+    }
+    changed.validate()?;
+    Ok(owned.insert(changed))
 }
 
 /// `--shard`: this shard's bands into OUT/store, no tables.
@@ -194,6 +208,15 @@ pub fn run(
     let r = match radiation {
         railnoise::scenario::RadiationChoice::ThreeD => {
             run_fe(&rolling_s, base, Some(out), &a.options(), &progress)?
+        }
+        railnoise::scenario::RadiationChoice::TwoPointFiveD
+            if scenario.acoustic_domain.coupling == railnoise::scenario::CouplingChoice::Strong =>
+        {
+            return Err(
+                "--coupling strong (acoustic_domain.coupling = \"strong\") needs the 3-D \
+                        air: allowed with --radiation 2.5d is \"one-way\" only"
+                    .into(),
+            );
         }
         railnoise::scenario::RadiationChoice::TwoPointFiveD => {
             std::fs::create_dir_all(out)?;

@@ -582,6 +582,32 @@ impl AirDomain {
         Ok(many.solutions)
     }
 
+    /// Solve every right-hand side with the factorisation of the last [`AirDomain::solve_full`]
+    /// (at `band_hz`, which must be that band's): new right-hand sides only, for the
+    /// iterations of the partitioned strong coupling.
+    pub fn solve_again(
+        &self,
+        band_hz: f64,
+        rhs: &[BandRhs<'_>],
+    ) -> Result<Vec<Solution>, FeChainError> {
+        let medium = self.model.harmonic(band_hz)?;
+        let space = self.model.space();
+        rhs.iter()
+            .map(|r| {
+                let mut p = vec![c64::new(0.0, 0.0); self.model.n_dofs()];
+                r.source.add_to_rhs(r.omega, space, &mut p)?;
+                self.solver
+                    .solve_in_place(&mut p)
+                    .map_err(|source| FeChainError::Solve { band_hz, source })?;
+                Ok(Solution {
+                    p,
+                    medium,
+                    solve_s: 0.0,
+                })
+            })
+            .collect()
+    }
+
     /// The pressure of `sol` at a receiver; the half model's symmetry plane y = 0 mirrors
     /// receivers at y < 0 (the arc beyond 90°) onto y > 0.
     pub fn pressure_at(&self, sol: &Solution, r: &Receiver) -> Result<c64, FeChainError> {

@@ -78,6 +78,7 @@ pub mod radiation;
 pub mod report;
 pub mod report_plots;
 pub mod report_track;
+pub mod strong;
 pub mod track_model;
 pub mod transfer;
 
@@ -92,6 +93,7 @@ use thiserror::Error;
 
 use crate::band_solver::BandRhs;
 use crate::pipeline::{effective_roughness_bands, LabelledSpectrum, PipelineError};
+use crate::scenario::{CouplingChoice, FeTrackModel};
 use crate::shard::{self, Shard};
 use crate::store::{content_hash, ArtifactStore, StageKey, StoreError};
 use crate::structures::seed_wheel;
@@ -331,6 +333,10 @@ pub struct BandResult {
     /// The periodic and the finite track side by side (runs with `track.model = "periodic"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub track_models: Option<TrackModels>,
+    /// The strong coupling's record beside the one-way levels (runs with
+    /// `acoustic_domain.coupling = "strong"`; `pressures` are then the strong ones).
+    #[serde(default)]
+    pub coupling: Option<strong::CouplingBand>,
 }
 
 /// A band's checks of the 3-D air path.
@@ -1095,6 +1101,17 @@ pub fn run_fe_shard(
     }
 }
 
+/// Strong coupling needs the finite track's harmonic solve.
+fn strong_track_error() -> FeChainError {
+    FeChainError::Option {
+        option: "acoustic_domain.coupling".into(),
+        value: "strong".into(),
+        allowed: "\"strong\" with track.model = \"fe-8-span\" only (the periodic track has no \
+                  general-load harmonic solve); \"one-way\" with any track"
+            .into(),
+    }
+}
+
 enum Outcome {
     Complete(Box<FeResults>),
     Shard(ShardRun),
@@ -1109,6 +1126,11 @@ fn run_bands(
     progress: &dyn Fn(FeProgress<'_>),
 ) -> Result<Outcome, FeChainError> {
     let start = Instant::now();
+    if s.acoustic_domain.coupling == CouplingChoice::Strong
+        && s.track.model != FeTrackModel::Fe8Span
+    {
+        return Err(strong_track_error());
+    }
     let receivers: Vec<(String, Receiver)> = s.named_receivers();
     let plain: Vec<Receiver> = receivers.iter().map(|(_, r)| r.clone()).collect();
     if let Some(d) = out {
@@ -1244,6 +1266,27 @@ fn run_bands(
             })
             .collect();
         let sols = lv.domain.solve_full(f, &rhs)?;
+        // strong coupling: the partitioned fixed point from the one-way solution
+        let (sols, mut coupling) = if s.acoustic_domain.coupling == CouplingChoice::Strong {
+            let ChainTrack::Finite(ft) = &st.track else {
+                return Err(strong_track_error());
+            };
+            let (strong_sols, band) = strong::solve(
+                f,
+                omega,
+                &st.wheel,
+                &ft.structure,
+                &uw,
+                &ut,
+                &lv.maps,
+                &lv.domain,
+                &plain,
+                &sols,
+            )?;
+            (strong_sols, Some(band))
+        } else {
+            (sols, None)
+        };
         let mut pressures = Vec::with_capacity(plain.len());
         let mut totals = Vec::with_capacity(plain.len());
         for r in &plain {
@@ -1256,6 +1299,9 @@ fn run_bands(
             }
             pressures.push(p);
             totals.push(t);
+        }
+        if let Some(c) = coupling.as_mut() {
+            strong::finish(c, &pressures);
         }
         let chosen = kirchhoff::chosen_receivers(
             &receivers,
@@ -1308,6 +1354,7 @@ fn run_bands(
             structure_s,
             peak_memory_mb: peak_memory_mb(),
             track_models: tb.models,
+            coupling,
         };
         if let Some(st) = &store {
             st.put(&keys[i], &row)?;

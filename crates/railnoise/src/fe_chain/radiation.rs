@@ -419,6 +419,7 @@ fn solve_band(
         solve_s: 0.0,
         structure_s,
         peak_memory_mb: peak_memory_mb(),
+        coupling: None,
     };
     let reduced = ReducedBand {
         band_hz: b.nominal_hz,

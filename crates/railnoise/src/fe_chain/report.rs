@@ -75,6 +75,10 @@ pub struct FeSummary<'a> {
     /// the periodic track; [`super::report_track`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub track_models: Option<Vec<super::report_track::TrackModelRow>>,
+    /// Per band the strong coupling's largest level difference from one-way and its
+    /// iterations (runs with `acoustic_domain.coupling = "strong"`; [`super::strong`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coupling: Option<super::strong::CouplingSummary>,
 }
 
 /// One receiver's overall levels.
@@ -123,6 +127,7 @@ pub fn summary(r: &FeResults) -> FeSummary<'_> {
         computed_bands: r.computed_bands,
         elapsed_s: r.elapsed_s,
         track_models: None,
+        coupling: super::strong::summary(r),
     }
 }
 
@@ -280,6 +285,10 @@ pub fn write_all(
     }
     if let Some(rows) = &track {
         md.push_str(&super::report_track::markdown(rows));
+    }
+    if sum.coupling.is_some() {
+        put("coupling.csv", &super::strong::csv(r))?;
+        md.push_str(&super::strong::markdown(r));
     }
     put("report.md", &md)?;
     files.extend(plots);

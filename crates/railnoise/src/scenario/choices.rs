@@ -44,6 +44,30 @@ impl RadiationChoice {
     }
 }
 
+/// `acoustic_domain.coupling`: how the FE chain's structure and air are coupled.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[non_exhaustive]
+pub enum CouplingChoice {
+    /// The structure's motion drives the air; the air's pressure does not act back.
+    #[default]
+    #[serde(rename = "one-way")]
+    #[value(name = "one-way")]
+    OneWay,
+    /// Strong coupling (eq. 2) by the partitioned fixed point: the fluid traction on the
+    /// steel, iterated to 1e-8; each band also records the one-way levels and their largest
+    /// difference.
+    #[serde(rename = "strong")]
+    #[value(name = "strong")]
+    Strong,
+}
+
+impl CouplingChoice {
+    /// True for the default (one-way), which the scenario's TOML leaves out.
+    pub fn is_one_way(&self) -> bool {
+        *self == CouplingChoice::OneWay
+    }
+}
+
 /// `rolling.track_model`: the analytic track of the rolling path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

@@ -20,8 +20,8 @@ use serde::{Deserialize, Serialize};
 pub use aero::Aero;
 pub use choices::{
     AcousticSolverChoice, CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice,
-    ContactModel, ContactPosition, FeTrackModel, GridFrame, ModelChoice, RadiationChoice,
-    RailProfile, TrackModelChoice,
+    ContactModel, ContactPosition, CouplingChoice, FeTrackModel, GridFrame, ModelChoice,
+    RadiationChoice, RailProfile, TrackModelChoice,
 };
 pub use les::LesGrid;
 pub use rolling::{PassBySettings, Rolling, RoughnessTable};

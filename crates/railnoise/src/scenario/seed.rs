@@ -149,6 +149,11 @@ pub struct AcousticDomain {
     /// The FE chain's radiation model: "3d" (default) or "2.5d".
     #[serde(default, skip_serializing_if = "super::RadiationChoice::is_three_d")]
     pub radiation: super::RadiationChoice,
+    /// The FE chain's structure–air coupling: "one-way" (default) or "strong" (the
+    /// partitioned fixed point of eq. 2, with the one-way levels beside it; the 3-D air and
+    /// the finite track only).
+    #[serde(default, skip_serializing_if = "super::CouplingChoice::is_one_way")]
+    pub coupling: super::CouplingChoice,
 }
 
 /// Large-eddy simulation of the near-field flow.
@@ -275,6 +280,7 @@ impl crate::Scenario {
                 elements_per_wavelength: 10.0,
                 solver: AcousticSolverChoice::Faer,
                 radiation: Default::default(),
+                coupling: Default::default(),
             },
             les: Les {
                 inlet_speed_kmh: 350.0,

@@ -1,0 +1,181 @@
+//! One-way against strong coupling on the seed structure (issue #12): `run --model fe
+//! --coupling strong` on the coarsest FE-chain options (two low bands, the coarse air fixture,
+//! infinite elements of order 2, coarse FE wheel and rail), and the coupling option's errors.
+
+#[allow(dead_code)]
+mod common;
+
+use std::path::Path;
+
+use common::railnoise;
+use railnoise::Scenario;
+
+struct TempDir(std::path::PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> TempDir {
+        let p =
+            std::env::temp_dir().join(format!("railnoise-strong-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        TempDir(p)
+    }
+    fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn small_scenario(dir: &Path) -> std::path::PathBuf {
+    let mut s = Scenario::seed();
+    s.bands.from_hz = 100.0;
+    s.bands.to_hz = 125.0;
+    s.acoustic_domain.infinite_element_order = 2;
+    let p = dir.join("small.toml");
+    std::fs::write(&p, toml::to_string(&s).unwrap()).unwrap();
+    p
+}
+
+const FE_ARGS: [&str; 10] = [
+    "run",
+    "--model",
+    "fe",
+    "--level",
+    "0",
+    "--wheel-h",
+    "0.08",
+    "--rail-h",
+    "0.2",
+    "--no-vtu",
+];
+
+/// The band keys of `run --dry-run --json` with `extra` arguments.
+fn keys(scenario: &Path, out: &Path, extra: &[&str]) -> Vec<String> {
+    let o = railnoise()
+        .args(FE_ARGS)
+        .args(extra)
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .args(["--dry-run", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    j["stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["key"].as_str().unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn strong_coupling_on_the_seed_is_within_a_tenth_of_a_decibel_of_one_way() {
+    let dir = TempDir::new("seed");
+    let scenario = small_scenario(dir.path());
+    let out = dir.path().join("out");
+    // the band key names the coupling: a stored one-way band never answers for a strong run
+    let one_way = keys(&scenario, &out, &[]);
+    let strong = keys(&scenario, &out, &["--coupling", "strong"]);
+    assert_eq!(one_way.len(), 2);
+    assert_eq!(strong.len(), 2);
+    for k in &strong {
+        assert!(!one_way.contains(k), "{k} in {one_way:?}");
+    }
+    assert_eq!(one_way, keys(&scenario, &out, &["--coupling", "one-way"]));
+    let o = railnoise()
+        .args(FE_ARGS)
+        .args(["--coupling", "strong"])
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&out)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let bands = j["coupling"]["bands"].as_array().unwrap();
+    assert_eq!(bands.len(), 2, "{j}");
+    for (b, hz) in bands.iter().zip([100.0, 125.0]) {
+        eprintln!("{b}");
+        assert_eq!(b["band_hz"].as_f64().unwrap(), hz);
+        let d = b["max_delta_db"].as_f64().unwrap();
+        assert!(d.is_finite() && d < 0.1, "{b}");
+        assert!(b["iterations"].as_u64().unwrap() >= 2, "{b}");
+    }
+    // every level of both couplings per band, receiver and component
+    let csv = std::fs::read_to_string(out.join("coupling.csv")).unwrap();
+    let n_receivers = Scenario::seed().named_receivers().len();
+    assert_eq!(csv.lines().count(), 1 + 2 * n_receivers * 4);
+    for line in csv.lines().skip(1) {
+        let cols: Vec<&str> = line.split(',').collect();
+        let (lo, ls): (f64, f64) = (cols[4].parse().unwrap(), cols[5].parse().unwrap());
+        assert!(lo.is_finite() && (ls - lo).abs() < 0.1, "{line}");
+    }
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("## One-way against strong coupling"), "{md}");
+}
+
+#[test]
+fn a_bad_coupling_value_names_the_allowed_set() {
+    let dir = TempDir::new("bad");
+    let s = Scenario::seed().to_toml_string();
+    let bad = s.replace(
+        "[acoustic_domain]\n",
+        "[acoustic_domain]\ncoupling = \"two-way\"\n",
+    );
+    assert_ne!(bad, s);
+    let e = Scenario::from_toml_str(&bad, "bad.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("two-way") && e.contains("one-way") && e.contains("strong"),
+        "{e}"
+    );
+    assert!(e.contains("coupling"), "{e}");
+    // the scenario's key round-trips, and one-way is left out of the TOML
+    let strong = s.replace(
+        "[acoustic_domain]\n",
+        "[acoustic_domain]\ncoupling = \"strong\"\n",
+    );
+    let parsed = Scenario::from_toml_str(&strong, "strong.toml").unwrap();
+    assert_eq!(
+        parsed.acoustic_domain.coupling,
+        railnoise::scenario::CouplingChoice::Strong
+    );
+    assert!(!s.contains("coupling ="));
+    // the CLI flag lists the allowed values
+    let o = railnoise()
+        .args(FE_ARGS)
+        .args(["--coupling", "two-way", "--dry-run"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("one-way") && e.contains("strong"), "{e}");
+    // strong coupling needs the finite track: an error naming the option and what is allowed
+    let p = dir.path().join("periodic.toml");
+    let mut sc = parsed.clone();
+    sc.track.model = railnoise::scenario::FeTrackModel::Periodic;
+    std::fs::write(&p, sc.to_toml_string()).unwrap();
+    let o = railnoise()
+        .args(FE_ARGS)
+        .arg(&p)
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("acoustic_domain.coupling") && e.contains("fe-8-span"),
+        "{e}"
+    );
+}
