@@ -69,6 +69,50 @@
 //! A node of either side without a partner is a
 //! [`CouplingError::NonConformingInterface`].
 //!
+//! ## Strong coupling on a non-conforming interface ([`partitioned`])
+//!
+//! The seed's structure and air meshes do not conform, so eq. 2 is solved there by a
+//! partitioned fixed point (block Gauss–Seidel) with the one-way transfer in place of R.
+//! Writing the transfer as g = G v (air load ∫ N_i v_n dS, n out of the fluid, of the
+//! structure's nodal velocity v = iωu; G includes the closest-point interpolation and the
+//! volume-velocity correction), the coupled system is
+//!
+//! D(ω) u − Gᵀ p = f_s,   A(ω) p − ω²ρ_f G u = f_f,
+//!
+//! D = K + iK_η + iωC − ω²M, A = K_f + ikC_f − k²M_f (+ IE). The fluid's load on the
+//! structure, f = Gᵀ p = ∫ N_s p n dS = −∫ N_s p n_s dS (n_s out of the structure: the air
+//! pushes on the steel), is the **adjoint** of the transfer
+//! ([`OneWayTransfer::traction`]), not a second interpolation: pᵀ(G v) = (Gᵀp)ᵀ v holds to
+//! round-off (tested, 1e-13 on non-conforming Tet10/Q2 faces), so the discrete power the
+//! air receives is the power the fluid traction takes from the structure, as R and Rᵀ in
+//! the monolithic matrix. From the one-way solution (u⁰ = D⁻¹f_s, p⁰ its air solve),
+//!
+//! u^{k+1} = u⁰ + D⁻¹ Gᵀ p^k,   p^{k+1} = A⁻¹(f_f + ω²ρ_f G u^{k+1}),
+//!
+//! each iteration one structural solve (a factorisation of D per frequency:
+//! `railnoise_structure::HarmonicSystem::factorise`) and one acoustic solve (the band's
+//! factorisation, new right-hand side), until the relative change of the receiver pressures
+//! and of the surface displacement is below [`PartitionedOptions::tolerance`] (1e-8).
+//! The error contracts by the spectral radius of ω²ρ_f A⁻¹ G D⁻¹ Gᵀ, the fluid loading on
+//! the structure's dynamic stiffness: light in air, so it converges to the monolithic
+//! solution in a few iterations; heavy in water, where an iteration factor above 1 makes it
+//! diverge. A growing change or `max_iterations` without convergence is
+//! [`CouplingError::PartitionedNotConverged`] (naming the option), never a silently wrong
+//! answer. Measured on the conforming shell (`shell::run_partitioned`, ka = 2, 8 Q2 cells
+//! per 90°), partitioned against the monolithic [`strong::StrongCoupling`]:
+//!
+//! | case | iterations | first change | u rel. diff | p rel. diff | u_r / p error vs exact |
+//! |---|---|---|---|---|---|
+//! | air, n = 0 | 2 | 1.0e-5 | 7.2e-13 | 7.7e-10 | 3.0e-4 / 5.2e-5 |
+//! | air, n = 1 | 3 | 6.7e-4 | 3.0e-12 | 7.0e-11 | 3.5e-6 / 2.8e-6 |
+//! | water, n = 0 | 11 | 0.17 | 4.1e-9 | 1.5e-9 | 3.5e-4 / 4.9e-5 |
+//! | water, n = 1 | diverges | 0.58 | — | — | — |
+//!
+//! (the exact-solution errors are the monolithic solve's: the fixed point adds nothing). In
+//! water at n = 1 the change falls by ≈ 0.47 per iteration to 3e-8, then a mode with
+//! iteration factor ≈ 1.7, seeded by round-off, takes over: reported after 27 iterations.
+//! The seed's FE chain uses it per band (`railnoise run --model fe --coupling strong`).
+//!
 //! ## Verification (`railnoise verify piston|shell`)
 //!
 //! * [`piston`]: baffled circular piston, on-axis pressure against
@@ -108,8 +152,9 @@
 //!   pressure error stays at 4.6e-5, and the n = 1 pressure error rises from
 //!   4.0e-6 to 3.9e-5 (u_r falls from 8.7e-5 to 4.6e-5): below 1e-4
 //!   everywhere, but not yet a clean convergence study.
-//! * One-way against strong is compared on the shell (above), not yet on the
-//!   seed's rail and air mesh (that needs the seed's body-fitted air domain).
+//! * One-way against strong on the seed's rail, wheel, slab and air is the partitioned
+//!   fixed point ([`partitioned`]; the monolithic solver needs a conforming interface).
+//!   It suits light fluids only (air); in water use the monolithic solve.
 //! * railnoise-core's `Air` accepts densities up to 100 kg/m³: the water
 //!   shell builds its acoustic model with water's c only and passes ρ_f to
 //!   the coupling block (the acoustic operator does not depend on ρ).

@@ -221,8 +221,10 @@ fn fluid_loaded_shell_first_oscillating_mode_against_the_exact_solution() {
 }
 
 /// The partitioned fixed point (one-way transfer and its adjoint) on the conforming shell in
-/// air, against the monolithic solve and the exact solution. Measured (dev profile, defaults:
-/// ka = 2, 8 Q2 cells per 90°): see the assertions' comments.
+/// air, against the monolithic solve and the exact solution. Measured (defaults: ka = 2, 8 Q2
+/// cells per 90°): n = 0 two iterations, u 7.2e-13 and p 7.7e-10 from the monolithic
+/// solve, u_r 3.0e-4 and p 5.2e-5 from the exact one; n = 1 three iterations, 3.0e-12 and
+/// 7.0e-11, 3.5e-6 and 2.8e-6.
 #[test]
 fn partitioned_fixed_point_matches_the_monolithic_solve_in_air() {
     use railnoise_coupling::partitioned::PartitionedOptions;
@@ -250,7 +252,10 @@ fn partitioned_fixed_point_matches_the_monolithic_solve_in_air() {
     }
 }
 
-/// In water the fluid loading is heavy: the fixed point does not converge, and says so.
+/// In water the fluid loading is heavy: at n = 1 the change falls by ≈ 0.47 per iteration to
+/// 3e-8, then grows (an iteration factor ≈ 1.7 seeded by round-off): reported after 27
+/// iterations as not converged and diverging, not returned as an answer. (n = 0 in water
+/// converges, in 11 iterations, to 4e-9 of the monolithic solve.)
 #[test]
 fn partitioned_fixed_point_in_water_is_reported_not_converged() {
     use railnoise_coupling::partitioned::PartitionedOptions;
@@ -265,6 +270,16 @@ fn partitioned_fixed_point_in_water_is_reported_not_converged() {
             let msg = e.to_string();
             eprintln!("{msg}");
             assert!(msg.contains("max_iterations"), "{msg}");
+            assert!(
+                matches!(
+                    e,
+                    CouplingError::PartitionedNotConverged {
+                        diverging: true,
+                        ..
+                    }
+                ),
+                "{e:?}"
+            );
         }
         Err(e) => panic!("another error: {e}"),
         Ok(r) => panic!("converged in water: {r:?}"),

@@ -75,6 +75,8 @@ fn keys(scenario: &Path, out: &Path, extra: &[&str]) -> Vec<String> {
         .collect()
 }
 
+/// Measured (dev profile): max |ΔL| 0.028 dB at 100 Hz (3 iterations), 0.032 dB at 125 Hz (4
+/// iterations), the largest at L1's wheel component; about 40 s with the dry runs.
 #[test]
 fn strong_coupling_on_the_seed_is_within_a_tenth_of_a_decibel_of_one_way() {
     let dir = TempDir::new("seed");

@@ -46,6 +46,28 @@
 //! the sphere convergence table ([`accuracy`]) and whether the band is resolved go into the
 //! results.
 //!
+//! # Strong coupling
+//!
+//! With `acoustic_domain.coupling = "strong"` (`run --model fe --coupling strong`; the 3-D
+//! air and the `fe-8-span` track only) each band is solved one way first, then by the
+//! partitioned fixed point of eq. 2 from that solution ([`strong`]): the total pressure
+//! loads the wheel and the track through the adjoint of each surface transfer (n out of the
+//! air in the transfer: the traction −∫ N p n_s dS, n_s out of the steel), their factorised
+//! dynamic stiffness gives the displacement change, the band's air factorisation the new
+//! pressures, until the relative change is below 1e-8. The band's `pressures` are then the
+//! strong ones, its `coupling` ([`strong::CouplingBand`]) the one-way pressures, the
+//! iterations and the largest |ΔL| over every receiver and component; `summary.json`
+//! carries `"coupling":{"bands":[{"band_hz","max_delta_db","iterations"}]}`, `coupling.csv`
+//! every level of both and `report.md` a section. The contact force stays the one-way
+//! chain's: on the seed at 100 and 125 Hz the fluid loading moves the contact displacement
+//! by 9e-6 (wheel) and 1.1e-4 / 1.7e-4 (track) relative, so the force by less than 2e-4.
+//! Measured there (coarse test options: level 0, `--wheel-h 0.08 --rail-h 0.2`, IE order 2,
+//! dev build): max |ΔL| 0.028 dB at 100 Hz (3 iterations), 0.032 dB at 125 Hz (4), the
+//! largest at the low-level lateral receiver L1's wheel component; the run took 32.7 s
+//! against the one-way run's 29.5 s (two structural factorisations and 3–4 air and
+//! structure solves per band), and its one-way levels equal the one-way run's (to the
+//! 1e-4 dB of `receivers.csv`).
+//!
 //! # Resume and shards
 //!
 //! Every finished band is stored at once in the run's artifact store (`OUT/store`, stage
@@ -335,7 +357,7 @@ pub struct BandResult {
     pub track_models: Option<TrackModels>,
     /// The strong coupling's record beside the one-way levels (runs with
     /// `acoustic_domain.coupling = "strong"`; `pressures` are then the strong ones).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coupling: Option<strong::CouplingBand>,
 }
 

@@ -23,10 +23,12 @@
 //! [`railnoise_coupling::partitioned::DEFAULT_MAX_ITERATIONS`] iterations, else
 //! `CouplingError::PartitionedNotConverged`). e^{+iωt}, SI.
 //!
-//! The contact force stays the one-way chain's: the fluid loading changes the wheel's and the
-//! track's point receptances by far less than 1e-3 (its effect on the surface motion, the
-//! fixed point's first change, is ~1e-5 relative in these bands; see the band's
-//! `changes`), so R/|a_w + a_r + a_c| moves by less than that. The band's result then carries
+//! The contact force stays the one-way chain's: the fluid loading changes the receptances by
+//! far less than 1e-3. Measured on the seed (coarse test options) at 100 and 125 Hz, it moves
+//! the vertical contact displacement by 9e-6 and 5e-6 (wheel), 1.1e-4 and 1.7e-4 (track)
+//! relative ([`CouplingBand::contact_displacement_change`]), so R/|a_w + a_r + a_c| by less
+//! than 2e-4 (under 0.002 dB), against level changes of up to 0.03 dB from the radiated
+//! field itself (the fixed point's first change: 5e-4 and 1.2e-3). The band's result carries
 //! the strong pressures as its `pressures` and the one-way ones beside them
 //! ([`CouplingBand`]). The band key covers the scenario, so `acoustic_domain.coupling` too: a
 //! stored one-way band never answers for a strong run. The 2.5D path and the periodic track
