@@ -17,9 +17,10 @@
 //!
 //! one structural and one acoustic solve per iteration with the band's factorisations
 //! (new right-hand sides only). The error contracts by the spectral radius of
-//! ω²ρ A⁻¹ G D⁻¹ Gᵀ, the fluid loading relative to the structure's dynamic stiffness:
-//! ≈ 1e-4 for steel in air (each iteration gains about four digits), O(1) for a steel shell in
-//! water, where the fixed point diverges. It stops when the relative change of the
+//! ω²ρ A⁻¹ G D⁻¹ Gᵀ, the fluid loading relative to the structure's dynamic stiffness: for
+//! steel in air the first change is 1e-5–7e-4 on the shell and 5e-4–1.2e-3 on the seed's
+//! track and wheel, and each iteration gains two to four digits; for the steel shell in water
+//! the factor is ≈ 0.2 (n = 0, converges) and above 1 for a mode of n = 1 (diverges). It stops when the relative change of the
 //! receiver pressures and of the structure's surface displacement (the DOFs the transfers
 //! read) both fall below [`PartitionedOptions::tolerance`]; a change that keeps growing, or
 //! no convergence within [`PartitionedOptions::max_iterations`], is

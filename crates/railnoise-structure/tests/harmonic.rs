@@ -109,3 +109,33 @@ fn store_resumes_and_never_answers_for_another_model() {
     drop((s, b));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// One factorisation, several general loads: each the closed form, as `solve_in_place`
+/// (which factorises per call) gives it; both solvers; a wrong length is an error.
+#[test]
+fn a_factorisation_solves_any_load() {
+    use railnoise_structure::HarmonicSolver;
+    let (mats, p) = two_dof();
+    for kind in [HarmonicSolver::Lblt, HarmonicSolver::Lu] {
+        let sys = HarmonicSystem::with_solver(&mats, kind).unwrap();
+        let f = 61.3;
+        let h = sys.factorise(f, faer::Par::Seq).unwrap();
+        assert_eq!(h.n_dofs(), 2);
+        assert_eq!(h.frequency_hz(), f);
+        let mut u = vec![c64::new(1.0, 0.0), c64::new(0.0, 0.0)];
+        h.solve_in_place(&mut u).unwrap();
+        let e = exact_receptance(p, 2.0 * std::f64::consts::PI * f);
+        assert_relative_eq!(u[0].re, e.re, max_relative = 1e-10);
+        assert_relative_eq!(u[0].im, e.im, max_relative = 1e-10);
+        let load = vec![c64::new(0.3, -0.2), c64::new(-1.5, 0.7)];
+        let mut a = load.clone();
+        h.solve_in_place(&mut a).unwrap();
+        let mut b = load.clone();
+        sys.solve_in_place(f, &mut b, faer::Par::Seq).unwrap();
+        for (x, y) in a.iter().zip(&b) {
+            assert!((*x - *y).norm() <= 1e-12 * y.norm(), "{x} vs {y}");
+        }
+        assert!(h.solve_in_place(&mut [c64::new(1.0, 0.0)]).is_err());
+        assert!(sys.factorise(-1.0, faer::Par::Seq).is_err());
+    }
+}
