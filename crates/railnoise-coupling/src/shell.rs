@@ -672,7 +672,14 @@ pub fn run_partitioned(
         &mut solver,
     )?;
     let (ua, exact_p) = exact(&c, mode)?;
-    let u = &part.displacements[0];
+    let u = part.displacements.first().map_or(&[][..], Vec::as_slice);
+    if u.len() != c.s_space.n_dofs() {
+        return Err(CouplingError::FieldLength {
+            what: "partitioned shell displacement".into(),
+            expected: c.s_space.n_dofs(),
+            got: u.len(),
+        });
+    }
     let (mut du, mut umax, mut err_u): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for n in c.s_space.face_set_nodes("outer")? {
         let x = c.s_space.nodes()[n];

@@ -107,7 +107,14 @@ pub fn solve(
     let hw = factor(wheel, f)?;
     let ht = factor(track, f)?;
     let air = |u: &[Vec<c64>]| -> Result<AirState<Vec<Solution>>, FeChainError> {
-        let (uw, ut) = (&u[0], &u[1]);
+        let [uw, ut] = u else {
+            return Err(FeChainError::AirMesh {
+                message: format!(
+                    "strong coupling: {} bodies, the wheel and the track expected",
+                    u.len()
+                ),
+            });
+        };
         let sources = [
             maps[0].source(ut, omega)?,
             maps[1].source(uw, omega)?,
@@ -165,9 +172,10 @@ pub fn solve(
             _ => f64::NAN,
         }
     };
+    let moved = |b: usize| part.displacements.get(b).map_or(&[][..], Vec::as_slice);
     let contact_displacement_change = [
-        rel(&part.displacements[0], uw, wheel.contact_dof),
-        rel(&part.displacements[1], ut, track.contact_dof),
+        rel(moved(0), uw, wheel.contact_dof),
+        rel(moved(1), ut, track.contact_dof),
     ];
     Ok((
         part.air.extra,
