@@ -219,3 +219,78 @@ fn fluid_loaded_shell_first_oscillating_mode_against_the_exact_solution() {
         }
     }
 }
+
+/// The partitioned fixed point (one-way transfer and its adjoint) on the conforming shell in
+/// air, against the monolithic solve and the exact solution. Measured (defaults: ka = 2, 8 Q2
+/// cells per 90°): n = 0 two iterations, u 7.2e-13 and p 7.7e-10 from the monolithic
+/// solve, u_r 3.0e-4 and p 5.2e-5 from the exact one; n = 1 three iterations, 3.0e-12 and
+/// 7.0e-11, 3.5e-6 and 2.8e-6.
+#[test]
+fn partitioned_fixed_point_matches_the_monolithic_solve_in_air() {
+    use railnoise_coupling::partitioned::PartitionedOptions;
+    use railnoise_coupling::shell::{run_partitioned, Fluid, ShellOptions};
+    for mode in [0, 1] {
+        let o = ShellOptions {
+            fluid: Fluid::Air,
+            mode,
+            ..Default::default()
+        };
+        let r = run_partitioned(&o, &PartitionedOptions::default()).unwrap();
+        eprintln!("{}", serde_json::to_string(&r).unwrap());
+        assert!(r.iterations >= 2, "{r:?}");
+        assert!(r.changes.last().unwrap() < &1e-8, "{r:?}");
+        assert!(r.rel_diff_displacement <= 1e-6, "{r:?}");
+        assert!(r.rel_diff_pressure <= 1e-6, "{r:?}");
+        // the existing tests' tolerances against the exact solution
+        if mode == 0 {
+            assert!(r.rel_error_displacement < 1e-3, "{r:?}");
+            assert!(r.rel_error_pressure < 2e-4, "{r:?}");
+        } else {
+            assert!(r.rel_error_displacement < 5e-4, "{r:?}");
+            assert!(r.rel_error_pressure < 5e-5, "{r:?}");
+        }
+    }
+}
+
+/// In water the fluid loading is heavy: at n = 1 the change falls by ≈ 0.47 per iteration to
+/// 3e-8, then grows (an iteration factor ≈ 1.7 seeded by round-off): reported after 27
+/// iterations as not converged and diverging, not returned as an answer. (n = 0 in water
+/// converges, in 11 iterations, to 4e-9 of the monolithic solve.)
+#[test]
+fn partitioned_fixed_point_in_water_is_reported_not_converged() {
+    use railnoise_coupling::partitioned::PartitionedOptions;
+    use railnoise_coupling::shell::{run_partitioned, Fluid, ShellOptions};
+    let o = ShellOptions {
+        fluid: Fluid::Water,
+        mode: 1,
+        ..Default::default()
+    };
+    match run_partitioned(&o, &PartitionedOptions::default()) {
+        Err(e @ CouplingError::PartitionedNotConverged { .. }) => {
+            let msg = e.to_string();
+            eprintln!("{msg}");
+            assert!(msg.contains("max_iterations"), "{msg}");
+            assert!(
+                matches!(
+                    e,
+                    CouplingError::PartitionedNotConverged {
+                        diverging: true,
+                        ..
+                    }
+                ),
+                "{e:?}"
+            );
+        }
+        Err(e) => panic!("another error: {e}"),
+        Ok(r) => panic!("converged in water: {r:?}"),
+    }
+    // the option's range is checked and named
+    let bad = PartitionedOptions {
+        max_iterations: 0,
+        ..Default::default()
+    };
+    match run_partitioned(&ShellOptions::default(), &bad) {
+        Err(CouplingError::OutOfRange { field, .. }) => assert_eq!(field, "max_iterations"),
+        other => panic!("{:?}", other.err()),
+    }
+}

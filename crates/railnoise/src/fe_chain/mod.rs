@@ -46,6 +46,28 @@
 //! the sphere convergence table ([`accuracy`]) and whether the band is resolved go into the
 //! results.
 //!
+//! # Strong coupling
+//!
+//! With `acoustic_domain.coupling = "strong"` (`run --model fe --coupling strong`; the 3-D
+//! air and the `fe-8-span` track only) each band is solved one way first, then by the
+//! partitioned fixed point of eq. 2 from that solution ([`strong`]): the total pressure
+//! loads the wheel and the track through the adjoint of each surface transfer (n out of the
+//! air in the transfer: the traction −∫ N p n_s dS, n_s out of the steel), their factorised
+//! dynamic stiffness gives the displacement change, the band's air factorisation the new
+//! pressures, until the relative change is below 1e-8. The band's `pressures` are then the
+//! strong ones, its `coupling` ([`strong::CouplingBand`]) the one-way pressures, the
+//! iterations and the largest |ΔL| over every receiver and component; `summary.json`
+//! carries `"coupling":{"bands":[{"band_hz","max_delta_db","iterations"}]}`, `coupling.csv`
+//! every level of both and `report.md` a section. The contact force stays the one-way
+//! chain's: on the seed at 100 and 125 Hz the fluid loading moves the contact displacement
+//! by 9e-6 (wheel) and 1.1e-4 / 1.7e-4 (track) relative, so the force by less than 2e-4.
+//! Measured there (coarse test options: level 0, `--wheel-h 0.08 --rail-h 0.2`, IE order 2,
+//! dev build): max |ΔL| 0.028 dB at 100 Hz (3 iterations), 0.032 dB at 125 Hz (4), the
+//! largest at the low-level lateral receiver L1's wheel component; the run took 32.7 s
+//! against the one-way run's 29.5 s (two structural factorisations and 3–4 air and
+//! structure solves per band), and its one-way levels equal the one-way run's (to the
+//! 1e-4 dB of `receivers.csv`).
+//!
 //! # Resume and shards
 //!
 //! Every finished band is stored at once in the run's artifact store (`OUT/store`, stage
@@ -78,6 +100,7 @@ pub mod radiation;
 pub mod report;
 pub mod report_plots;
 pub mod report_track;
+pub mod strong;
 pub mod track_model;
 pub mod transfer;
 
@@ -92,6 +115,7 @@ use thiserror::Error;
 
 use crate::band_solver::BandRhs;
 use crate::pipeline::{effective_roughness_bands, LabelledSpectrum, PipelineError};
+use crate::scenario::{CouplingChoice, FeTrackModel};
 use crate::shard::{self, Shard};
 use crate::store::{content_hash, ArtifactStore, StageKey, StoreError};
 use crate::structures::seed_wheel;
@@ -331,6 +355,10 @@ pub struct BandResult {
     /// The periodic and the finite track side by side (runs with `track.model = "periodic"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub track_models: Option<TrackModels>,
+    /// The strong coupling's record beside the one-way levels (runs with
+    /// `acoustic_domain.coupling = "strong"`; `pressures` are then the strong ones).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coupling: Option<strong::CouplingBand>,
 }
 
 /// A band's checks of the 3-D air path.
@@ -1095,6 +1123,17 @@ pub fn run_fe_shard(
     }
 }
 
+/// Strong coupling needs the finite track's harmonic solve.
+fn strong_track_error() -> FeChainError {
+    FeChainError::Option {
+        option: "acoustic_domain.coupling".into(),
+        value: "strong".into(),
+        allowed: "\"strong\" with track.model = \"fe-8-span\" only (the periodic track has no \
+                  general-load harmonic solve); \"one-way\" with any track"
+            .into(),
+    }
+}
+
 enum Outcome {
     Complete(Box<FeResults>),
     Shard(ShardRun),
@@ -1109,6 +1148,11 @@ fn run_bands(
     progress: &dyn Fn(FeProgress<'_>),
 ) -> Result<Outcome, FeChainError> {
     let start = Instant::now();
+    if s.acoustic_domain.coupling == CouplingChoice::Strong
+        && s.track.model != FeTrackModel::Fe8Span
+    {
+        return Err(strong_track_error());
+    }
     let receivers: Vec<(String, Receiver)> = s.named_receivers();
     let plain: Vec<Receiver> = receivers.iter().map(|(_, r)| r.clone()).collect();
     if let Some(d) = out {
@@ -1244,6 +1288,27 @@ fn run_bands(
             })
             .collect();
         let sols = lv.domain.solve_full(f, &rhs)?;
+        // strong coupling: the partitioned fixed point from the one-way solution
+        let (sols, mut coupling) = if s.acoustic_domain.coupling == CouplingChoice::Strong {
+            let ChainTrack::Finite(ft) = &st.track else {
+                return Err(strong_track_error());
+            };
+            let (strong_sols, band) = strong::solve(
+                f,
+                omega,
+                &st.wheel,
+                &ft.structure,
+                &uw,
+                &ut,
+                &lv.maps,
+                &lv.domain,
+                &plain,
+                &sols,
+            )?;
+            (strong_sols, Some(band))
+        } else {
+            (sols, None)
+        };
         let mut pressures = Vec::with_capacity(plain.len());
         let mut totals = Vec::with_capacity(plain.len());
         for r in &plain {
@@ -1256,6 +1321,9 @@ fn run_bands(
             }
             pressures.push(p);
             totals.push(t);
+        }
+        if let Some(c) = coupling.as_mut() {
+            strong::finish(c, &pressures);
         }
         let chosen = kirchhoff::chosen_receivers(
             &receivers,
@@ -1308,6 +1376,7 @@ fn run_bands(
             structure_s,
             peak_memory_mb: peak_memory_mb(),
             track_models: tb.models,
+            coupling,
         };
         if let Some(st) = &store {
             st.put(&keys[i], &row)?;
