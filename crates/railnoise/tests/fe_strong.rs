@@ -111,6 +111,10 @@ fn strong_coupling_on_the_seed_is_within_a_tenth_of_a_decibel_of_one_way() {
         let d = b["max_delta_db"].as_f64().unwrap();
         assert!(d.is_finite() && d < 0.1, "{b}");
         assert!(b["iterations"].as_u64().unwrap() >= 2, "{b}");
+        // the total's change is bounded by the components' and the band is resolved
+        let t = b["max_delta_total_db"].as_f64().unwrap();
+        assert!(t.is_finite() && t <= d + 1e-12, "{b}");
+        assert_eq!(b["resolved"].as_bool(), Some(true), "{b}");
     }
     // every level of both couplings per band, receiver and component
     let csv = std::fs::read_to_string(out.join("coupling.csv")).unwrap();

@@ -57,7 +57,7 @@
 //! pressures, until the relative change is below 1e-8. The band's `pressures` are then the
 //! strong ones, its `coupling` ([`strong::CouplingBand`]) the one-way pressures, the
 //! iterations and the largest |ΔL| over every receiver and component; `summary.json`
-//! carries `"coupling":{"bands":[{"band_hz","max_delta_db","iterations"}]}`, `coupling.csv`
+//! carries `"coupling":{"bands":[{"band_hz","max_delta_db","max_delta_total_db","resolved","iterations"}]}`, `coupling.csv`
 //! every level of both and `report.md` a section. The contact force stays the one-way
 //! chain's: on the seed at 100 and 125 Hz the fluid loading moves the contact displacement
 //! by 9e-6 (wheel) and 1.1e-4 / 1.7e-4 (track) relative, so the force by less than 2e-4.

@@ -213,8 +213,27 @@ pub struct CouplingRow {
     pub band_hz: f64,
     /// Largest |L_strong − L_one-way| over every receiver and component, dB.
     pub max_delta_db: f64,
+    /// Largest |L_strong − L_one-way| of the total (rail + wheel + slab) over every receiver, dB.
+    pub max_delta_total_db: f64,
+    /// Whether the band's air mesh resolves it (the FE chain's `resolved`): where it does
+    /// not, the surface pressure that loads the structure is itself inaccurate.
+    pub resolved: bool,
     /// Fixed-point iterations.
     pub iterations: usize,
+}
+
+/// Largest |L_strong − L_one-way| of the total over the receivers of band `b`, dB.
+fn max_delta_total(b: &super::BandResult, c: &CouplingBand) -> f64 {
+    let p = |x: Phasor| c64::new(x[0], x[1]);
+    b.pressures
+        .iter()
+        .zip(&c.one_way_pressures)
+        .map(|(s, o)| {
+            let ts: c64 = s.iter().map(|x| p(*x)).sum();
+            let to: c64 = o.iter().map(|x| p(*x)).sum();
+            (db(ts) - db(to)).abs()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// `summary.json`'s `coupling`: `{"bands": [...]}`.
@@ -233,6 +252,8 @@ pub fn summary(r: &super::FeResults) -> Option<CouplingSummary> {
             b.coupling.as_ref().map(|c| CouplingRow {
                 band_hz: b.band_hz,
                 max_delta_db: c.max_delta_db,
+                max_delta_total_db: max_delta_total(b, c),
+                resolved: b.resolved,
                 iterations: c.iterations,
             })
         })
@@ -290,13 +311,29 @@ pub fn markdown(r: &super::FeResults) -> String {
          wheel and the track through the adjoint of each surface transfer, iterated to a \
          relative change of 1e-8 from the one-way solution; contact force from the one-way \
          receptances). Largest |L_strong − L_one-way| over every receiver and rail, wheel, \
-         slab and total; every level in `coupling.csv`.\n\n\
-         | band Hz | iterations | max abs ΔL dB |\n|---|---|---|\n",
+         slab and total, and of the total alone; every level in `coupling.csv`. In a band the \
+         air mesh does not resolve, the surface pressure that loads the structure is itself \
+         inaccurate, so ΔL there is no measure of the fluid loading.\n\n\
+         | band Hz | air resolved | iterations | max abs ΔL dB, any component | max abs ΔL dB, total |\n\
+         |---|---|---|---|---|\n",
     );
     for b in &s.bands {
         m.push_str(&format!(
-            "| {} | {} | {:.2e} |\n",
-            b.band_hz, b.iterations, b.max_delta_db
+            "| {} | {} | {} | {:.2e} | {:.2e} |\n",
+            b.band_hz,
+            if b.resolved { "yes" } else { "no" },
+            b.iterations,
+            b.max_delta_db,
+            b.max_delta_total_db
+        ));
+    }
+    let resolved: Vec<&CouplingRow> = s.bands.iter().filter(|b| b.resolved).collect();
+    if !resolved.is_empty() {
+        let worst = resolved.iter().map(|b| b.max_delta_db).fold(0.0, f64::max);
+        m.push_str(&format!(
+            "\nIn the {} resolved band(s) the largest |ΔL| of any component at any receiver is \
+             {worst:.3} dB.\n",
+            resolved.len()
         ));
     }
     m.push('\n');
