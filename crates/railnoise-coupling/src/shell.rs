@@ -510,13 +510,7 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
     let mut solver = coupled.analysed_solver(Par::rayon(0))?;
     let sol = coupled.solve(&acoustic, &assembled, frequency_hz, &load, &[], &mut solver)?;
     let solve_s = t1.elapsed().as_secs_f64();
-    let (ua, p_a, exact_p): (c64, c64, Box<dyn Fn(f64) -> c64>) = if o.mode == 0 {
-        let e = Breathing::new(&steel, b, a, omega, rho_f, c_f, p_in);
-        (e.u_r(a), e.p_a, Box::new(move |r| e.pressure(r)))
-    } else {
-        let e = Oscillating::new(&steel, b, a, omega, rho_f, c_f, p_in)?;
-        (e.u_a, e.p_a, Box::new(move |r| e.pressure(r)))
-    };
+    let (ua, p_a, exact_p) = exact(&steel, [a, b], omega, [rho_f, c_f], p_in, o.mode)?;
     let mut err_u: f64 = 0.0;
     for n in s_space.face_set_nodes("outer")? {
         let x = s_space.nodes()[n];
@@ -583,16 +577,26 @@ pub struct PartitionedShellReport {
     pub options: ShellOptions,
 }
 
-/// The exact u_r(a) and pressure p(r) of the case (the angular factor left out).
-type Exact = (c64, Box<dyn Fn(f64) -> c64>);
+/// The exact u_r(a), the surface pressure p(a) and the pressure p(r) of the case (the
+/// angular factor left out).
+type Exact = (c64, c64, Box<dyn Fn(f64) -> c64>);
 
-fn exact(c: &Case, mode: usize) -> Result<Exact, CouplingError> {
+/// The exact fluid-loaded solution of mode `mode` for the shell of radii `[a, b]` (outer,
+/// inner) in the fluid `[ρ_f, c_f]` under the inner pressure `p_in`.
+fn exact(
+    steel: &ElasticMaterial,
+    [a, b]: [f64; 2],
+    omega: f64,
+    [rho_f, c_f]: [f64; 2],
+    p_in: f64,
+    mode: usize,
+) -> Result<Exact, CouplingError> {
     Ok(if mode == 0 {
-        let e = Breathing::new(&c.steel, c.b, c.a, c.omega, c.rho_f, c.c_f, c.p_in);
-        (e.u_r(c.a), Box::new(move |r| e.pressure(r)))
+        let e = Breathing::new(steel, b, a, omega, rho_f, c_f, p_in);
+        (e.u_r(a), e.p_a, Box::new(move |r| e.pressure(r)))
     } else {
-        let e = Oscillating::new(&c.steel, c.b, c.a, c.omega, c.rho_f, c.c_f, c.p_in)?;
-        (e.u_a, Box::new(move |r| e.pressure(r)))
+        let e = Oscillating::new(steel, b, a, omega, rho_f, c_f, p_in)?;
+        (e.u_a, e.p_a, Box::new(move |r| e.pressure(r)))
     })
 }
 
@@ -671,7 +675,14 @@ pub fn run_partitioned(
         &[],
         &mut solver,
     )?;
-    let (ua, exact_p) = exact(&c, mode)?;
+    let (ua, _, exact_p) = exact(
+        &c.steel,
+        [c.a, c.b],
+        c.omega,
+        [c.rho_f, c.c_f],
+        c.p_in,
+        mode,
+    )?;
     let u = part.displacements.first().map_or(&[][..], Vec::as_slice);
     if u.len() != c.s_space.n_dofs() {
         return Err(CouplingError::FieldLength {
