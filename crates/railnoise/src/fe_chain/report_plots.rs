@@ -70,6 +70,26 @@ pub fn component_shares(r: &FeResults) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// One polar plot of `levels[c]` at `angles` (degrees), named `names[c]`.
+fn polar(
+    path: &Path,
+    title: &str,
+    names: &[&str],
+    angles: &[f64],
+    levels: &[Vec<f64>],
+) -> Result<(), FeChainError> {
+    let curves: Vec<PolarCurve<'_>> = names
+        .iter()
+        .zip(levels)
+        .map(|(n, l)| PolarCurve {
+            name: n,
+            angles_deg: angles,
+            levels: l,
+        })
+        .collect();
+    polar_svg(path, title, &curves).map_err(|m| plot_error(path, m))
+}
+
 fn overall(c: &LabelledSpectrum) -> f64 {
     c.overall_dba.unwrap_or(f64::NAN)
 }
@@ -211,17 +231,13 @@ pub fn write(dir: &Path, r: &FeResults) -> Result<Vec<(PathBuf, String)>, FeChai
         let levels: Vec<Vec<f64>> = (0..4)
             .map(|k| arc.iter().map(|x| overall(components(x)[k].1)).collect())
             .collect();
-        let curves: Vec<PolarCurve<'_>> = ["rail", "wheel", "slab", "total"]
-            .iter()
-            .zip(&levels)
-            .map(|(n, l)| PolarCurve {
-                name: n,
-                angles_deg: &angles,
-                levels: l,
-            })
-            .collect();
-        polar_svg(&p, "Directivity on the 2.5 m arc, overall dB(A)", &curves)
-            .map_err(|m| plot_error(&p, m))?;
+        polar(
+            &p,
+            "Directivity on the 2.5 m arc, overall dB(A)",
+            &["rail", "wheel", "slab", "total"],
+            &angles,
+            &levels,
+        )?;
         out.push((p, "Directivity on the 2.5 m arc (seed Fig. 17)".into()));
         // the seed's Fig. 17 bands: the total's band level on the arc, one curve per band
         let bands: Vec<(f64, usize)> = DIRECTIVITY_BANDS_HZ
@@ -242,21 +258,14 @@ pub fn write(dir: &Path, r: &FeResults) -> Result<Vec<(PathBuf, String)>, FeChai
                         .collect()
                 })
                 .collect();
-            let curves: Vec<PolarCurve<'_>> = names
-                .iter()
-                .zip(&levels)
-                .map(|(n, l)| PolarCurve {
-                    name: n,
-                    angles_deg: &angles,
-                    levels: l,
-                })
-                .collect();
-            polar_svg(
+            let names: Vec<&str> = names.iter().map(String::as_str).collect();
+            polar(
                 &p,
                 "Directivity on the 2.5 m arc per band, total, dB",
-                &curves,
-            )
-            .map_err(|m| plot_error(&p, m))?;
+                &names,
+                &angles,
+                &levels,
+            )?;
             out.push((
                 p,
                 "Directivity on the 2.5 m arc at the seed's bands, 1, 2, 4 and 5 kHz (Fig. 17)"

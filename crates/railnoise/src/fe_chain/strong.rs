@@ -43,7 +43,7 @@ use serde::{Deserialize, Serialize};
 
 use super::domain::AirDomain;
 use super::transfer::SurfaceMap;
-use super::{phasor, FeChainError, Phasor};
+use super::{complex, phasor, FeChainError, Phasor};
 use crate::band_solver::BandRhs;
 
 /// A band's strong-coupling record.
@@ -192,16 +192,12 @@ pub fn solve(
 /// Set `band.max_delta_db` from the strong receiver pressures `strong` (per receiver [rail,
 /// wheel, slab]).
 pub fn finish(band: &mut CouplingBand, strong: &[[Phasor; 3]]) {
-    let c = |p: Phasor| c64::new(p[0], p[1]);
     let mut m: f64 = 0.0;
     for (s, o) in strong.iter().zip(&band.one_way_pressures) {
-        let (mut ts, mut to) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
         for k in 0..3 {
-            m = m.max((db(c(s[k])) - db(c(o[k]))).abs());
-            ts += c(s[k]);
-            to += c(o[k]);
+            m = m.max((db(complex(s[k])) - db(complex(o[k]))).abs());
         }
-        m = m.max((db(ts) - db(to)).abs());
+        m = m.max((db(total(s)) - db(total(o))).abs());
     }
     band.max_delta_db = m;
 }
@@ -224,16 +220,16 @@ pub struct CouplingRow {
 
 /// Largest |L_strong − L_one-way| of the total over the receivers of band `b`, dB.
 fn max_delta_total(b: &super::BandResult, c: &CouplingBand) -> f64 {
-    let p = |x: Phasor| c64::new(x[0], x[1]);
     b.pressures
         .iter()
         .zip(&c.one_way_pressures)
-        .map(|(s, o)| {
-            let ts: c64 = s.iter().map(|x| p(*x)).sum();
-            let to: c64 = o.iter().map(|x| p(*x)).sum();
-            (db(ts) - db(to)).abs()
-        })
+        .map(|(s, o)| (db(total(s)) - db(total(o))).abs())
         .fold(0.0, f64::max)
+}
+
+/// The total (rail + wheel + slab) of one receiver's component phasors.
+fn total(p: &[Phasor; 3]) -> c64 {
+    p.iter().map(|x| complex(*x)).sum()
 }
 
 /// `summary.json`'s `coupling`: `{"bands": [...]}`.
@@ -266,7 +262,6 @@ const COMPONENTS: [&str; 4] = ["rail", "wheel", "slab", "total"];
 /// Per band, receiver and component: the levels of both couplings, dB re 20 µPa.
 fn levels(r: &super::FeResults) -> Vec<(f64, String, String, &'static str, f64, f64)> {
     let lp = |p: c64| db(p) - 20.0 * 20e-6f64.log10();
-    let c = |p: Phasor| c64::new(p[0], p[1]);
     let mut out = Vec::new();
     for b in &r.bands {
         let Some(cb) = &b.coupling else { continue };
@@ -277,10 +272,13 @@ fn levels(r: &super::FeResults) -> Vec<(f64, String, String, &'static str, f64, 
                 .map_or((String::new(), format!("{i}")), |x| {
                     (x.set.clone(), x.name.clone())
                 });
-            let ts: c64 = s.iter().map(|p| c(*p)).sum();
-            let to: c64 = o.iter().map(|p| c(*p)).sum();
+            let (ts, to) = (total(s), total(o));
             for (k, comp) in COMPONENTS.iter().enumerate() {
-                let (ps, po) = if k < 3 { (c(s[k]), c(o[k])) } else { (ts, to) };
+                let (ps, po) = if k < 3 {
+                    (complex(s[k]), complex(o[k]))
+                } else {
+                    (ts, to)
+                };
                 out.push((b.band_hz, set.clone(), name.clone(), *comp, lp(po), lp(ps)));
             }
         }
