@@ -1,5 +1,6 @@
 //! The coupling verification commands: `railnoise verify piston|shell`.
 
+#[allow(dead_code)]
 mod common;
 use common::{json, railnoise};
 

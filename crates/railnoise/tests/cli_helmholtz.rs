@@ -1,5 +1,6 @@
 //! The acoustic verification commands: `railnoise verify sphere|dipole-sphere|cylinder|image-source`.
 
+#[allow(dead_code)]
 mod common;
 use common::{json, railnoise};
 

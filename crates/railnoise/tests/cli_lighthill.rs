@@ -1,5 +1,6 @@
 //! `railnoise verify quadrupole|vortex-pair`.
 
+#[allow(dead_code)]
 mod common;
 use common::json;
 

@@ -1,8 +1,9 @@
 //! The reduced radiation verification commands: `railnoise verify point-over-plane --method 2.5d`
 //! and `railnoise verify axisymmetric-sphere --order N`.
 
+#[allow(dead_code)]
 mod common;
-use common::{json, railnoise};
+use common::{json, railnoise, TempDir};
 
 #[test]
 fn point_over_plane_2p5d_gives_rel_error() {
@@ -130,23 +131,6 @@ fn dry_run_lists_the_reduced_bands() {
 }
 
 /// A folder removed at the end of the test.
-struct TempDir(std::path::PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> TempDir {
-        let p = std::env::temp_dir().join(format!("railnoise-2p5d-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).expect("temp dir");
-        TempDir(p)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
 /// The 2.5D run of the resume test: coarse FE wheel and rail (as the 3-D resume test).
 const REDUCED_ARGS: [&str; 9] = [
     "run",

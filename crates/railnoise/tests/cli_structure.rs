@@ -1,5 +1,6 @@
 //! The structure commands: `railnoise verify newmark-sdof|beam`, `receptance`, `modes`.
 
+#[allow(dead_code)]
 mod common;
 use common::{json, railnoise};
 

@@ -7,65 +7,15 @@ mod common;
 
 use std::path::Path;
 
-use common::railnoise;
+use common::{
+    fe_plan, fe_plan_keys, railnoise, small_fe_scenario as small_scenario, TempDir, FE_ARGS,
+};
 use railnoise::fe_chain::{run_fe, run_gmsh_with, AirSource, FeChainError, FeOptions};
 use railnoise::Scenario;
 
-struct TempDir(std::path::PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> TempDir {
-        let p = std::env::temp_dir().join(format!("railnoise-fe-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        TempDir(p)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn small_scenario(dir: &Path, to_hz: f64) -> std::path::PathBuf {
-    let mut s = Scenario::seed();
-    s.bands.from_hz = 100.0;
-    s.bands.to_hz = to_hz;
-    s.acoustic_domain.infinite_element_order = 2;
-    let p = dir.join("small.toml");
-    std::fs::write(&p, toml::to_string(&s).unwrap()).unwrap();
-    p
-}
-
-const FE_ARGS: [&str; 9] = [
-    "run",
-    "--model",
-    "fe",
-    "--level",
-    "0",
-    "--wheel-h",
-    "0.08",
-    "--rail-h",
-    "0.2",
-];
-
 /// `run --dry-run --json`: the FE bands of the store, in band order.
 fn planned(scenario: &Path, out: &Path) -> Vec<serde_json::Value> {
-    let o = railnoise()
-        .args(FE_ARGS)
-        .arg(scenario)
-        .arg("--out")
-        .arg(out)
-        .args(["--dry-run", "--json"])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    j["stages"].as_array().unwrap().clone()
+    fe_plan(scenario, out, &[])
 }
 
 fn artifact(out: &Path, band: &serde_json::Value) -> std::path::PathBuf {
@@ -379,29 +329,11 @@ fn kirchhoff_helmholtz_over_the_arc_against_exact_duct_fields() {
 fn the_dry_run_applies_the_track_option_as_the_run_does() {
     let tmp = TempDir::new("dry-track");
     let plain = small_scenario(tmp.path(), 125.0);
-    let keys = |scenario: &Path, extra: &[&str]| -> Vec<String> {
-        let o = railnoise()
-            .args(FE_ARGS)
-            .arg(scenario)
-            .args(extra)
-            .arg("--out")
-            .arg(tmp.path().join("out"))
-            .args(["--dry-run", "--json"])
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        j["stages"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|b| b["key"].as_str().unwrap().to_string())
-            .collect()
-    };
-    let mut s = Scenario::seed();
-    s.bands.from_hz = 100.0;
-    s.bands.to_hz = 125.0;
-    s.acoustic_domain.infinite_element_order = 2;
+    let out = tmp.path().join("out");
+    let keys = |scenario: &Path, extra: &[&str]| fe_plan_keys(scenario, &out, extra);
+    // the same scenario, naming the periodic track itself
+    let text = std::fs::read_to_string(&plain).unwrap();
+    let mut s = Scenario::from_toml_str(&text, "small.toml").unwrap();
     s.track.model = railnoise::scenario::FeTrackModel::Periodic;
     let periodic = tmp.path().join("periodic.toml");
     std::fs::write(&periodic, toml::to_string(&s).unwrap()).unwrap();

@@ -5,82 +5,15 @@
 #[allow(dead_code)]
 mod common;
 
-use std::path::Path;
-
-use common::railnoise;
+use common::{fe_plan_keys as keys, railnoise, small_fe_scenario, TempDir, FE_ARGS};
 use railnoise::Scenario;
-
-struct TempDir(std::path::PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> TempDir {
-        let p =
-            std::env::temp_dir().join(format!("railnoise-strong-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        TempDir(p)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn small_scenario(dir: &Path) -> std::path::PathBuf {
-    let mut s = Scenario::seed();
-    s.bands.from_hz = 100.0;
-    s.bands.to_hz = 125.0;
-    s.acoustic_domain.infinite_element_order = 2;
-    let p = dir.join("small.toml");
-    std::fs::write(&p, toml::to_string(&s).unwrap()).unwrap();
-    p
-}
-
-const FE_ARGS: [&str; 10] = [
-    "run",
-    "--model",
-    "fe",
-    "--level",
-    "0",
-    "--wheel-h",
-    "0.08",
-    "--rail-h",
-    "0.2",
-    "--no-vtu",
-];
-
-/// The band keys of `run --dry-run --json` with `extra` arguments.
-fn keys(scenario: &Path, out: &Path, extra: &[&str]) -> Vec<String> {
-    let o = railnoise()
-        .args(FE_ARGS)
-        .args(extra)
-        .arg(scenario)
-        .arg("--out")
-        .arg(out)
-        .args(["--dry-run", "--json"])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    j["stages"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|b| b["key"].as_str().unwrap().to_string())
-        .collect()
-}
 
 /// Measured (dev profile): max |ΔL| 0.028 dB at 100 Hz (3 iterations), 0.032 dB at 125 Hz (4
 /// iterations), the largest at L1's wheel component; about 40 s with the dry runs.
 #[test]
 fn strong_coupling_on_the_seed_is_within_a_tenth_of_a_decibel_of_one_way() {
     let dir = TempDir::new("seed");
-    let scenario = small_scenario(dir.path());
+    let scenario = small_fe_scenario(dir.path(), 125.0);
     let out = dir.path().join("out");
     // the band key names the coupling: a stored one-way band never answers for a strong run
     let one_way = keys(&scenario, &out, &[]);
@@ -93,7 +26,7 @@ fn strong_coupling_on_the_seed_is_within_a_tenth_of_a_decibel_of_one_way() {
     assert_eq!(one_way, keys(&scenario, &out, &["--coupling", "one-way"]));
     let o = railnoise()
         .args(FE_ARGS)
-        .args(["--coupling", "strong"])
+        .args(["--no-vtu", "--coupling", "strong"])
         .arg(&scenario)
         .arg("--out")
         .arg(&out)

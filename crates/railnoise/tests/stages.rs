@@ -1,6 +1,7 @@
 //! The stages of `railnoise run` and their artifact store: kill and resume, invalidation by a
 //! changed input, corruption, the folder lock, `--dry-run`.
 
+#[allow(dead_code)]
 mod common;
 
 use std::path::{Path, PathBuf};
