@@ -182,13 +182,7 @@ impl HarmonicSystem {
         rhs: &mut [c64],
         par: Par,
     ) -> Result<(), StructureError> {
-        if !frequency_hz.is_finite() || frequency_hz < 0.0 {
-            return Err(StructureError::OutOfRange {
-                field: "frequency_hz".into(),
-                value: frequency_hz,
-                allowed: "[0, inf)".into(),
-            });
-        }
+        check_frequency(frequency_hz)?;
         if self.n == 0 || !rhs.len().is_multiple_of(self.n) {
             return Err(StructureError::DimensionMismatch {
                 what: "harmonic right-hand side (n × r, column-major)".into(),
@@ -196,17 +190,7 @@ impl HarmonicSystem {
                 got: rhs.len(),
             });
         }
-        let r = rhs.len() / self.n;
-        let omega = 2.0 * std::f64::consts::PI * frequency_hz;
-        let mut a = SparseMatrix::<c64>::zeros(self.pattern.clone());
-        self.fill(omega, &mut a)?;
-        let what = format!("dynamic stiffness at {frequency_hz} Hz");
-        // the symbolic part is shared (Arc); only the numeric factor is new
-        match &self.solver {
-            Factor::Lblt(s) => factor_solve((**s).clone().with_parallelism(par), &a, rhs, r),
-            Factor::Lu(s) => factor_solve((**s).clone().with_parallelism(par), &a, rhs, r),
-        }
-        .map_err(|e| solver_err(&what, e))
+        self.factorise(frequency_hz, par)?.solve_many_in_place(rhs)
     }
 
     /// The dynamic stiffness at `frequency_hz`, factorised once, for any number of later
@@ -214,13 +198,7 @@ impl HarmonicSystem {
     /// of a partitioned strong coupling, one solve per iteration). `par` is faer's
     /// parallelism inside the factorisation.
     pub fn factorise(&self, frequency_hz: f64, par: Par) -> Result<HarmonicFactor, StructureError> {
-        if !frequency_hz.is_finite() || frequency_hz < 0.0 {
-            return Err(StructureError::OutOfRange {
-                field: "frequency_hz".into(),
-                value: frequency_hz,
-                allowed: "[0, inf)".into(),
-            });
-        }
+        check_frequency(frequency_hz)?;
         let omega = 2.0 * std::f64::consts::PI * frequency_hz;
         let mut a = SparseMatrix::<c64>::zeros(self.pattern.clone());
         self.fill(omega, &mut a)?;
@@ -295,18 +273,26 @@ impl HarmonicFactor {
     /// Solve for the load `rhs` (reduced DOFs, N), overwritten by the displacement (m).
     pub fn solve_in_place(&self, rhs: &mut [c64]) -> Result<(), StructureError> {
         check_len("harmonic right-hand side", self.n, rhs.len())?;
+        self.solve_many_in_place(rhs)
+    }
+
+    /// Solve for the loads in `rhs` (column-major, n × r; the caller checked r·n), overwritten
+    /// by the displacements.
+    fn solve_many_in_place(&self, rhs: &mut [c64]) -> Result<(), StructureError> {
+        let r = rhs.len() / self.n.max(1);
         self.solver
-            .solve_in_place(rhs)
+            .solve_many_in_place(rhs, r)
             .map_err(|e| solver_err(&format!("dynamic stiffness at {} Hz", self.frequency_hz), e))
     }
 }
 
-fn factor_solve(
-    mut s: impl LinearSolver<c64>,
-    a: &SparseMatrix<c64>,
-    rhs: &mut [c64],
-    r: usize,
-) -> Result<(), railnoise_fem::FemError> {
-    s.factorise(a)?;
-    s.solve_many_in_place(rhs, r)
+fn check_frequency(frequency_hz: f64) -> Result<(), StructureError> {
+    if !frequency_hz.is_finite() || frequency_hz < 0.0 {
+        return Err(StructureError::OutOfRange {
+            field: "frequency_hz".into(),
+            value: frequency_hz,
+            allowed: "[0, inf)".into(),
+        });
+    }
+    Ok(())
 }
