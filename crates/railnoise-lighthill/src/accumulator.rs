@@ -30,7 +30,8 @@ struct OpenBlock {
     mean: Vec<Tensor6<f64>>,
 }
 
-/// Accumulates T_ij = ρ0 u_i u_j over the source region from every snapshot after
+/// Accumulates T_ij = ρ0 u_i u_j (u less the reference velocity,
+/// [`Self::with_reference_velocity`]; zero by default) over the source region from every snapshot after
 /// `start_step`, as a streaming Hann-windowed DFT at the plan's bins, one sum per open
 /// Welch block. The running memory is ⌈N/hop⌉ open blocks (independent of the number of
 /// steps); finished blocks are kept until `max_blocks` (both checked against a memory
@@ -48,6 +49,7 @@ pub struct LighthillAccumulator {
     kernels: Vec<c64>,
     window_dft: Vec<c64>,
     scale: f64,
+    reference_velocity: [f64; 3],
 }
 
 /// Bytes of one tensor spectrum of the region at one bin.
@@ -101,7 +103,24 @@ impl LighthillAccumulator {
             kernels,
             window_dft,
             scale,
+            reference_velocity: [0.0; 3],
         })
+    }
+
+    /// Form T_ij = ρ0 (u_i − U_i)(u_j − U_j) with the uniform reference velocity `u` (m/s;
+    /// the free stream of a wind-tunnel-frame LES) taken out of every sample. The terms
+    /// ρ0(U_i v_j + v_i U_j) it drops (v = u − U) have ∂_i∂_j(…) = 2ρ0 U_i∂_i(∇·v) = 0 in an
+    /// incompressible flow, so they radiate nothing; inside a truncated, tapered region
+    /// they radiate through the taper's gradient, U_i v_j ∂_j w, wherever the flow crosses
+    /// the region's faces (see the crate's manual).
+    pub fn with_reference_velocity(mut self, u: [f64; 3]) -> Self {
+        self.reference_velocity = u;
+        self
+    }
+
+    /// The reference velocity taken out of every sample, m/s.
+    pub fn reference_velocity(&self) -> [f64; 3] {
+        self.reference_velocity
     }
 
     /// The plan.
@@ -165,6 +184,7 @@ impl LighthillAccumulator {
         let [nx, ny, _] = r.n;
         let (k, [gx, gy, _]) = (r.coarsen, r.grid_n);
         let inv = density / (k * k * k) as f64;
+        let u_ref = self.reference_velocity;
         self.tensor.par_iter_mut().enumerate().for_each(|(q, t)| {
             let (a, b, c) = (q % nx, (q / nx) % ny, q / (nx * ny));
             let first = r.grid_index(a, b, c);
@@ -173,7 +193,8 @@ impl LighthillAccumulator {
             for dz in 0..k {
                 for dy in 0..k {
                     for dx in 0..k {
-                        let u = velocity[first + dx + gx * (dy + gy * dz)];
+                        let w = velocity[first + dx + gx * (dy + gy * dz)];
+                        let u = [w[0] - u_ref[0], w[1] - u_ref[1], w[2] - u_ref[2]];
                         s[0] += u[0] * u[0];
                         s[1] += u[1] * u[1];
                         s[2] += u[2] * u[2];

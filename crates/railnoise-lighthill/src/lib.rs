@@ -19,6 +19,18 @@
 //!   is isothermal);
 //! * ρ → ρ₀: the LES is incompressible; density fluctuations are O(M²) ≈ 0.08 at M = 0.29.
 //!
+//! **The free stream** ([`LighthillAccumulator::with_reference_velocity`]). An LES in the
+//! wheel's frame carries the air past at U (97 m/s at 350 km/h). With u = U + v,
+//! ρ₀u_iu_j = ρ₀U_iU_j + ρ₀(U_iv_j + v_iU_j) + ρ₀v_iv_j: the first is steady (the time mean
+//! goes), and the linear terms have ∂_i∂_j(U_iv_j + v_iU_j) = 2U_i∂_i(∇·v) = 0 in an
+//! incompressible flow, so they radiate nothing — except through the truncated region's
+//! taper w, as U_i∂_i(v_j∂_jw), where the wake crosses the region's faces. They are
+//! O(U/|v|) larger than ρ₀v_iv_j, so the accumulator takes the reference velocity U out of
+//! every sample (the main crate's aero stage: the inlet velocity). Measured with a vortex
+//! carried by a 150 m/s stream across the box's face ([`verify::taper_leak`]): +20.5 dB
+//! re the co-rotating pair with the stream left in, +1.9 dB with it taken out; at 20 m/s
+//! (slower than the vortex's own velocity) the two agree within 0.4 dB.
+//!
 //! With p = c₀²ρ' and e^{+iωt} (the project's convention; k = ω/c₀), the transform obeys
 //!
 //! ∇²p̂ + k²p̂ = −∂_i∂_jT̂_ij.
@@ -94,6 +106,7 @@
 //! | co-rotating Lamb–Oseen pair, kr₀ = 0.1, complex p̂ at 40 and 100 r₀ | 0.076 (18 363 DOFs) | 0.070 (26 403 DOFs; level 0.42 dB) |
 //! | U⁸: fitted exponent over 10, 20, 40 m/s (closed form 7.880, roll-off of the Gaussian) | 7.879 | |
 //! | taper: convected vortex cut by the box, re the pair's level | −24.9 dB (untapered +9.8 dB) | |
+//! | the same vortex in a 150 m/s stream: stream taken out / left in | +1.9 / +20.5 dB | |
 //!
 //! The vortex pair is a **prescribed** analytic field (two Lamb–Oseen vortices rotating at
 //! Ω = Γ/(4πr₀²)) sampled on a grid and fed through the accumulator, mapping and a 2-D FE

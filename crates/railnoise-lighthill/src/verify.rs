@@ -614,16 +614,22 @@ pub fn speed_sweep(speeds: &[f64], sigma: f64) -> Result<SpeedSweepReport, Light
 #[derive(Debug, Clone, Serialize)]
 pub struct TaperReport {
     /// Largest receiver level of the convected vortex with the taper, dB re the co-rotating
-    /// pair's exact level at the same receiver.
+    /// pair's exact level at the same receiver (the stream taken out: the accumulator's
+    /// reference velocity is the stream's).
     pub tapered_db: f64,
     /// The same without taper.
     pub untapered_db: f64,
+    /// With the taper, but the stream left in the velocity (reference velocity zero): the
+    /// linear terms ρ0(U_i v_j + v_i U_j) radiate through the taper's gradient.
+    pub stream_left_in_db: f64,
 }
 
-/// A steady Lamb–Oseen vortex (the pair's Γ and core) convected at `speed` along +y across
-/// the source box's +y face during the record. In free space it radiates nothing at this
-/// order; what the truncated box radiates is the truncation's spurious sound, with the
-/// taper `o.taper` and without. Bins and receivers are the vortex pair's.
+/// A steady Lamb–Oseen vortex (the pair's Γ and core) carried by a uniform stream of
+/// `speed` along +y across the source box's +y face during the record. In free space it
+/// radiates nothing at this order; what the truncated box radiates is the truncation's
+/// spurious sound: with the taper `o.taper` and without, the stream taken out of the velocity
+/// by the accumulator's reference velocity; and with the taper and the stream left in.
+/// Bins and receivers are the vortex pair's.
 pub fn taper_leak(o: &VortexPairOptions, speed: f64) -> Result<TaperReport, LighthillError> {
     check_range("speed", speed, 0.1, 200.0)?;
     let air = Air::default();
@@ -645,7 +651,8 @@ pub fn taper_leak(o: &VortexPairOptions, speed: f64) -> Result<TaperReport, Ligh
     );
     let xs: Vec<[f64; 3]> = recv.iter().map(|r| r.0).collect();
     let mut levels = vec![];
-    for taper in [o.taper, 0.0] {
+    // (taper, stream taken out by the reference velocity)
+    for (taper, subtract) in [(o.taper, true), (0.0, true), (o.taper, false)] {
         let region =
             SourceRegion::from_box(&case.grid, [0.0, -l, -l], [case.thickness, l, l], taper)?;
         let mapping = Arc::new(SourceMapping::new(
@@ -653,9 +660,12 @@ pub fn taper_leak(o: &VortexPairOptions, speed: f64) -> Result<TaperReport, Ligh
             region.clone(),
             None,
         )?);
-        let mut acc = LighthillAccumulator::new(plan.clone(), region, 0, MEMORY)?;
+        let reference = if subtract { speed } else { 0.0 };
+        let mut acc = LighthillAccumulator::new(plan.clone(), region, 0, MEMORY)?
+            .with_reference_velocity([0.0, reference, 0.0]);
         accumulate(&mut acc, &case.grid, samples, dt, rho, |t, y, z| {
-            lamb_oseen(gamma, rc, [l + speed * (t - t_mid), 0.0], y, z)
+            let w = lamb_oseen(gamma, rc, [l + speed * (t - t_mid), 0.0], y, z);
+            [w[0] + speed, w[1]]
         })?;
         let spectra = solve_spectra(&mut case.dom, &mapping, &acc, &xs, Some(omega / (2.0 * PI)))?;
         let ms = mean_square(&spectra);
@@ -669,6 +679,7 @@ pub fn taper_leak(o: &VortexPairOptions, speed: f64) -> Result<TaperReport, Ligh
     Ok(TaperReport {
         tapered_db: levels[0],
         untapered_db: levels[1],
+        stream_left_in_db: levels[2],
     })
 }
 

@@ -68,4 +68,19 @@ fn taper_suppresses_truncation() {
     // measured: −24.9 dB re the pair's radiation with the taper, +9.8 dB without
     assert!(r.tapered_db < -20.0, "{r:?}");
     assert!(r.untapered_db - r.tapered_db > 30.0, "{r:?}");
+    // the stream (20 m/s) is slower than the vortex's own velocity: leaving it in the
+    // velocity changes little (measured −24.5 dB)
+    assert!((r.stream_left_in_db - r.tapered_db).abs() < 1.5, "{r:?}");
+}
+
+#[test]
+fn free_stream_taken_out_of_the_source() {
+    // a fast stream (150 m/s, several times the vortex's own velocity, as the wheel's LES at
+    // 350 km/h): its linear terms ρ0(U_i v_j + v_i U_j) radiate through the taper's gradient
+    // where the vortex crosses the box's face; measured +1.9 dB re the pair with the stream
+    // taken out, +20.5 dB with it left in (60 m/s: −6.4 / +0.9 dB; 5 m/s: equal)
+    let r = taper_leak(&coarse_pair(), 150.0).unwrap();
+    println!("{r:?}");
+    assert!(r.stream_left_in_db - r.tapered_db > 15.0, "{r:?}");
+    assert!(r.untapered_db - r.tapered_db > 5.0, "{r:?}");
 }

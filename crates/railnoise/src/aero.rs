@@ -7,8 +7,10 @@
 //!    `railnoise flow` runs it, with the inlet at the train speed `operation.speed_kmh`):
 //!    `les.startup_steps` start-up steps (500, the seed's), then `aero.recorded_steps`.
 //! 2. **Lighthill accumulator** ([`railnoise_lighthill::LighthillAccumulator`]): a sample
-//!    every `aero.sample_every` steps after the start-up; T_ij = ρ0 u_i u_j box-filtered
-//!    over `aero.coarsen`³ LES cells, Hann blocks of `aero.block_len` samples with
+//!    every `aero.sample_every` steps after the start-up; T_ij = ρ0 v_i v_j with v = u − U
+//!    (the inlet's free stream U taken out: `aero.subtract_free_stream`, the default; the
+//!    dropped linear terms are divergence-free and radiate only through the taper — see
+//!    the lighthill crate's manual) box-filtered over `aero.coarsen`³ LES cells, Hann blocks of `aero.block_len` samples with
 //!    `aero.overlap`, a streaming DFT at the bins inside the bands and below the cut-off,
 //!    Tukey taper (`aero.taper` along x and y, `aero.taper_z` along z) over the **source
 //!    region**: the LES box minus `aero.margin_cells` at each face, clipped to
@@ -291,6 +293,9 @@ pub struct AeroSetup {
     pub les_cells: usize,
     /// Steps between checkpoints (a multiple of `sample_every`; 0: none).
     pub checkpoint_every: u64,
+    /// The free stream taken out of the velocity before T_ij is formed
+    /// (`aero.subtract_free_stream`; zero when off), m/s.
+    pub reference_velocity: [f64; 3],
 }
 
 impl AeroSetup {
@@ -375,7 +380,13 @@ impl AeroSetup {
         let start_step = s.les.startup_steps as u64;
         // a multiple of the sample interval, so a resumed run samples the same steps
         let checkpoint_every = (s.les.grid.checkpoint_every as u64).div_ceil(every) * every;
+        let reference_velocity = if a.subtract_free_stream {
+            [case.speed, 0.0, 0.0]
+        } else {
+            [0.0; 3]
+        };
         Ok(AeroSetup {
+            reference_velocity,
             checkpoint_every,
             les_cells: grid.cells(),
             case,
@@ -414,6 +425,7 @@ impl AeroSetup {
             "plan": self.plan,
             "start_step": self.start_step,
             "sample_every": self.sample_every,
+            "reference_velocity": self.reference_velocity,
         })
         .to_string()
     }
@@ -593,8 +605,9 @@ impl AeroOptions {
 }
 
 /// Bump when the stage's numbers change for the same inputs (2: the bands and accumulator
-/// states moved into the artifact store, SHA-256 keys).
-const AERO_VERSION: u32 = 2;
+/// states moved into the artifact store, SHA-256 keys; 3: the free stream taken out of
+/// T_ij by default).
+const AERO_VERSION: u32 = 3;
 
 /// The store stage of one aero band.
 pub const AERO_BAND_STAGE: &str = "aero_band";
@@ -827,7 +840,8 @@ fn run_les(
                 setup.region.clone(),
                 setup.start_step,
                 memory_limit_bytes,
-            )?,
+            )?
+            .with_reference_velocity(setup.reference_velocity),
             store: store.cloned(),
             les: key.clone(),
             step: 0,

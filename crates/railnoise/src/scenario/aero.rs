@@ -43,6 +43,12 @@ pub struct Aero {
     pub taper_z: f64,
     /// Memory limit of the Welch-block spectra, MB.
     pub memory_limit_mb: f64,
+    /// Take the free stream (the inlet velocity, `operation.speed_kmh` along x) out of the
+    /// LES velocity before T_ij = ρ0 u_i u_j is formed. The dropped linear terms
+    /// ρ0(U_i v_j + v_i U_j) are divergence-free and radiate nothing, except through the
+    /// source region's taper where the wake leaves it (`false`: the seed's T_ij of the full
+    /// velocity, a sensitivity case).
+    pub subtract_free_stream: bool,
 }
 
 impl Default for Aero {
@@ -61,6 +67,7 @@ impl Default for Aero {
             taper: 0.2,
             taper_z: 0.1,
             memory_limit_mb: 3000.0,
+            subtract_free_stream: true,
         }
     }
 }
