@@ -107,6 +107,7 @@
 //! | U⁸: fitted exponent over 10, 20, 40 m/s (closed form 7.880, roll-off of the Gaussian) | 7.879 | |
 //! | taper: convected vortex cut by the box, re the pair's level | −24.9 dB (untapered +9.8 dB) | |
 //! | the same vortex in a 150 m/s stream: stream taken out / left in | +1.9 / +20.5 dB | |
+//! | image integral ([`ImageIntegral`]): Gaussian quadrupole 5σ above a rigid plane, 50σ, 2/4/8 cells per σ | 4.1e-2 / 1.0e-2 / 2.6e-3 (rate 2.00; 0.028 dB at 8) | |
 //!
 //! The vortex pair is a **prescribed** analytic field (two Lamb–Oseen vortices rotating at
 //! Ω = Γ/(4πr₀²)) sampled on a grid and fed through the accumulator, mapping and a 2-D FE
@@ -114,6 +115,12 @@
 //! the LES's viscosity and outflow would let the cores merge within a few turns. The
 //! closed form is Müller & Obermeier's rotating quadrupole
 //! p̂ = −iρΓ⁴/(64π³r₀⁴c²) H₂⁽²⁾(kr) e^{−2iθ} ([`exact::corotating_pair`]).
+//!
+//! ## Without an acoustic mesh: the image integral ([`images`])
+//!
+//! Where an acoustic FE domain cannot resolve a band, [`ImageIntegral`] evaluates
+//! p̂(x) = −∫ ∂_jT̂_ij ∂_iG dV over the region by the midpoint rule, with the images of
+//! rigid planes (a ground, a symmetry plane); the bodies' scattering is then left out.
 //!
 //! ## External LES ([`external`], [`openfoam`], [`vtk_series`])
 //!
@@ -229,6 +236,7 @@ mod error;
 pub mod exact;
 pub mod external;
 pub mod external_slab;
+pub mod images;
 mod mapping;
 pub mod openfoam;
 mod region;
@@ -239,6 +247,7 @@ mod welch;
 pub use accumulator::{BlockSpectrum, LighthillAccumulator, Tensor6};
 pub use error::LighthillError;
 pub use external::{feed, FeedReport, Frame, NearestResampler, VelocitySeries};
+pub use images::{ImageIntegral, RigidPlane};
 pub use mapping::{divergence, LighthillSource, SourceMapping};
 pub use openfoam::OpenFoamCase;
 pub use region::{tukey, SourceRegion};

@@ -16,6 +16,7 @@ use crate::accumulator::LighthillAccumulator;
 use crate::domain::{ball_octant, disk_slab, graded_points, AcousticDomain};
 use crate::error::{check_range, LighthillError};
 use crate::exact::{corotating_pair, gaussian_quadrupole, lamb_oseen};
+use crate::images::{ImageIntegral, RigidPlane};
 use crate::mapping::SourceMapping;
 use crate::region::SourceRegion;
 use crate::welch::WelchPlan;
@@ -199,6 +200,107 @@ pub fn quadrupole(o: &QuadrupoleOptions) -> Result<QuadrupoleReport, LighthillEr
         mapping_s,
         rhs_s,
         solve_s,
+    })
+}
+
+/// Result of the image-integral check ([`quadrupole_images`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct ImageQuadrupoleReport {
+    /// Source-grid cells per σ.
+    pub grid_cells_per_sigma: f64,
+    /// max |p − p_exact| / max |p_exact| over the far-field receivers (50σ).
+    pub rel_error_far_field: f64,
+    /// max |20 log10(|p|/|p_exact|)| over the receivers within 20 dB of the maximum.
+    pub directivity_max_error_db: f64,
+    /// Region cells.
+    pub cells: usize,
+}
+
+/// The Gaussian quadrupole T̂_ij = A_ij e^{−|y − h e_z|²/σ²} at height h = `height_sigmas`·σ
+/// above a rigid plane z = 0, by [`ImageIntegral`] over the region z ≥ 0 with the plane's
+/// image, against the exact field of the source and its mirror image
+/// ([`gaussian_quadrupole`] twice; A is diagonal, so the image tensor is A itself), at 50σ
+/// in the directions of the upper half space.
+pub fn quadrupole_images(
+    k_sigma: f64,
+    grid_cells_per_sigma: f64,
+    height_sigmas: f64,
+) -> Result<ImageQuadrupoleReport, LighthillError> {
+    check_range("k_sigma", k_sigma, 1e-3, 4.0)?;
+    check_range("grid_cells_per_sigma", grid_cells_per_sigma, 1.0, 16.0)?;
+    check_range("height_sigmas", height_sigmas, 3.0, 20.0)?;
+    let s = 0.1;
+    let k = k_sigma / s;
+    let z0 = height_sigmas * s;
+    let half = 4.0 * s;
+    let h = s / grid_cells_per_sigma;
+    let n = (2.0 * half / h).round() as usize;
+    let nz = ((z0 + half) / h).round() as usize;
+    let grid = Grid::uniform(
+        [n, n, nz],
+        [-half, -half, 0.0],
+        [2.0 * half, 2.0 * half, nz as f64 * h],
+    )?;
+    let region =
+        SourceRegion::from_box(&grid, [-half, -half, 0.0], [half, half, nz as f64 * h], 0.0)?;
+    let mut t = vec![[c64::new(0.0, 0.0); 6]; region.len()];
+    for c in 0..region.n[2] {
+        for b in 0..region.n[1] {
+            for a in 0..region.n[0] {
+                let x = region.centre(a, b, c);
+                let dz = x[2] - z0;
+                let g = (-(x[0] * x[0] + x[1] * x[1] + dz * dz) / (s * s)).exp();
+                t[region.index(a, b, c)] = [
+                    c64::new(QUADRUPOLE_A[0][0] * g, 0.0),
+                    c64::new(QUADRUPOLE_A[1][1] * g, 0.0),
+                    c64::new(QUADRUPOLE_A[2][2] * g, 0.0),
+                    c64::new(0.0, 0.0),
+                    c64::new(0.0, 0.0),
+                    c64::new(0.0, 0.0),
+                ];
+            }
+        }
+    }
+    let integral = ImageIntegral::new(&region, &[RigidPlane { axis: 2, at: 0.0 }])?;
+    let xs: Vec<[f64; 3]> = far_directions()
+        .into_iter()
+        .flat_map(|d| {
+            // the upper half space: every octant's copy of the direction with z ≥ 0
+            [[1.0, 1.0], [-1.0, 1.0], [1.0, -1.0], [-1.0, -1.0]].map(|m| {
+                [
+                    m[0] * d[0] * 50.0 * s,
+                    m[1] * d[1] * 50.0 * s,
+                    d[2] * 50.0 * s,
+                ]
+            })
+        })
+        .collect();
+    let p = integral.pressures(&t, k, &xs)?;
+    let e: Vec<c64> = xs
+        .iter()
+        .map(|x| {
+            gaussian_quadrupole(QUADRUPOLE_A, s, k, [x[0], x[1], x[2] - z0])
+                + gaussian_quadrupole(QUADRUPOLE_A, s, k, [x[0], x[1], x[2] + z0])
+        })
+        .collect();
+    let emax = e.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let rel_error_far_field = p
+        .iter()
+        .zip(&e)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max)
+        / emax;
+    let directivity_max_error_db = p
+        .iter()
+        .zip(&e)
+        .filter(|(_, b)| b.norm() >= 0.1 * emax)
+        .map(|(a, b)| (20.0 * (a.norm() / b.norm()).log10()).abs())
+        .fold(0.0, f64::max);
+    Ok(ImageQuadrupoleReport {
+        grid_cells_per_sigma,
+        rel_error_far_field,
+        directivity_max_error_db,
+        cells: region.len(),
     })
 }
 

@@ -3,7 +3,8 @@
 //! about 1.5× above the measured values quoted in each test.
 
 use railnoise_lighthill::verify::{
-    quadrupole, speed_sweep, taper_leak, vortex_pair, QuadrupoleOptions, VortexPairOptions,
+    quadrupole, quadrupole_images, speed_sweep, taper_leak, vortex_pair, QuadrupoleOptions,
+    VortexPairOptions,
 };
 
 fn coarse_pair() -> VortexPairOptions {
@@ -83,4 +84,58 @@ fn free_stream_taken_out_of_the_source() {
     println!("{r:?}");
     assert!(r.stream_left_in_db - r.tapered_db > 15.0, "{r:?}");
     assert!(r.untapered_db - r.tapered_db > 5.0, "{r:?}");
+}
+
+#[test]
+fn image_integral_over_a_rigid_plane() {
+    // the Gaussian quadrupole 5σ above a rigid plane, its image summed, against the exact
+    // pair at 50σ; second order in the source grid (midpoint rule, central differences)
+    let r: Vec<_> = [2.0, 4.0, 8.0]
+        .iter()
+        .map(|&g| quadrupole_images(1.0, g, 5.0).unwrap())
+        .collect();
+    for x in &r {
+        println!("{x:?}");
+    }
+    let rate = (r[1].rel_error_far_field / r[2].rel_error_far_field).log2();
+    println!("rate {rate:.2}");
+    // measured: 4.06e-2, 1.02e-2, 2.57e-3 (0.448, 0.111, 0.028 dB) at 2, 4, 8 cells per σ;
+    // rate 2.00
+    assert!(r[2].rel_error_far_field < 4e-3, "{r:?}");
+    assert!(r[2].directivity_max_error_db < 0.04, "{r:?}");
+    assert!(rate > 1.9, "rate {rate}");
+}
+
+#[test]
+fn image_planes_are_checked() {
+    use railnoise_lighthill::{ImageIntegral, LighthillError, RigidPlane, SourceRegion};
+    let grid = railnoise_flow::Grid::uniform([4, 4, 4], [0.0; 3], [1.0; 3]).unwrap();
+    let region = SourceRegion::from_box(&grid, [0.0; 3], [1.0; 3], 0.0).unwrap();
+    let two = [
+        RigidPlane { axis: 2, at: 0.0 },
+        RigidPlane { axis: 2, at: 1.0 },
+    ];
+    assert!(matches!(
+        ImageIntegral::new(&region, &two),
+        Err(LighthillError::Inconsistent { .. })
+    ));
+    assert!(matches!(
+        ImageIntegral::new(&region, &[RigidPlane { axis: 3, at: 0.0 }]),
+        Err(LighthillError::OutOfRange { .. })
+    ));
+    let planes = [
+        RigidPlane { axis: 1, at: 0.0 },
+        RigidPlane { axis: 2, at: 0.0 },
+    ];
+    let i = ImageIntegral::new(&region, &planes).unwrap();
+    assert_eq!(i.n_images(), 4);
+    let t = vec![[railnoise_core::c64::new(0.0, 0.0); 6]; region.len()];
+    assert!(matches!(
+        i.pressures(&t, 0.0, &[[5.0, 0.0, 0.0]]),
+        Err(LighthillError::OutOfRange { .. })
+    ));
+    assert!(matches!(
+        i.pressures(&t[1..], 1.0, &[[5.0, 0.0, 0.0]]),
+        Err(LighthillError::Inconsistent { .. })
+    ));
 }
