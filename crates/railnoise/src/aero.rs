@@ -24,7 +24,17 @@
 //!    chain's [`AirDomain`] at the band's refinement level): a
 //!    [`railnoise_lighthill::SourceMapping`] onto its FE space (once per domain), then every
 //!    bin of the band and every Welch block as one right-hand side of one factorisation at
-//!    the band centre.
+//!    the band centre — **where that domain resolves the band** (the FE chain's criterion,
+//!    [`crate::fe_chain::accuracy::RESOLVED_ERROR`], at the band's upper edge:
+//!    [`BandDomains::elements_per_wavelength`]). The built-in 2-span air (level 0, 17 210
+//!    DOFs; level 1 does not fit the default `--max-dofs` budget beside the LES) resolves
+//!    100–200 Hz only; at 1 kHz it has under one P2 element per wavelength. Every other band
+//!    goes through **the image integral** ([`railnoise_lighthill::ImageIntegral`]:
+//!    p̂ = −∫∂_jT̂_ij ∂_iG dV, each bin at its own k, with the images of the slab top — the
+//!    LES box's floor — and of the y = 0 symmetry plane): no scattering by the wheel and the
+//!    rail, but no mesh to resolve. Every band with bins also carries the image integral's
+//!    levels (`image_mean_square`), so the bands the FE domain resolves compare the two
+//!    (`aero_bands.csv`: `acoustics`, `elements_per_wavelength`, `image_minus_fe_db_max`).
 //! 4. **Levels**: the aero band mean square at receiver r is
 //!    p²_aero = (1/B) Σ_blocks Σ_bins |p̂|²/2, with p̂ the pressure of the *power-amplitude*
 //!    spectrum T̂ = 2X/√(NΣw²) of the accumulator (so Σ_bins |T̂|²/2 is the band's mean square:
@@ -108,6 +118,9 @@
 //!   quiet) and the flow above the wheel top is left out. The seed's 4.25 m air holds the
 //!   whole box.
 //! * The 2 cm grid resolves eddies up to about 1.2 kHz (f_max above); no wall model.
+//! * Above 200 Hz the aero levels come from the image integral: the wheel's and the rail's
+//!   scattering and shielding of the aero sound are missing there (the FE bands give their
+//!   size: `image_minus_fe_db_max`).
 //! * Volume quadrupoles only: the surface (Curle) dipole of the wheel and rail is not a
 //!   separate source (the immersed solids are holes in the acoustic mesh).
 //! * `--model analytic` has no acoustic FE domain: `--aero` with it is an error.
@@ -119,7 +132,8 @@ use std::time::Instant;
 use railnoise_core::{Band, BandSet, Receiver};
 use railnoise_flow::{FlowError, FlowObserver, RunOptions, Snapshot, WheelRailCase};
 use railnoise_lighthill::{
-    LighthillAccumulator, LighthillError, SourceMapping, SourceRegion, WelchPlan,
+    ImageIntegral, LighthillAccumulator, LighthillError, RigidPlane, SourceMapping, SourceRegion,
+    WelchPlan,
 };
 use railnoise_post::Weighting;
 use serde::{Deserialize, Serialize};
@@ -402,6 +416,18 @@ impl AeroSetup {
         })
     }
 
+    /// The image integral's planes: the slab top (the LES box's floor, rigid) and the half
+    /// model's symmetry plane y = 0 (the axle's other wheel, as in the FE domain).
+    pub fn image_planes(&self) -> [RigidPlane; 2] {
+        [
+            RigidPlane { axis: 1, at: 0.0 },
+            RigidPlane {
+                axis: 2,
+                at: self.les_box.0[2],
+            },
+        ]
+    }
+
     /// Bin spacing, Hz.
     pub fn bin_spacing_hz(&self) -> f64 {
         self.plan.resolution_hz()
@@ -438,6 +464,17 @@ pub trait BandDomains {
     /// The identity of band `band`'s domain: equal keys share one source mapping, and the key
     /// goes into the band's artifact key.
     fn key(&self, band: usize) -> String;
+    /// The receivers' positions, m, in the order of every band domain's
+    /// [`BandSolver::receivers`] (the image integral's receivers; known without building a
+    /// domain).
+    fn receiver_positions(&self) -> Vec<[f64; 3]>;
+    /// P2 elements per wavelength of band `band`'s domain at the band's upper edge (`None`:
+    /// not known, the domain is taken as resolved). A band whose domain is not resolved
+    /// ([`crate::fe_chain::accuracy::RESOLVED_ERROR`]) is propagated by the image integral
+    /// instead (see the module documentation).
+    fn elements_per_wavelength(&self, _band: usize) -> Option<f64> {
+        None
+    }
 }
 
 /// The FE chain's air domains (`--model fe`), at the refinement levels it chooses per band.
@@ -445,6 +482,8 @@ pub struct FeDomains {
     mesh0: railnoise_mesh::Mesh,
     geometry: AirGeometry,
     levels: Vec<usize>,
+    /// Per band: P2 elements per wavelength at its upper edge on its level.
+    epw: Vec<f64>,
     mesh_hash: String,
     scenario: Scenario,
     receivers: Vec<Receiver>,
@@ -456,10 +495,19 @@ impl FeDomains {
     pub fn new(s: &Scenario, o: &FeOptions, work: Option<&Path>) -> Result<FeDomains, AeroError> {
         let (mesh0, geometry, levels) = crate::fe_chain::band_levels(s, o, work)?;
         let mesh_hash = content_hash(&mesh0)?;
+        // the FE chain's measure: the median edge of level 0, halved per level
+        let (h0, _) = crate::fe_chain::domain::edge_sizes(&mesh0, 0.5)?;
+        let bands = s.bands.band_set().map_err(crate::ScenarioError::from)?;
+        let epw = bands
+            .iter()
+            .zip(&levels)
+            .map(|(b, &l)| s.air.speed_of_sound / (b.upper_hz * h0 / 2f64.powi(l as i32)))
+            .collect();
         Ok(FeDomains {
             mesh0,
             geometry,
             levels,
+            epw,
             mesh_hash,
             scenario: s.clone(),
             receivers: s
@@ -507,6 +555,39 @@ impl BandDomains for FeDomains {
             self.scenario.acoustic_domain.infinite_element_order
         )
     }
+
+    fn elements_per_wavelength(&self, band: usize) -> Option<f64> {
+        self.epw.get(band).copied()
+    }
+
+    fn receiver_positions(&self) -> Vec<[f64; 3]> {
+        self.receivers.iter().map(|r| r.position()).collect()
+    }
+}
+
+/// How a band's aero sources reached the receivers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum AeroAcoustics {
+    /// The acoustic FE domain (with the bodies' scattering).
+    #[default]
+    FeDomain,
+    /// The image integral over the slab-top and symmetry planes (the FE domain does not
+    /// resolve the band; no scattering by the wheel and rail).
+    ImageIntegral,
+    /// No bin in the band: nothing propagated.
+    None,
+}
+
+impl AeroAcoustics {
+    /// The name in the tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            AeroAcoustics::FeDomain => "fe-domain",
+            AeroAcoustics::ImageIntegral => "image-integral",
+            AeroAcoustics::None => "none",
+        }
+    }
 }
 
 /// One band of the aero stage (the resume artifact).
@@ -535,6 +616,21 @@ pub struct AeroBand {
     pub sources_s: f64,
     /// Seconds: factorisation, right-hand sides on the mesh, solves and receiver evaluation.
     pub solve_s: f64,
+    /// How the band was propagated: the FE domain where it resolves the band, else the
+    /// image integral.
+    #[serde(default)]
+    pub acoustics: AeroAcoustics,
+    /// P2 elements per wavelength of the band's FE domain at its upper edge (`None`: not
+    /// known).
+    #[serde(default)]
+    pub elements_per_wavelength: Option<f64>,
+    /// The image integral's mean square per receiver, Pa² (every band with bins: beside
+    /// the FE domain's, the cross-check of the two).
+    #[serde(default)]
+    pub image_mean_square: Vec<f64>,
+    /// Seconds: the image integral.
+    #[serde(default)]
+    pub image_s: f64,
 }
 
 /// What the aero stage produced.
@@ -606,8 +702,9 @@ impl AeroOptions {
 
 /// Bump when the stage's numbers change for the same inputs (2: the bands and accumulator
 /// states moved into the artifact store, SHA-256 keys; 3: the free stream taken out of
-/// T_ij by default).
-const AERO_VERSION: u32 = 3;
+/// T_ij by default; 4: bands the FE domain does not resolve propagated by the image
+/// integral, which every band also carries).
+const AERO_VERSION: u32 = 4;
 
 /// The store stage of one aero band.
 pub const AERO_BAND_STAGE: &str = "aero_band";
@@ -917,8 +1014,22 @@ pub fn run_aero(
     let total_units = setup.total_steps + bands.len() as u64;
     let sup = setup.region.support;
     let (lo, hi) = (sup.map(|a| a[0]), sup.map(|a| a[1]));
+    // per band: whether its FE domain resolves it (else the image integral)
+    let image_only = s.aero.acoustics == crate::scenario::AeroAcousticsChoice::ImageIntegral;
+    let fe_bands: Vec<bool> = (0..bands.len())
+        .map(|i| {
+            !image_only
+                && domains.elements_per_wavelength(i).is_none_or(|e| {
+                    crate::fe_chain::accuracy::expected_rel_error(e)
+                        <= crate::fe_chain::accuracy::RESOLVED_ERROR
+                })
+        })
+        .collect();
     // one domain: check the box before the LES runs
-    if let Some(&i) = need.iter().find(|&&i| !setup.band_bins[i].1.is_empty()) {
+    if let Some(&i) = need
+        .iter()
+        .find(|&&i| !setup.band_bins[i].1.is_empty() && fe_bands[i])
+    {
         progress(AeroProgress {
             done: 0,
             total: total_units,
@@ -934,6 +1045,8 @@ pub fn run_aero(
         }
     }
     let mut acc: Option<LighthillAccumulator> = None;
+    let images = ImageIntegral::new(&setup.region, &setup.image_planes())?;
+    let points = domains.receiver_positions();
     let (mut les_steps_run, mut les_s) = (0u64, 0.0);
     let memory_limit = (s.aero.memory_limit_mb * 1e6) as u64;
     let mut mapping: Option<(String, Arc<SourceMapping>)> = None;
@@ -963,7 +1076,12 @@ pub fn run_aero(
             mapping_s: 0.0,
             sources_s: 0.0,
             solve_s: 0.0,
+            acoustics: AeroAcoustics::None,
+            elements_per_wavelength: domains.elements_per_wavelength(i),
+            image_mean_square: vec![],
+            image_s: 0.0,
         };
+        let fe_resolved = fe_bands[i];
         if !idx.is_empty() {
             if acc.is_none() {
                 let (a, n, t) = run_les(
@@ -985,6 +1103,27 @@ pub fn run_aero(
                 total: total_units,
                 message: "aero: band acoustics",
             });
+            let t = Instant::now();
+            row.image_mean_square =
+                image_mean_square(&setup, s.air.speed_of_sound, &images, blocks, idx, &points)?;
+            row.image_s = t.elapsed().as_secs_f64();
+            row.blocks = blocks.len();
+            if !fe_resolved {
+                row.acoustics = AeroAcoustics::ImageIntegral;
+                row.mean_square = row.image_mean_square.clone();
+                if let Some(st) = &store {
+                    st.put(&keys[i], &row)?;
+                }
+                rows[i] = Some(row);
+                computed += 1;
+                progress(AeroProgress {
+                    done: setup.total_steps + i as u64 + 1,
+                    total: total_units,
+                    message: "aero: band solved",
+                });
+                continue;
+            }
+            row.acoustics = AeroAcoustics::FeDomain;
             let dkey = domains.key(i);
             let d = domains.domain(i)?;
             if !d.encloses(lo, hi) {
@@ -1083,6 +1222,37 @@ pub fn run_aero(
         computed_bands: computed,
         elapsed_s: start.elapsed().as_secs_f64(),
     })
+}
+
+/// The image integral's band mean square per receiver: every bin `idx` of every block, as
+/// the FE path averages them (mean over blocks of Σ_bins |p̂|²/2), each bin at its own k.
+fn image_mean_square(
+    setup: &AeroSetup,
+    c: f64,
+    images: &ImageIntegral,
+    blocks: &[railnoise_lighthill::BlockSpectrum],
+    idx: &[usize],
+    points: &[[f64; 3]],
+) -> Result<Vec<f64>, AeroError> {
+    let mut ms = vec![0.0; points.len()];
+    for blk in blocks {
+        for &k in idx {
+            let spec = blk
+                .spectra
+                .get(k)
+                .ok_or_else(|| LighthillError::Inconsistent {
+                    field: "accumulator".into(),
+                    message: format!("block without bin {k}"),
+                })?;
+            let kw = 2.0 * std::f64::consts::PI * setup.plan.frequency(setup.plan.bins[k]) / c;
+            let p = images.pressures(spec, kw, points)?;
+            for (m, v) in ms.iter_mut().zip(&p) {
+                *m += 0.5 * v.norm_sqr();
+            }
+        }
+    }
+    let nb = blocks.len().max(1) as f64;
+    Ok(ms.into_iter().map(|m| m / nb).collect())
 }
 
 /// Aero and rolling noise at one receiver, summed by energy.

@@ -110,6 +110,9 @@ impl BandDomains for One {
     fn key(&self, _band: usize) -> String {
         self.1.into()
     }
+    fn receiver_positions(&self) -> Vec<[f64; 3]> {
+        self.0.receivers.iter().map(|r| r.position()).collect()
+    }
 }
 
 fn domains() -> One {
@@ -212,6 +215,62 @@ fn tiny_les_gives_flagged_bands_an_energy_sum_and_shares_and_scales_with_density
                 assert!((y / x - 4.0).abs() < 1e-9, "{y} / {x}");
             }
         }
+    }
+}
+
+/// The box domain reported as too coarse for every band.
+struct Coarse(One);
+
+impl BandDomains for Coarse {
+    fn domain(&mut self, band: usize) -> Result<&mut dyn BandSolver, AeroError> {
+        self.0.domain(band)
+    }
+    fn key(&self, band: usize) -> String {
+        format!("coarse {}", self.0.key(band))
+    }
+    fn receiver_positions(&self) -> Vec<[f64; 3]> {
+        self.0.receiver_positions()
+    }
+    fn elements_per_wavelength(&self, _band: usize) -> Option<f64> {
+        Some(1.0)
+    }
+}
+
+#[test]
+fn bands_the_domain_does_not_resolve_go_through_the_image_integral() {
+    use railnoise::aero::AeroAcoustics;
+    let s = tiny();
+    let fe = run_aero(&s, &mut domains(), None, &AeroOptions::default(), &quiet).unwrap();
+    let im = run_aero(
+        &s,
+        &mut Coarse(domains()),
+        None,
+        &AeroOptions::default(),
+        &quiet,
+    )
+    .unwrap();
+    for (a, b) in fe.bands.iter().zip(&im.bands) {
+        if a.bins_hz.is_empty() {
+            assert_eq!(a.acoustics, AeroAcoustics::None);
+            assert_eq!(b.acoustics, AeroAcoustics::None);
+            assert!(b.mean_square.is_empty());
+            continue;
+        }
+        assert_eq!(a.acoustics, AeroAcoustics::FeDomain, "{a:?}");
+        assert_eq!(b.acoustics, AeroAcoustics::ImageIntegral, "{b:?}");
+        assert_eq!(b.elements_per_wavelength, Some(1.0));
+        // the image integral does not depend on the domain: the same numbers in both runs,
+        // and they are the coarse run's levels
+        assert_eq!(a.image_mean_square, b.image_mean_square);
+        assert_eq!(b.mean_square, b.image_mean_square);
+        assert_eq!(b.image_mean_square.len(), 3);
+        assert!(
+            b.mean_square.iter().all(|m| m.is_finite() && *m > 0.0),
+            "{b:?}"
+        );
+        // no FE work in the coarse run
+        assert_eq!(b.mapped_cells, 0);
+        assert_eq!(b.solve_s, 0.0);
     }
 }
 

@@ -124,21 +124,26 @@ pub fn write_all(
         Ok(())
     };
     let mut t = String::from(
-        "band_hz,status,bins,blocks,mapped_cells,mapped_points,mapping_s,sources_s,solve_s\n",
+        "band_hz,status,acoustics,elements_per_wavelength,image_minus_fe_db_max,bins,blocks,\
+         mapped_cells,mapped_points,mapping_s,sources_s,solve_s,image_s\n",
     );
     for b in &a.bands {
         let _ = writeln!(
             t,
-            "{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             b.band_hz,
             b.status.name(),
+            b.acoustics.name(),
+            b.elements_per_wavelength.map(f).unwrap_or_default(),
+            image_minus_fe_db(b).map(f).unwrap_or_default(),
             b.bins_hz.len(),
             b.blocks,
             b.mapped_cells,
             b.mapped_points,
             f(b.mapping_s),
             f(b.sources_s),
-            f(b.solve_s)
+            f(b.solve_s),
+            f(b.image_s)
         );
     }
     put("aero_bands.csv", &t)?;
@@ -194,6 +199,8 @@ pub fn write_all(
             serde_json::json!({
                 "bands_hz": bands_hz,
                 "status": a.bands.iter().map(|b| b.status.name()).collect::<Vec<_>>(),
+                "acoustics": a.bands.iter().map(|b| b.acoustics.name()).collect::<Vec<_>>(),
+                "image_minus_fe_db_max": a.bands.iter().map(image_minus_fe_db).collect::<Vec<_>>(),
                 "flagged_bands_hz": a.bands.iter()
                     .filter(|b| b.status != super::BandStatus::Resolved)
                     .map(|b| b.band_hz).collect::<Vec<_>>(),
@@ -217,6 +224,22 @@ pub fn write_all(
     m.push_str(&section(a, bands_hz, rec, &cmp));
     put("report.md", &m)?;
     Ok(files)
+}
+
+/// In a band propagated by the FE domain: the image integral's level minus the FE
+/// domain's, dB, at the receiver where they differ most (signed); `None` otherwise.
+pub fn image_minus_fe_db(b: &super::AeroBand) -> Option<f64> {
+    if b.acoustics != super::AeroAcoustics::FeDomain
+        || b.image_mean_square.len() != b.mean_square.len()
+    {
+        return None;
+    }
+    b.mean_square
+        .iter()
+        .zip(&b.image_mean_square)
+        .filter(|(fe, im)| **fe > 0.0 && **im > 0.0)
+        .map(|(fe, im)| 10.0 * (im / fe).log10())
+        .max_by(|x, y| x.abs().total_cmp(&y.abs()))
 }
 
 /// The aero section of the FE report.
@@ -249,6 +272,14 @@ pub fn section(
         a.cutoff_hz,
         a.lowest_resolved_hz
             .map_or("none".into(), |f| format!("{f} Hz"))
+    );
+    let _ = writeln!(
+        m,
+        "Acoustics per band: the FE air domain where its P2 mesh resolves the band (the FE \
+         chain's criterion at the band's upper edge), else Lighthill's integral over the \
+         source region with the images of the slab top and the y = 0 symmetry plane \
+         (`image-integral`: no scattering by the wheel and the rail). In the FE bands, \
+         \"image − FE\" is the two's largest level difference over the receivers.\n"
     );
     let _ = writeln!(m, "| quantity | seed | ours |\n|---|---|---|");
     let _ = writeln!(
@@ -301,7 +332,7 @@ pub fn section(
     let _ = writeln!(m, "\n### Per band: status and cost\n");
     let _ = writeln!(
         m,
-        "| band Hz | status | bins | blocks | mapping s | sources s | solve s | aero at V5 dB | total at V5 dB |\n|---|---|---|---|---|---|---|---|---|"
+        "| band Hz | status | acoustics (P2/λ) | image − FE dB | bins | blocks | mapping s | sources s | solve s | image s | aero at V5 dB | total at V5 dB |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     let v5 = rec
         .iter()
@@ -314,14 +345,19 @@ pub fn section(
         };
         let _ = writeln!(
             m,
-            "| {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {} |",
+            "| {} | {} | {}{} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} |",
             bands_hz.get(k).copied().unwrap_or(b.band_hz),
             status,
+            b.acoustics.name(),
+            b.elements_per_wavelength
+                .map_or(String::new(), |e| format!(" ({e:.1})")),
+            image_minus_fe_db(b).map_or(String::new(), |d| format!("{d:+.1}")),
             b.bins_hz.len(),
             b.blocks,
             b.mapping_s,
             b.sources_s,
             b.solve_s,
+            b.image_s,
             v5.and_then(|r| r.aero_db.get(k).copied().flatten())
                 .map_or(String::new(), |l| format!("{l:.1}")),
             v5.and_then(|r| r.total_db.get(k))

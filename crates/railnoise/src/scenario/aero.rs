@@ -49,6 +49,24 @@ pub struct Aero {
     /// source region's taper where the wake leaves it (`false`: the seed's T_ij of the full
     /// velocity, a sensitivity case).
     pub subtract_free_stream: bool,
+    /// How the sources reach the receivers: `auto` (the acoustic FE domain where its mesh
+    /// resolves the band, the image integral elsewhere) or `image-integral` (every band:
+    /// Lighthill's integral with the slab-top and y = 0 images, free along the track — the
+    /// 3-D air's rigid ends at |x| = 0.65 m image a compact source every 1.3 m; the full
+    /// chain's choice, beside the 2.5D rolling radiation, which has no such ends either).
+    pub acoustics: AeroAcousticsChoice,
+}
+
+/// `aero.acoustics`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
+pub enum AeroAcousticsChoice {
+    /// The FE domain where it resolves the band, else the image integral.
+    #[default]
+    Auto,
+    /// The image integral in every band.
+    ImageIntegral,
 }
 
 impl Default for Aero {
@@ -68,6 +86,7 @@ impl Default for Aero {
             taper_z: 0.1,
             memory_limit_mb: 3000.0,
             subtract_free_stream: true,
+            acoustics: AeroAcousticsChoice::Auto,
         }
     }
 }

@@ -17,7 +17,7 @@ mod validate;
 
 use serde::{Deserialize, Serialize};
 
-pub use aero::Aero;
+pub use aero::{Aero, AeroAcousticsChoice};
 pub use choices::{
     AcousticSolverChoice, CnossosContactFilter, CnossosTrack, CnossosWheel, ContactFilterChoice,
     ContactModel, ContactPosition, CouplingChoice, FeTrackModel, GridFrame, ModelChoice,
