@@ -272,6 +272,14 @@ fn bands_the_domain_does_not_resolve_go_through_the_image_integral() {
         assert_eq!(b.mapped_cells, 0);
         assert_eq!(b.solve_s, 0.0);
     }
+    // aero.acoustics = "image-integral": every band by the integral, whatever the domain
+    let mut s2 = s.clone();
+    s2.aero.acoustics = railnoise::scenario::AeroAcousticsChoice::ImageIntegral;
+    let all = run_aero(&s2, &mut domains(), None, &AeroOptions::default(), &quiet).unwrap();
+    for (a, b) in all.bands.iter().zip(&im.bands) {
+        assert_eq!(a.acoustics, b.acoustics);
+        assert_eq!(a.mean_square, b.mean_square);
+    }
 }
 
 #[test]
