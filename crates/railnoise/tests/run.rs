@@ -40,9 +40,55 @@ const CSVS: [&str; 8] = [
 ];
 
 #[test]
+fn the_built_in_scenario_runs_the_full_chain_by_default() {
+    // the README's first command without a scenario file and without --model: FE rolling by
+    // the 2.5D track and axisymmetric wheel radiation, and the aero stage (planned only here)
+    let out = temp_dir("default");
+    let o = railnoise(&["run", "--out", out.to_str().unwrap(), "--dry-run", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let names: Vec<&str> = v["stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    let count = |n: &str| names.iter().filter(|x| **x == n).count();
+    // 18 bands, 100–5000 Hz, of each
+    assert_eq!(count("reduced_band"), 18, "{names:?}");
+    assert_eq!(count("aero_band"), 18, "{names:?}");
+    assert_eq!(names.len(), 36, "{names:?}");
+    // --model analytic keeps the screening path's stages
+    let o = railnoise(&[
+        "run",
+        "--model",
+        "analytic",
+        "--out",
+        out.to_str().unwrap(),
+        "--dry-run",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let stages = v["stages"].as_array().unwrap();
+    assert!(stages
+        .iter()
+        .all(|s| s["name"] != "reduced_band" && s["name"] != "aero_band"));
+    assert!(!out.join("store").exists(), "a dry run computes nothing");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn run_seed_writes_every_promised_file() {
     let out = temp_dir("seed");
-    let o = railnoise(&["run", "--out", out.to_str().unwrap(), "--json"]);
+    let o = railnoise(&[
+        "run",
+        "--model",
+        "analytic",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let files: Vec<String> = summary["files"]

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use railnoise::fe_chain::{plan_fe, FeBandStatus};
+use railnoise::fe_chain::plan_fe;
 use railnoise::pipeline::{write_reports, write_tables, Writer};
 use railnoise::scenario::ModelChoice;
 use railnoise::shard::{Shard, ShardSpec};
@@ -17,13 +17,18 @@ use super::CliResult;
 
 #[derive(Args)]
 #[command(
-    after_help = "By default (--model analytic) this runs the millisecond analytic (TWINS-style) \
-                  rolling-noise path: roughness, contact filter, wheel/track receptances, force, \
-                  vibration, radiation, SPL at \
-                  the scenario's receivers, the ISO 3095 pass-by, and the CNOSSOS-EU emission mode beside \
-                  it. --model fe runs the seed's FE chain (FE receptances, FE surface vibration, \
-                  acoustic FE per band with infinite elements; --radiation 2.5d for the 2.5D track \
-                  and axisymmetric wheel to 5 kHz) and --aero adds the LES and Lighthill source.\n\n\
+    after_help = "Without a scenario file and without --model this runs the seed's full chain \
+                  (4–6 min on 2 cores): the FE rolling chain with the 2.5D track and \
+                  axisymmetric wheel radiation to 5 kHz, and the aerodynamic noise (LES at the \
+                  train speed → Lighthill sources, in the 3-D FE air where it resolves a band, \
+                  else by the image integral), summed by energy at the receivers. --model \
+                  analytic runs the millisecond analytic (TWINS-style) rolling-noise path \
+                  (roughness, contact filter, wheel/track receptances, force, vibration, \
+                  radiation, SPL at the scenario's receivers, the ISO 3095 pass-by, and the \
+                  CNOSSOS-EU emission model beside it); so does a scenario file without `model`. \
+                  --model fe runs the FE chain as the scenario says (the built-in one: the 3-D \
+                  air; --radiation 2.5d for the 2.5D track and axisymmetric wheel to 5 kHz) and \
+                  --aero adds the LES and Lighthill source.\n\n\
                   Each stage's result is kept in OUT/store, keyed by every input it reads: a rerun \
                   reads what is up to date and recomputes what a changed scenario field invalidates \
                   (--dry-run lists which). Then the CSV tables, results.json, summary.json, the SVG \
@@ -52,7 +57,8 @@ pub struct RunArgs {
     #[arg(long)]
     dry_run: bool,
     /// The rolling-noise chain (overrides the scenario's `model`): analytic (screening,
-    /// milliseconds) or fe (the seed's FE chain, minutes; options below).
+    /// milliseconds) or fe (the seed's FE chain, minutes; options below). Without it and
+    /// without a scenario file: the seed's full chain (FE rolling by 2.5D + aero).
     #[arg(long, value_enum)]
     model: Option<ModelChoice>,
     /// Compute only shard I of N (0-based: 0/3, 1/3, 2/3) into OUT/store and write no tables,
@@ -67,13 +73,50 @@ pub struct RunArgs {
     fe: super::run_fe::FeArgs,
 }
 
-/// One line of the FE chain's dry run: a rolling band or an aero band (both
-/// `{"name","key","cached","band_hz",...}`).
+/// One line of the FE chain's dry run: a rolling band (`R`: the 3-D or the reduced path's)
+/// or an aero band (both `{"name","key","cached","band_hz",...}`).
 #[derive(Serialize)]
 #[serde(untagged)]
-enum FeDryRunBand {
-    Rolling(FeBandStatus),
+enum FeDryRunBand<R> {
+    Rolling(R),
     Aero(railnoise::aero::AeroBandStatus),
+}
+
+/// The aero bands of a dry run (none when aero is off or for a shard: `--shard` runs the
+/// rolling bands only).
+fn plan_aero_bands(
+    scenario: &Scenario,
+    a: &RunArgs,
+    shard: Option<Shard>,
+) -> Result<Vec<railnoise::aero::AeroBandStatus>, super::CliError> {
+    if !scenario.aero.enabled || shard.is_some() {
+        return Ok(Vec::new());
+    }
+    let domains = railnoise::aero::FeDomains::new(scenario, &a.fe.options(), Some(&a.out))?;
+    let store_dir = a.out.join("store");
+    let store = if store_dir.is_dir() {
+        Some(ArtifactStore::open_shared(&store_dir)?)
+    } else {
+        None
+    };
+    Ok(railnoise::aero::plan_aero(
+        scenario,
+        &domains,
+        store.as_ref(),
+    )?)
+}
+
+/// The dry run's aero lines.
+fn aero_lines(aero: &[railnoise::aero::AeroBandStatus], text: &mut String) {
+    for b in aero {
+        text.push_str(&format!(
+            "{:<14} {:>7} Hz  {}  {}\n",
+            b.name,
+            b.band_hz,
+            b.key.get(..12).unwrap_or(&b.key),
+            if b.cached { "cached" } else { "to compute" }
+        ));
+    }
 }
 
 #[derive(Serialize)]
@@ -125,6 +168,10 @@ fn run_as(a: &RunArgs, shard: Option<Shard>, quiet: bool) -> CliResult {
 fn run_stages_as(a: &RunArgs, shard: Option<Shard>, quiet: bool) -> CliResult {
     let start = Instant::now();
     let (mut scenario, base) = super::load_scenario(a.scenario.as_deref())?;
+    if a.scenario.is_none() && a.model.is_none() {
+        // the README's first command: the seed's full chain (--model analytic screens)
+        scenario = scenario.with_full_chain();
+    }
     if let Some(m) = a.model {
         scenario.model = m;
     }
@@ -261,8 +308,14 @@ fn dry_run_reduced(scenario: &Scenario, base: &std::path::Path, a: &RunArgs) -> 
         Some(&a.out),
         &a.fe.reduced_options(),
     )?;
+    let aero = plan_aero_bands(scenario, a, None)?;
     if a.json {
-        return super::print_json(&DryRun { stages: bands });
+        let stages = bands
+            .into_iter()
+            .map(FeDryRunBand::Rolling)
+            .chain(aero.into_iter().map(FeDryRunBand::Aero))
+            .collect();
+        return super::print_json(&DryRun::<FeDryRunBand<_>> { stages });
     }
     let mut text = String::new();
     for b in &bands {
@@ -279,6 +332,7 @@ fn dry_run_reduced(scenario: &Scenario, base: &std::path::Path, a: &RunArgs) -> 
             if b.cached { "cached" } else { "to compute" }
         ));
     }
+    aero_lines(&aero, &mut text);
     super::print_text(&text)
 }
 
@@ -302,26 +356,14 @@ fn dry_run_fe(
     if let Some(sh) = shard {
         bands.retain(|b| b.shard == sh.index());
     }
-    // the aero bands (not sharded: `--shard` runs the rolling bands only)
-    let aero = if scenario.aero.enabled && shard.is_none() {
-        let domains = railnoise::aero::FeDomains::new(scenario, &a.fe.options(), Some(&a.out))?;
-        let store_dir = a.out.join("store");
-        let store = if store_dir.is_dir() {
-            Some(ArtifactStore::open_shared(&store_dir)?)
-        } else {
-            None
-        };
-        railnoise::aero::plan_aero(scenario, &domains, store.as_ref())?
-    } else {
-        Vec::new()
-    };
+    let aero = plan_aero_bands(scenario, a, shard)?;
     if a.json {
         let stages = bands
             .into_iter()
             .map(FeDryRunBand::Rolling)
             .chain(aero.into_iter().map(FeDryRunBand::Aero))
             .collect();
-        return super::print_json(&DryRun::<FeDryRunBand> { stages });
+        return super::print_json(&DryRun::<FeDryRunBand<_>> { stages });
     }
     let mut text = String::new();
     for b in &bands {
@@ -336,15 +378,7 @@ fn dry_run_fe(
             if b.cached { "cached" } else { "to compute" }
         ));
     }
-    for b in &aero {
-        text.push_str(&format!(
-            "{:<14} {:>7} Hz  {}  {}\n",
-            b.name,
-            b.band_hz,
-            b.key.get(..12).unwrap_or(&b.key),
-            if b.cached { "cached" } else { "to compute" }
-        ));
-    }
+    aero_lines(&aero, &mut text);
     super::print_text(&text)
 }
 

@@ -303,4 +303,18 @@ impl crate::Scenario {
             aero: super::Aero::default(),
         }
     }
+
+    /// The seed's full chain, `railnoise run`'s default on the built-in scenario (no scenario
+    /// file, no `--model`): the FE rolling chain with the 2.5D track and axisymmetric wheel
+    /// radiation to 5 kHz (`model = "fe"`, `acoustic_domain.radiation = "2.5d"`) and the
+    /// aerodynamic stage (`aero.enabled`: LES → Lighthill, propagated by the image integral,
+    /// `aero.acoustics = "image-integral"`: free along the track like the 2.5D radiation),
+    /// summed by energy at the receivers.
+    pub fn with_full_chain(mut self) -> crate::Scenario {
+        self.model = super::ModelChoice::Fe;
+        self.acoustic_domain.radiation = super::RadiationChoice::TwoPointFiveD;
+        self.aero.enabled = true;
+        self.aero.acoustics = super::AeroAcousticsChoice::ImageIntegral;
+        self
+    }
 }
