@@ -83,26 +83,40 @@
 //!
 //! ## The seed case, measured (untuned)
 //!
-//! `railnoise run --model fe --aero --json --no-vtu` on the seed scenario, release build, the
-//! 2-core machine shared with one compiling job (110 % of a core for this run): whole run
-//! 4 min 47 s wall (the 3-D rolling chain included), peak RSS 2.2 GB; aero stage 217 s (LES
-//! 148 s: 2 036 steps on 277 200 cells with the wheel, rail and axle immersed, 3.8·10⁶
-//! cell-steps/s; band solves and source mapping 69 s). The dev profile at load 19 took
-//! 1737 s for the stage (LES 769 s at 7.3·10⁵ cell-steps/s, band solves 955 s), with the same
-//! levels. Beside the seed:
+//! The README's first command, `railnoise run --json --no-vtu` (the full chain: 2.5D rolling
+//! and this stage with `aero.acoustics = "image-integral"`), release build, the 2-core machine
+//! shared with another job (84 % of a core for this run): whole run 6 min 17 s wall, peak RSS
+//! 2.2 GB; aero stage 130 s (LES 118 s: 2 036 steps on 277 200 cells with the wheel, rail and
+//! axle immersed, 4.8·10⁶ cell-steps/s; the image integral 11.4 s over the 12 bands with bins,
+//! 0.14–2.6 s per band, ∝ region cells × receivers × images × bins × blocks). The LES grows
+//! with its cells × steps; the acoustics with the bins (∝ the bands' widths) per band.
+//! Beside the seed, and the earlier states of this stage on the same LES record:
 //!
-//! | quantity | seed | ours |
-//! |---|---|---|
-//! | aero dominates | below 300 Hz | 100–800 Hz and 1250 Hz at most of V1–V9 |
-//! | aero share of the energy, V1–V9 | 13–21 % | 39–86 % |
-//! | V1–V9 aero maximum | 109.74 dB(A) at axle height | 121.57 dB(A) at 0.35 m |
-//! | aero at 0.2 m / 1.2 m | 105.96 / 102.33 dB(A) | 120.59 / 117.80 dB(A) |
-//! | V1–V9 aero spread | 7.4 dB(A) | 3.8 dB(A) |
-//! | aero directivity maximum, 2.5 m arc | 70–90° | 90° |
+//! | quantity | seed | full chain (image integral) | `auto`: FE air 100–200 Hz, integral above | FE air in every band, stream taken out | FE air in every band, full velocity |
+//! |---|---|---|---|---|---|
+//! | aero share of the energy, V1–V9 | 13–21 % | 6.9–67.5 % | 5.2–69.3 % | 25.9–69.6 % | 38.5–85.6 % |
+//! | V1–V9 aero maximum, dB(A) | 109.74 at axle height | 119.97 at 0.1 m | 120.18 at 0.1 m | 118.50 at 0.35 m | 121.57 at 0.35 m |
+//! | aero at 0.2 m / 1.2 m, dB(A) | 105.96 / 102.33 | 116.57 / 105.09 | 116.76 / 105.69 | 116.96 / 113.97 | 120.59 / 117.80 |
+//! | V1–V9 aero spread, dB(A) | 7.4 | 14.9 | 14.5 | 4.5 | 3.8 |
+//! | aero directivity maximum, 2.5 m arc | 70–90° | 90° | 90° | 90° | 90° |
 //!
-//! Ours is about 12 dB above the seed's: the 5-block record starts 0.05 s after an impulsive
-//! start (about two flow-throughs of the box: the start-up transient is still in it), the
-//! 2 cm LES has no wall model, and the source region is cut at |x| = 0.6 m through the wake.
+//! Aero dominates the rolling noise at V5 in the bands 100–800 Hz and 1250 Hz (the seed: below
+//! 300 Hz). The shares of the last three columns are against the 3-D rolling chain, the first's
+//! against the 2.5D one.
+//!
+//! **The FE air against the image integral** (`auto`, 100–200 Hz, the bands the level-0 air
+//! resolves by the FE chain's criterion): on the V1–V9 line, 1 m from the centre line,
+//! image − FE is −10.4…+1.1 dB (−3.0…−1.6 dB at V1–V4 below 200 Hz); farther out the FE
+//! air is far louder: at 100 Hz −9.5 dB at 1.5 m, −29 dB at 5 m, −38 dB at 25 m and
+//! −17…−21 dB on the 2.5 m arc (at 200 Hz −5, −14, −21 and −2…−11 dB). The 2-span air's rigid ends at
+//! |x| = 0.65 m image the compact source every 1.3 m along the track — a line array that
+//! spreads cylindrically — and above 200 Hz its P2 mesh has fewer than 3.5 elements per
+//! wavelength (0.7 at 1 kHz). So the full chain propagates every band by the integral.
+//!
+//! What remains of the gap to the seed near the wheel is not explained: the V1–V3 receivers
+//! at 1 m lie inside the source region's taper, in the slab floor's boundary layer of the LES
+//! (no wall model, 2 cm cells), and the 5-block record starts 0.05 s after an impulsive
+//! start (about two flow-throughs of the box).
 //!
 //! ## Current limitations
 //!
@@ -118,9 +132,9 @@
 //!   quiet) and the flow above the wheel top is left out. The seed's 4.25 m air holds the
 //!   whole box.
 //! * The 2 cm grid resolves eddies up to about 1.2 kHz (f_max above); no wall model.
-//! * Above 200 Hz the aero levels come from the image integral: the wheel's and the rail's
-//!   scattering and shielding of the aero sound are missing there (the FE bands give their
-//!   size: `image_minus_fe_db_max`).
+//! * The image integral (the full chain's, and `auto`'s above 200 Hz) has no scattering and
+//!   shielding by the wheel and the rail; the 3-D air that has them is unresolved above
+//!   200 Hz and images the source along x (see above).
 //! * Volume quadrupoles only: the surface (Curle) dipole of the wheel and rail is not a
 //!   separate source (the immersed solids are holes in the acoustic mesh).
 //! * `--model analytic` has no acoustic FE domain: `--aero` with it is an error.

@@ -275,11 +275,14 @@ pub fn section(
     );
     let _ = writeln!(
         m,
-        "Acoustics per band: the FE air domain where its P2 mesh resolves the band (the FE \
-         chain's criterion at the band's upper edge), else Lighthill's integral over the \
-         source region with the images of the slab top and the y = 0 symmetry plane \
-         (`image-integral`: no scattering by the wheel and the rail). In the FE bands, \
-         \"image − FE\" is the two's largest level difference over the receivers.\n"
+        "Acoustics per band (`aero.acoustics`): `image-integral` is Lighthill's integral over \
+         the source region with the images of the slab top and the y = 0 symmetry plane — \
+         free along the track, no scattering by the wheel and the rail; the full chain's \
+         choice in every band. With `auto`, a band goes through the 3-D FE air where its P2 \
+         mesh resolves it (P2 elements per wavelength at the band's upper edge in brackets), \
+         else through the integral; in the FE bands \"image − FE\" is the two's largest \
+         level difference over the receivers (the FE air's rigid ends at |x| = 0.65 m image a \
+         compact source every 1.3 m along the track).\n"
     );
     let _ = writeln!(m, "| quantity | seed | ours |\n|---|---|---|");
     let _ = writeln!(
@@ -350,6 +353,7 @@ pub fn section(
             status,
             b.acoustics.name(),
             b.elements_per_wavelength
+                .filter(|_| b.acoustics == super::AeroAcoustics::FeDomain)
                 .map_or(String::new(), |e| format!(" ({e:.1})")),
             image_minus_fe_db(b).map_or(String::new(), |d| format!("{d:+.1}")),
             b.bins_hz.len(),
