@@ -1269,6 +1269,25 @@ fn image_mean_square(
     Ok(ms.into_iter().map(|m| m / nb).collect())
 }
 
+/// The rolling mean squares of an FE run, per receiver and band, Pa²: |p_rail + p_wheel +
+/// p_slab|² of its rms phasors (0 where a band lacks the receiver) — what [`combine`] adds
+/// the aero mean squares to.
+pub fn rolling_mean_squares(fe: &crate::fe_chain::FeResults, receivers: usize) -> Vec<Vec<f64>> {
+    (0..receivers)
+        .map(|j| {
+            fe.bands
+                .iter()
+                .map(|b| {
+                    b.pressures.get(j).map_or(0.0, |p| {
+                        let s = p.iter().fold([0.0, 0.0], |s, x| [s[0] + x[0], s[1] + x[1]]);
+                        s[0] * s[0] + s[1] * s[1]
+                    })
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// Aero and rolling noise at one receiver, summed by energy.
 #[derive(Debug, Clone, Serialize)]
 pub struct AeroReceiver {

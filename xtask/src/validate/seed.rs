@@ -8,7 +8,8 @@
 //! path and the FE chain with the reduced radiation (`railnoise run --model fe --radiation 2.5d`
 //! at 225 km/h, 200–4000 Hz: FE receptances, force, FE surface vibration, 2.5D track and
 //! axisymmetric wheel radiation). The FE chain's shares come from the same path on the seed
-//! scenario at 350 km/h, 100–5000 Hz (the whole `--radiation 2.5d` run, a few minutes).
+//! scenario at 350 km/h, 100–5000 Hz (the whole `--radiation 2.5d` run, a few minutes), and the
+//! aerodynamic rows (seed §4.3) from the full chain's aero stage at 350 km/h summed with it.
 
 use super::{Comparison, Section, Table};
 use railnoise::axle_box::{
@@ -359,24 +360,131 @@ pub fn sections() -> Result<Vec<Section>, String> {
     );
     let mut comparisons = comparisons;
     comparisons.extend(share_cmp);
-    Ok(vec![Section {
-        title: "Seed validation at 225 km/h: axle box, near field, component shares".into(),
-        text,
-        comparisons,
-        tables: vec![
-            Table {
-                name: "seed_validation".into(),
-                headers: headers.iter().map(|s| s.to_string()).collect(),
-                rows,
-            },
-            Table {
-                name: "seed_component_shares".into(),
-                headers: ["case", "rail_%", "wheel_%", "slab_%"]
-                    .iter()
-                    .map(|s| s.to_string())
-                    .collect(),
-                rows: share_rows,
-            },
+    let aero = aero_section(&fe_seed)?;
+    Ok(vec![
+        Section {
+            title: "Seed validation at 225 km/h: axle box, near field, component shares".into(),
+            text,
+            comparisons,
+            tables: vec![
+                Table {
+                    name: "seed_validation".into(),
+                    headers: headers.iter().map(|s| s.to_string()).collect(),
+                    rows,
+                },
+                Table {
+                    name: "seed_component_shares".into(),
+                    headers: ["case", "rail_%", "wheel_%", "slab_%"]
+                        .iter()
+                        .map(|s| s.to_string())
+                        .collect(),
+                    rows: share_rows,
+                },
+            ],
+        },
+        aero,
+    ])
+}
+
+/// Seed §4.3 / Fig. 6, 11, 17: the aerodynamic noise of the full chain at 350 km/h (LES →
+/// Lighthill → the image integral, `Scenario::with_full_chain`), summed with the FE rolling
+/// noise `fe` (the 2.5D run of the same scenario), beside the seed's figures.
+fn aero_section(fe: &railnoise::fe_chain::FeResults) -> Result<Section, String> {
+    use railnoise::aero::{
+        combine, report, rolling_mean_squares, run_aero, AeroOptions, FeDomains,
+    };
+    let s = Scenario::seed().with_full_chain();
+    let e = |e: railnoise::aero::AeroError| e.to_string();
+    let mut domains =
+        FeDomains::new(&s, &railnoise::fe_chain::FeOptions::default(), None).map_err(e)?;
+    let a = run_aero(&s, &mut domains, None, &AeroOptions::default(), &|_| {}).map_err(e)?;
+    let receivers = s.named_receivers();
+    let rolling = rolling_mean_squares(fe, receivers.len());
+    let rec = combine(&fe.bands_hz, &receivers, &rolling, &a);
+    let c = report::seed_comparison(&fe.bands_hz, &rec);
+    let share = [100.0 * c.aero_share_range[0], 100.0 * c.aero_share_range[1]];
+    let rows = vec![
+        vec![
+            "aero share of the A-weighted energy, V1–V9".to_string(),
+            "13–21".into(),
+            format!("{:.1}–{:.1}", share[0], share[1]),
+            "%".into(),
         ],
-    }])
+        vec![
+            "V1–V9 aero maximum".into(),
+            "109.74 at axle height".into(),
+            format!("{:.2} at {} m", c.vline_max_dba.0, c.vline_max_dba.1),
+            "dB(A)".into(),
+        ],
+        vec![
+            "aero at 0.2 m".into(),
+            "105.96".into(),
+            format!("{:.2}", c.vline_0p2_dba),
+            "dB(A)".into(),
+        ],
+        vec![
+            "aero at 1.2 m".into(),
+            "102.33".into(),
+            format!("{:.2}", c.vline_1p2_dba),
+            "dB(A)".into(),
+        ],
+        vec![
+            "V1–V9 aero spread".into(),
+            "7.4".into(),
+            format!("{:.2}", c.vline_spread_dba),
+            "dB(A)".into(),
+        ],
+        vec![
+            "aero dominates rolling (most of V1–V9)".into(),
+            "below 300 Hz".into(),
+            c.aero_dominant_bands_hz
+                .iter()
+                .map(|b| b.to_string())
+                .collect::<Vec<_>>()
+                .join("; "),
+            "Hz".into(),
+        ],
+        vec![
+            "aero directivity maximum, 2.5 m arc".into(),
+            "70–90°".into(),
+            c.arc_max.clone().unwrap_or_default(),
+            "receiver".into(),
+        ],
+    ];
+    let cmp = |q: &str, m: f64, r: f64| Comparison {
+        quantity: q.into(),
+        measured: m,
+        reference: r,
+        unit: "dB(A)".into(),
+        source: "seed §4.3".into(),
+        tolerance: None,
+    };
+    Ok(Section {
+        title: "Seed aerodynamic noise at 350 km/h: the full chain".into(),
+        text: format!(
+            "The full chain's aero stage (`railnoise run` on the built-in scenario: LES of the \
+             wheel–rail box at 350 km/h, {} steps on {} cells, the free stream taken out of T_ij, \
+             {} Welch blocks; Lighthill's integral with the slab-top and y = 0 images), summed by \
+             energy with the FE rolling noise of the 2.5D run above. Untuned. Bands above the \
+             LES cut-off ({:.0} Hz) have no aero level; 100–160 Hz hold one or two bins \
+             (flagged `below_record`). Why the FE air is not used for the aero bands, and what is \
+             left of the gap near the wheel: `railnoise::aero`'s manual. Reproduce with `cargo \
+             xtask validate --only seed` or `railnoise run` (its `report.md`).",
+            a.les_steps, a.les_cells, a.blocks, a.cutoff_hz
+        ),
+        comparisons: vec![
+            cmp("V1–V9 aero maximum", c.vline_max_dba.0, 109.74),
+            cmp("aero at 0.2 m", c.vline_0p2_dba, 105.96),
+            cmp("aero at 1.2 m", c.vline_1p2_dba, 102.33),
+            cmp("V1–V9 aero spread", c.vline_spread_dba, 7.4),
+        ],
+        tables: vec![Table {
+            name: "seed_aero".into(),
+            headers: ["quantity", "seed", "railnoise", "unit"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+            rows,
+        }],
+    })
 }

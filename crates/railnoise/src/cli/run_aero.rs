@@ -5,7 +5,9 @@
 
 use std::path::Path;
 
-use railnoise::aero::{combine, report, run_aero, AeroOptions, AeroProgress, FeDomains};
+use railnoise::aero::{
+    combine, report, rolling_mean_squares, run_aero, AeroOptions, AeroProgress, FeDomains,
+};
 use railnoise::fe_chain::{FeOptions, FeResults};
 use railnoise::Scenario;
 
@@ -44,20 +46,7 @@ pub fn run(
     )?;
     bar.finish_and_clear();
     let receivers: Vec<(String, railnoise_core::Receiver)> = scenario.named_receivers();
-    // the rolling mean squares: |p_rail + p_wheel + p_slab|² of the rms phasors
-    let rolling: Vec<Vec<f64>> = (0..receivers.len())
-        .map(|j| {
-            fe.bands
-                .iter()
-                .map(|b| {
-                    b.pressures.get(j).map_or(0.0, |p| {
-                        let s = p.iter().fold([0.0, 0.0], |s, x| [s[0] + x[0], s[1] + x[1]]);
-                        s[0] * s[0] + s[1] * s[1]
-                    })
-                })
-                .collect()
-        })
-        .collect();
+    let rolling = rolling_mean_squares(fe, receivers.len());
     let rec = combine(&fe.bands_hz, &receivers, &rolling, &a);
     report::write_all(out, &a, &fe.bands_hz, &rec)?;
     let cmp = report::seed_comparison(&fe.bands_hz, &rec);
