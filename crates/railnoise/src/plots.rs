@@ -21,6 +21,15 @@ const COLOURS: [RGBColor; 6] = [
     RGBColor(255, 127, 14),
 ];
 
+/// The top of a level axis [lo, hi] raised so the legend of `entries` lines fits above every
+/// curve (plotters draws about 20 px a line in a 500 px chart), in steps of `step` dB: the
+/// legend then sits in the upper right corner over no data.
+fn with_legend_headroom(lo: f64, hi: f64, entries: usize, step: f64) -> f64 {
+    let f = (0.05 * entries as f64 + 0.05).min(0.6);
+    let top = hi + (hi - lo) * f / (1.0 - f);
+    (top / step).ceil() * step
+}
+
 fn plot_err(path: &Path, e: impl std::fmt::Display) -> String {
     format!("{}: {e}", path.display())
 }
@@ -90,7 +99,8 @@ pub fn spectra_svg(
         (a.min(x), b.max(x))
     });
     let (lo, hi) = if lo.is_finite() {
-        ((lo / 10.0).floor() * 10.0, (hi / 10.0).ceil() * 10.0 + 5.0)
+        let lo = (lo / 10.0).floor() * 10.0;
+        (lo, with_legend_headroom(lo, hi, curves.len(), 5.0))
     } else {
         (0.0, 100.0)
     };
@@ -137,6 +147,7 @@ pub fn spectra_svg(
     }
     chart
         .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
@@ -375,10 +386,8 @@ pub fn xy_svg(
     let (x0, x1) = fold(|p| p.0);
     let (y0, y1) = fold(|p| p.1);
     let (y0, y1) = if y0.is_finite() {
-        (
-            (y0 / 5.0).floor() * 5.0 - 5.0,
-            (y1 / 5.0).ceil() * 5.0 + 5.0,
-        )
+        let lo = (y0 / 5.0).floor() * 5.0 - 5.0;
+        (lo, with_legend_headroom(lo, y1, series.len(), 5.0))
     } else {
         (0.0, 100.0)
     };
@@ -445,6 +454,7 @@ pub fn xy_svg(
         }
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()
@@ -500,6 +510,17 @@ mod tests {
         assert_eq!(hz_label(3.15), "3.15");
         assert_eq!(hz_label(12500.0), "12.5k");
         assert_eq!(hz_label(1258.925), "1.26k");
+    }
+
+    #[test]
+    fn the_legend_gets_room_above_the_curves() {
+        // 4 entries: 25 % of the axis above the highest level, rounded up to 5 dB
+        let top = with_legend_headroom(95.0, 122.0, 4, 5.0);
+        assert!(top >= 122.0 + 0.25 / 0.75 * 27.0, "{top}");
+        assert_eq!(top % 5.0, 0.0);
+        assert_eq!(top, 135.0);
+        // one entry still clears the data
+        assert!(with_legend_headroom(50.0, 120.0, 1, 5.0) > 120.0);
     }
 
     #[test]

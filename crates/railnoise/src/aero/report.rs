@@ -167,6 +167,7 @@ pub fn write_all(
         );
     }
     put("aero_receivers.csv", &t)?;
+    let plots = plots(dir, bands_hz, rec)?;
     let cmp = seed_comparison(bands_hz, rec);
     let p = dir.join("aero.json");
     let text = serde_json::to_string_pretty(&AeroJson {
@@ -222,8 +223,121 @@ pub fn write_all(
     let p = dir.join("report.md");
     let mut m = std::fs::read_to_string(&p).unwrap_or_default();
     m.push_str(&section(a, bands_hz, rec, &cmp));
+    for (p, caption) in &plots {
+        if let Some(name) = p.file_name().and_then(|n| n.to_str()) {
+            let _ = writeln!(m, "\n{caption}:\n\n![{caption}]({name})");
+        }
+    }
     put("report.md", &m)?;
+    files.extend(plots.into_iter().map(|(p, _)| p));
     Ok(files)
+}
+
+/// The seed's stated aero levels on the V1–V9 line (height m, dB(A)): 0.2 m, axle height
+/// (the maximum) and 1.2 m.
+const SEED_AERO_VERTICAL_DBA: [(f64, f64); 3] = [(0.2, 105.96), (0.502, 109.74), (1.2, 102.33)];
+
+/// `aero_spectra.svg` (V5: aero, rolling and their sum per band; seed Fig. 6) and
+/// `aero_vertical.svg` (V1–V9 in dB(A) with the seed's three stated aero levels; Fig. 11), with
+/// their captions.
+fn plots(
+    dir: &Path,
+    bands_hz: &[f64],
+    rec: &[AeroReceiver],
+) -> Result<Vec<(PathBuf, String)>, AeroError> {
+    use crate::plots::{spectra_svg, xy_svg, Curve, XySeries};
+    let err = |p: &Path| {
+        let file = p.display().to_string();
+        move |m: String| AeroError::Io {
+            file,
+            source: std::io::Error::other(m),
+        }
+    };
+    let mut out = vec![];
+    let v: Vec<&AeroReceiver> = rec.iter().filter(|r| r.set == "vertical-1m").collect();
+    if let Some(v5) = v.iter().find(|r| (r.z - 0.502).abs() < 1e-6) {
+        let aero: Vec<f64> = v5.aero_db.iter().map(|l| l.unwrap_or(f64::NAN)).collect();
+        // rolling = total − aero, by energy
+        let rolling: Vec<f64> = v5
+            .total_db
+            .iter()
+            .zip(&v5.aero_db)
+            .map(|(t, a)| {
+                let e = 10f64.powf(t / 10.0) - a.map_or(0.0, |a| 10f64.powf(a / 10.0));
+                if e > 0.0 {
+                    10.0 * e.log10()
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect();
+        let p = dir.join("aero_spectra.svg");
+        spectra_svg(
+            &p,
+            "V5 (1 m, axle height): rolling, aero and total",
+            "SPL, dB re 20 µPa",
+            bands_hz,
+            &[
+                Curve {
+                    name: "rolling",
+                    levels: &rolling,
+                },
+                Curve {
+                    name: "aero",
+                    levels: &aero,
+                },
+                Curve {
+                    name: "total",
+                    levels: &v5.total_db,
+                },
+            ],
+        )
+        .map_err(err(&p))?;
+        out.push((
+            p,
+            "Near-field spectra at V5: rolling, aero and their energy sum (seed Fig. 6)".into(),
+        ));
+    }
+    if !v.is_empty() {
+        let z: Vec<f64> = v.iter().map(|r| r.z).collect();
+        let aero: Vec<f64> = v.iter().map(|r| r.aero_dba).collect();
+        let rolling: Vec<f64> = v.iter().map(|r| r.rolling_dba).collect();
+        let total: Vec<f64> = v.iter().map(|r| r.total_dba).collect();
+        let (sz, sl): (Vec<f64>, Vec<f64>) = SEED_AERO_VERTICAL_DBA.iter().copied().unzip();
+        let p = dir.join("aero_vertical.svg");
+        let line = |name, y| XySeries {
+            name,
+            x: &z,
+            y,
+            markers_only: false,
+        };
+        xy_svg(
+            &p,
+            "Vertical line 1 m from the centre line: aero and rolling",
+            "height above the rail top, m",
+            "overall, dB(A)",
+            false,
+            &[
+                line("rolling", &rolling),
+                line("aero", &aero),
+                line("total", &total),
+                XySeries {
+                    name: "seed aero (0.2 m, max, 1.2 m)",
+                    x: &sz,
+                    y: &sl,
+                    markers_only: true,
+                },
+            ],
+        )
+        .map_err(err(&p))?;
+        out.push((
+            p,
+            "V1–V9: aero, rolling and total dB(A), with the seed's three stated aero levels \
+             (Fig. 11)"
+                .into(),
+        ));
+    }
+    Ok(out)
 }
 
 /// In a band propagated by the FE domain: the image integral's level minus the FE
@@ -385,11 +499,20 @@ pub fn section(
             100.0 * r.rolling_share
         );
     }
-    let _ = writeln!(
-        m,
-        "\nCost: LES {} steps in this run at {:.3e} cell-steps/s ({:.1} s); {} bands computed; \
-         aero stage {:.1} s.",
-        a.les_steps_run, a.cell_steps_per_s, a.les_s, a.computed_bands, a.elapsed_s
-    );
+    if a.computed_bands == 0 {
+        let _ = writeln!(
+            m,
+            "\nCost: every aero band came from the store (`OUT/store`): nothing was recomputed \
+             in this run ({:.1} s).",
+            a.elapsed_s
+        );
+    } else {
+        let _ = writeln!(
+            m,
+            "\nCost: LES {} steps in this run at {:.3e} cell-steps/s ({:.1} s); {} bands \
+             computed; aero stage {:.1} s.",
+            a.les_steps_run, a.cell_steps_per_s, a.les_s, a.computed_bands, a.elapsed_s
+        );
+    }
     m
 }
