@@ -33,13 +33,19 @@ fn band(c: &mut Criterion) {
             let beta = c64::new(10.0 * (f / 1000.0_f64).sqrt(), -0.115);
             vec![("rail".to_string(), rail_wave_profiles(&spec, 0.1, beta))]
         };
-        let r = track_pressure_profiles(&spec, f, src(), &rec, &o).expect("2.5D band");
+        let r = track_pressure_profiles(&spec, spec.length() / 2.0, f, src(), &rec, &o)
+            .expect("2.5D band");
         eprintln!(
             "{f} Hz: {} DOFs, {} κ solved ({} in the quadrature), {:.2} s",
             r.ndof, r.n_kappa, r.n_kappa_quadrature, r.solve_s
         );
         g.bench_function(format!("{f} Hz"), |b| {
-            b.iter(|| black_box(track_pressure_profiles(&spec, f, src(), &rec, &o).unwrap()))
+            b.iter(|| {
+                black_box(
+                    track_pressure_profiles(&spec, spec.length() / 2.0, f, src(), &rec, &o)
+                        .unwrap(),
+                )
+            })
         });
     }
     g.finish();

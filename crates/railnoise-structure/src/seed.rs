@@ -1089,8 +1089,8 @@ impl SeedStructure {
 
 /// Normal velocity `v_n = iω u·n` of every face of face set `set` of `space`
 /// (faces of zero area skipped) for the full nodal displacement `full` at
-/// `frequency_hz`.
-pub(crate) fn face_normal_velocities(
+/// `frequency_hz` (the [`SeedStructure`] method for any space: the periodic cell's too).
+pub fn face_normal_velocities(
     space: &FeSpace,
     set: &str,
     frequency_hz: f64,

@@ -74,7 +74,7 @@
 use std::time::Instant;
 
 use railnoise_core::c64;
-use railnoise_fem::{Par, MAX_NODES};
+use railnoise_fem::{FeSpace, Par, MAX_NODES};
 use railnoise_helmholtz::reduced::{
     arc_points, plane_mesh_graded, PlaneInfiniteBoundary, PointFunctional, ReducedModel,
     ReducedSpec, Reduction,
@@ -426,6 +426,14 @@ impl FaceProfile {
     pub fn volume_velocity(&self) -> c64 {
         self.transform(0.0, &railnoise_fem::gauss_legendre(4))
     }
+
+    /// ∫|v_n|² dS over the face estimated from its layers: the layers' mean |v_n|² times
+    /// the face's area (width × extent), m⁴/s².
+    pub fn energy(&self) -> f64 {
+        self.v.iter().map(|v| v.norm_sqr()).sum::<f64>() / self.v.len() as f64
+            * self.width
+            * (self.x[self.x.len() - 1] - self.x[0])
+    }
 }
 
 /// The x-profiles of the faces of `set` that span x (the rail's end caps are left out),
@@ -437,7 +445,7 @@ pub fn face_profiles(
     full: &[c64],
 ) -> Result<Vec<FaceProfile>, Radiation2p5dError> {
     face_profiles_by(
-        structure,
+        &structure.model.space,
         set,
         frequency_hz,
         full,
@@ -447,11 +455,13 @@ pub fn face_profiles(
     )
 }
 
-/// Profiles of the faces of `set` along the layer coordinate `coord` (x for the track, the
-/// angle φ about the axle for the wheel: `period` 2π unwraps it across the seam), with the
-/// 2-D position `section(centroid)`. Faces of zero extent in `coord` are left out.
+/// Profiles of the faces of `set` of the structural space `space` (a [`SeedStructure`]'s, or
+/// the periodic cell's) for its full nodal displacement `full`, along the layer coordinate
+/// `coord` (x for the track, shifted to a span's place for the periodic cell; the angle φ
+/// about the axle for the wheel: `period` 2π unwraps it across the seam), with the 2-D
+/// position `section(centroid)`. Faces of zero extent in `coord` are left out.
 pub fn face_profiles_by(
-    structure: &SeedStructure,
+    space: &FeSpace,
     set: &str,
     frequency_hz: f64,
     full: &[c64],
@@ -459,8 +469,7 @@ pub fn face_profiles_by(
     period: Option<f64>,
     section: impl Fn([f64; 3]) -> [f64; 2],
 ) -> Result<Vec<FaceProfile>, Radiation2p5dError> {
-    let space = &structure.model.space;
-    let faces = structure.face_normal_velocities(set, frequency_hz, full)?;
+    let faces = railnoise_structure::seed::face_normal_velocities(space, set, frequency_hz, full)?;
     let iw = c64::new(0.0, 2.0 * std::f64::consts::PI * frequency_hz);
     let mut out = Vec::with_capacity(faces.len());
     let mut i = 0usize;
@@ -589,9 +598,7 @@ fn component_load(profiles: Vec<FaceProfile>, edges: &[WallEdge]) -> ComponentLo
     };
     let (mut kept, mut lost) = (0.0, 0.0);
     for f in profiles {
-        let e2 = f.v.iter().map(|v| v.norm_sqr()).sum::<f64>() / f.v.len() as f64
-            * f.width
-            * (f.x[f.x.len() - 1] - f.x[0]);
+        let e2 = f.energy();
         let Some(weights) = place_on_profile(&f, edges, PROJECTION_TOLERANCE) else {
             lost += e2;
             continue;
@@ -635,6 +642,27 @@ pub fn track_pressure_from(
     o: &TrackRadiationOptions,
 ) -> Result<TrackRadiationBand, Radiation2p5dError> {
     let t0 = Instant::now();
+    let profiles = track_profiles(structure, frequency_hz, full)?;
+    let mut band = track_pressure_profiles(
+        track,
+        track.length() / 2.0,
+        frequency_hz,
+        profiles,
+        receivers,
+        o,
+    )?;
+    band.solve_s = t0.elapsed().as_secs_f64();
+    Ok(band)
+}
+
+/// The components of the finite FE track `structure` for [`track_pressure_profiles`]:
+/// ("rail", the profiles of `rail_surface`) and ("slab", of `track_surface`), each if the
+/// structure radiates it, from its full nodal displacement `full`.
+pub fn track_profiles(
+    structure: &SeedStructure,
+    frequency_hz: f64,
+    full: &[c64],
+) -> Result<Vec<(String, Vec<FaceProfile>)>, Radiation2p5dError> {
     let mut profiles = Vec::new();
     for (name, set3) in [("rail", "rail_surface"), ("slab", "track_surface")] {
         if !structure.radiating.iter().any(|s| s == set3) {
@@ -645,17 +673,17 @@ pub fn track_pressure_from(
             face_profiles(structure, set3, frequency_hz, full)?,
         ));
     }
-    let mut band = track_pressure_profiles(track, frequency_hz, profiles, receivers, o)?;
-    band.solve_s = t0.elapsed().as_secs_f64();
-    Ok(band)
+    Ok(profiles)
 }
 
-/// The sizes one band of the 2.5D track model would have: (DOFs of the 2-D section, κ
-/// solved, κ of the quadrature, element size m). Meshes the section (no assembly, no
-/// solve; μ from the envelope's circle, so the κ count may differ from the run's by a few):
-/// the `--dry-run` listing.
+/// The sizes one band of the 2.5D track model would have for a source of half-extent
+/// `source_half_length` (m, about x = 0) along x: (DOFs of the 2-D section, κ solved, κ of
+/// the quadrature, element size m). Meshes the section (no assembly, no solve; μ from the
+/// envelope's circle, so the κ count may differ from the run's by a few): the `--dry-run`
+/// listing.
 pub fn track_band_plan(
     track: &TrackSpec,
+    source_half_length: f64,
     frequency_hz: f64,
     receivers: &[[f64; 3]],
     o: &TrackRadiationOptions,
@@ -685,7 +713,7 @@ pub fn track_band_plan(
         .iter()
         .map(|r| ((r[0] - pole[0]).hypot(r[1] - pole[1]) - o.radius).max(0.0))
         .collect();
-    let rule = kappa_rule(track, k, &recv, receivers, &mu, o)?;
+    let rule = kappa_rule(track, source_half_length, k, &recv, receivers, &mu, o)?;
     Ok((ndof, rule.solved.len(), rule.fine.len(), h))
 }
 
@@ -723,12 +751,14 @@ fn section_receivers(receivers: &[[f64; 3]], compact: bool) -> Vec<[f64; 2]> {
     recv
 }
 
-/// The κ rule of a band: solved propagating nodes `kappa_per_radian_solved` ×
-/// k(L/2 + s_near) (s_near: the farthest receiver's distance to where its outgoing phase
-/// is taken out, `mu`), integrated on `kappa_per_radian` × k(L/2 + s_max); evanescent
-/// `kappa_per_radian` × (κ_max − k)(L/2 + |x|_max), solved.
+/// The κ rule of a band for a source of half-extent L/2 = `half` along x: solved
+/// propagating nodes `kappa_per_radian_solved` × k(L/2 + s_near) (s_near: the farthest
+/// receiver's distance to where its outgoing phase is taken out, `mu`), integrated on
+/// `kappa_per_radian` × k(L/2 + s_max); evanescent `kappa_per_radian` × (κ_max − k)(L/2 +
+/// |x|_max), solved. `track` gives the cross-section only (the rail's place).
 fn kappa_rule(
     track: &TrackSpec,
+    half: f64,
     k: f64,
     recv: &[[f64; 2]],
     receivers: &[[f64; 3]],
@@ -748,7 +778,13 @@ fn kappa_rule(
         .map(|r| (dist(r) - RAIL_BOX[1] / 2.0).max(0.05))
         .fold(f64::INFINITY, f64::min);
     let x_max = receivers.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
-    let half = track.length() / 2.0;
+    if !(half.is_finite() && half > 0.0) {
+        return Err(HelmholtzError::OutOfRange {
+            field: "source half-length along x".into(),
+            value: half,
+            allowed: "a finite length > 0 m".into(),
+        });
+    }
     let n_fine = ((o.kappa_per_radian * k * (half + s_max)).ceil() as usize).max(o.min_kappa);
     let n_solved = ((o.kappa_per_radian_solved * k * (half + s_near)).ceil() as usize)
         .max(o.min_kappa)
@@ -807,7 +843,10 @@ fn wall_sources(
 }
 
 /// The 2.5D pressure of the faces' x-profiles `profiles` (component name, which is also the
-/// section's wall set: "rail", "slab") at `receivers`, at `frequency_hz`.
+/// section's wall set: "rail", "slab") at `receivers`, at `frequency_hz`. `track` gives the
+/// cross-section (the seed's); `source_half_length` (m) is the sources' half-extent along x
+/// about x = 0, which sets the κ rule's density: `track.length() / 2` for the finite FE
+/// track, the span window's for the periodic track.
 ///
 /// Per band: the section meshed and assembled once, the receivers' functionals located
 /// once, the sources reduced to wall sources (`WallSource`); per solved κ (rayon, one
@@ -816,6 +855,7 @@ fn wall_sources(
 /// [`InterpolatedRule`]'s inverse transform.
 pub fn track_pressure_profiles(
     track: &TrackSpec,
+    source_half_length: f64,
     frequency_hz: f64,
     profiles: Vec<(String, Vec<FaceProfile>)>,
     receivers: &[[f64; 3]],
@@ -852,7 +892,7 @@ pub fn track_pressure_profiles(
         .map(|r| model.point_functional(*r))
         .collect::<Result<_, _>>()?;
     let mu: Vec<f64> = functionals.iter().map(|f| f.mu).collect();
-    let rule = kappa_rule(track, k, &recv, receivers, &mu, o)?;
+    let rule = kappa_rule(track, source_half_length, k, &recv, receivers, &mu, o)?;
     let kappa_max = rule.solved.kappa.iter().copied().fold(k, f64::max);
     // Gauss points per face: enough for κ_max·(face length)/2 radians of phase
     let longest = loads

@@ -220,7 +220,7 @@ pub fn wheel_pressure_from(
     let angle = move |p: [f64; 3]| p[0].atan2(za - p[2]);
     let tau = 2.0 * std::f64::consts::PI;
     let profiles = face_profiles_by(
-        wheel,
+        &wheel.model.space,
         "wheel_surface",
         frequency_hz,
         full,

@@ -344,7 +344,7 @@ fn compact_options_on_the_rail_wave() {
     let beta = c64::new(10.0 * (f / 1000.0_f64).sqrt(), -0.115);
     let run = |o: &TrackRadiationOptions| {
         let src = vec![("rail".to_string(), rail_wave_profiles(&spec, 0.1, beta))];
-        track_pressure_profiles(&spec, f, src, &rec, o).expect("2.5D")
+        track_pressure_profiles(&spec, spec.length() / 2.0, f, src, &rec, o).expect("2.5D")
     };
     let db = |p: c64| 20.0 * (p.norm() / 2e-5).log10();
     let reference = run(&TrackRadiationOptions {

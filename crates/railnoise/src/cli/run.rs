@@ -265,6 +265,15 @@ fn dry_run_reduced(scenario: &Scenario, base: &std::path::Path, a: &RunArgs) -> 
         return super::print_json(&DryRun { stages: bands });
     }
     let mut text = String::new();
+    if bands.iter().any(|b| b.kappa_is_bound) {
+        text.push_str(&format!(
+            "periodic track: the κ counts are an upper bound, planned for the span window at \
+             its cap (±{} spans, {:.1} m); each band's solve grows its window to the \
+             tolerance, usually to fewer spans\n",
+            a.fe.reduced_options().window.max_spans,
+            2.0 * bands.first().map_or(0.0, |b| b.source_half_length_m)
+        ));
+    }
     for b in &bands {
         text.push_str(&format!(
             "{:<14} {:>7} Hz  track ~{:>6} DOFs × {:>4} κ ({} in the quadrature)  wheel {:>6} nodes  {:.1} P2/λ  {}  {}\n",

@@ -61,6 +61,15 @@ pub struct FeArgs {
     /// bands where the 3-D mesh has at least 6 P2 elements per wavelength.
     #[arg(long)]
     compare_3d: bool,
+    /// FE chain, with --radiation 2.5d and the periodic track: the source's span window
+    /// −N..=N grows until the rail's energy ∫|v_n|² dS in spans ±N is at most this fraction
+    /// of span 0's, in (0, 1).
+    #[arg(long, default_value_t = 1e-4)]
+    span_tolerance: f64,
+    /// FE chain, with --radiation 2.5d and the periodic track: most spans per side of the
+    /// source window (≥ 1); a band that reaches it is flagged unresolved, with a warning.
+    #[arg(long, default_value_t = 100)]
+    max_spans: usize,
     /// FE chain: structure–air coupling (overrides the scenario's
     /// `acoustic_domain.coupling`): one-way (the default) or strong (the partitioned fixed
     /// point of eq. 2 with the fluid traction on the steel; summary.json and report.md then
@@ -76,10 +85,15 @@ impl FeArgs {
         self.radiation.unwrap_or(s.acoustic_domain.radiation)
     }
 
-    /// The options of the 2.5D + axisymmetric radiation (`--wheel-h`, `--rail-h`).
+    /// The options of the 2.5D + axisymmetric radiation (`--wheel-h`, `--rail-h`,
+    /// `--span-tolerance`, `--max-spans`).
     pub(super) fn reduced_options(&self) -> railnoise::fe_chain::radiation::ReducedOptions {
         railnoise::fe_chain::radiation::ReducedOptions {
             structure_h: (self.wheel_h, self.rail_h),
+            window: railnoise::fe_chain::radiation::SpanWindowOptions {
+                tolerance: self.span_tolerance,
+                max_spans: self.max_spans,
+            },
             ..Default::default()
         }
     }

@@ -77,18 +77,21 @@ use std::time::Instant;
 
 use railnoise_core::{c64, Band, BandSet, Receiver};
 use railnoise_mesh::TrackSpec;
-use railnoise_structure::SeedStructure;
+use railnoise_structure::{PeriodicSolution, SeedStructure};
 use serde::{Deserialize, Serialize};
 
+use super::track_model::{PeriodicChainTrack, RAIL_FACES, SLAB_FACES};
 use super::{
     accuracy, assemble, peak_memory_mb, phasor, BandResult, FeChainError, FeProgress, FeResults,
     CHAIN_VERSION, REDUCED_BAND_STAGE,
 };
 use crate::pipeline::{effective_roughness_bands, PipelineError};
 use crate::radiation_2p5d::{
-    seed_track_spec, track_pressure_from, Radiation2p5dError, TrackRadiationOptions,
+    face_profiles_by, seed_track_spec, track_pressure_profiles, track_profiles, FaceProfile,
+    Radiation2p5dError, TrackRadiationOptions,
 };
 use crate::radiation_axisym::{wheel_pressure_from, WheelRadiationOptions};
+use crate::scenario::FeTrackModel;
 use crate::store::StageKey;
 use crate::structures::{seed_track, seed_wheel, TrackFoundation};
 use crate::Scenario;
@@ -115,6 +118,61 @@ pub struct ReducedBand {
     pub track_s: f64,
     /// Seconds: the wheel.
     pub wheel_s: f64,
+    /// Periodic track: spans N per side of the source window −N..=N (0: the finite track).
+    #[serde(default)]
+    pub window_spans: usize,
+    /// Periodic track: the rail's ∫|v_n|² dS beyond the window, estimated by extrapolating
+    /// each side's decay over its last spans geometrically, as a fraction of the rail's
+    /// whole (window and beyond); 1 if a side does not decay. 0 for the finite track.
+    #[serde(default)]
+    pub window_energy_beyond: f64,
+    /// Periodic track: the window stopped at [`SpanWindowOptions::max_spans`] before its
+    /// outermost spans met the tolerance (the band is then also unresolved).
+    #[serde(default)]
+    pub window_capped: bool,
+}
+
+/// The window of spans −N..=N of the infinite periodic track that is the 2.5D source
+/// (`track.model = "periodic"`; not read by the finite track).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SpanWindowOptions {
+    /// The window grows span by span (N = 1, 2, …) until the rail's ∫|v_n|² dS in span N
+    /// and in span −N are both at most this fraction of span 0's, in (0, 1).
+    pub tolerance: f64,
+    /// Most spans per side, ≥ 1: a band whose window reaches it unconverged is flagged
+    /// ([`ReducedBand::window_capped`], unresolved, a warning).
+    pub max_spans: usize,
+}
+
+impl Default for SpanWindowOptions {
+    fn default() -> Self {
+        SpanWindowOptions {
+            tolerance: 1e-4,
+            max_spans: 100,
+        }
+    }
+}
+
+impl SpanWindowOptions {
+    /// The options' ranges (an [`FeChainError::Option`] naming the first one outside).
+    pub fn validate(&self) -> Result<(), FeChainError> {
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(FeChainError::Option {
+                option: "window.tolerance (the periodic track's 2.5D span window)".into(),
+                value: self.tolerance.to_string(),
+                allowed: "a fraction of span 0's rail energy in (0, 1), e.g. 1e-4".into(),
+            });
+        }
+        if self.max_spans == 0 {
+            return Err(FeChainError::Option {
+                option: "window.max_spans (the periodic track's 2.5D span window)".into(),
+                value: self.max_spans.to_string(),
+                allowed: "at least 1 span per side".into(),
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Options of the reduced (2.5D + axisymmetric) radiation.
@@ -126,6 +184,10 @@ pub struct ReducedOptions {
     pub wheel: WheelRadiationOptions,
     /// FE element size of the wheel and of the rail along x, m (as [`super::FeOptions`]).
     pub structure_h: (Option<f64>, Option<f64>),
+    /// The periodic track's span window (in the bands' keys for `track.model = "periodic"`
+    /// only: the finite track does not read it).
+    #[serde(default)]
+    pub window: SpanWindowOptions,
 }
 
 impl From<Radiation2p5dError> for FeChainError {
@@ -152,8 +214,10 @@ struct ReducedBandInputs<'a> {
     band_hz: [f64; 4],
     /// Mean-square effective roughness of the band, m² (the roughness files' content).
     mean_square_roughness: f64,
-    /// The track's and the wheel's options and the FE element sizes.
-    options: &'a ReducedOptions,
+    /// The track's and the wheel's options and the FE element sizes ([`ReducedOptions`]
+    /// without `window` for the finite track, which does not read it: its keys are those
+    /// of the runs before the periodic source).
+    options: &'a serde_json::Value,
     /// [`CHAIN_VERSION`]: the structural side and the contact force shared with the 3-D path.
     chain_version: u32,
 }
@@ -183,6 +247,16 @@ fn reduced_keys(
         m.remove("model");
         m.remove("acoustic_domain");
     }
+    let mut options = serde_json::to_value(o).map_err(|e| FeChainError::Option {
+        option: "reduced options".into(),
+        value: e.to_string(),
+        allowed: "options serialisable to JSON".into(),
+    })?;
+    if s.track.model == FeTrackModel::Fe8Span {
+        if let Some(m) = options.as_object_mut() {
+            m.remove("window");
+        }
+    }
     let keys = bands
         .iter()
         .zip(&r_ms)
@@ -191,7 +265,7 @@ fn reduced_keys(
                 scenario: &scenario,
                 band_hz: [b.nominal_hz, b.centre_hz, b.lower_hz, b.upper_hz],
                 mean_square_roughness: ms,
-                options: o,
+                options: &options,
                 chain_version: CHAIN_VERSION,
             };
             Ok(StageKey::new(
@@ -205,31 +279,187 @@ fn reduced_keys(
     Ok((bands, r_ms, keys))
 }
 
+/// The track of a reduced run: the finite FE track or the infinite periodic one.
+enum TrackStructure {
+    /// `fe-8-span`: the finite model with its Krylov model.
+    Finite(Box<SeedStructure>),
+    /// `periodic`: the cell (no finite model beside it).
+    Periodic(Box<PeriodicChainTrack>),
+}
+
 /// The FE wheel and track of a reduced run with their Krylov models.
 struct Structures {
     wheel: SeedStructure,
-    track: SeedStructure,
-    /// Seconds of the two Krylov models (booked to the first computed band's
-    /// `structure_s`).
+    track: TrackStructure,
+    /// Seconds of the two Krylov models, or of the wheel's and the periodic cell's build
+    /// (booked to the first computed band's `structure_s`).
     setup_s: f64,
 }
 
 impl Structures {
     fn build(s: &Scenario, o: &ReducedOptions) -> Result<Structures, FeChainError> {
         let wheel = seed_wheel(s, o.structure_h.0)?;
-        let track = seed_track(s, o.structure_h.1, TrackFoundation::Slab)?;
-        // the two Krylov models (most of the structure's cost: one factorisation and the
-        // Arnoldi solves each, largely sequential) are built side by side on the two cores
-        let t_setup = Instant::now();
-        let (wk, tk) = rayon::join(|| wheel.krylov_model(), || track.krylov_model());
+        let (wk, track, setup_s) = match s.track.model {
+            FeTrackModel::Fe8Span => {
+                let track = seed_track(s, o.structure_h.1, TrackFoundation::Slab)?;
+                // the two Krylov models (most of the structure's cost: one factorisation
+                // and the Arnoldi solves each, largely sequential) are built side by side on
+                // the two cores
+                let t_setup = Instant::now();
+                let (wk, tk) = rayon::join(|| wheel.krylov_model(), || track.krylov_model());
+                tk?;
+                let setup_s = t_setup.elapsed().as_secs_f64();
+                (wk, TrackStructure::Finite(Box::new(track)), setup_s)
+            }
+            FeTrackModel::Periodic => {
+                // the wheel's Krylov model beside the cell's assembly
+                let t_setup = Instant::now();
+                let (wk, p) = rayon::join(
+                    || wheel.krylov_model(),
+                    || PeriodicChainTrack::new(s, o.structure_h.1, 0.0, false),
+                );
+                let setup_s = t_setup.elapsed().as_secs_f64();
+                (wk, TrackStructure::Periodic(Box::new(p?)), setup_s)
+            }
+        };
         wk?;
-        tk?;
         Ok(Structures {
             wheel,
             track,
-            setup_s: t_setup.elapsed().as_secs_f64(),
+            setup_s,
         })
     }
+}
+
+/// The track's side of one band for the 2.5D model: the components' face profiles (chain
+/// coordinates, the contact at x = 0) for the band's contact force, their surface
+/// mean-square normal velocities, the sources' half-extent along x and, for the periodic
+/// track, its span window.
+struct TrackSource {
+    profiles: Vec<(String, Vec<FaceProfile>)>,
+    /// Rail, slab: (m/s)², over the finite model (the periodic track: over its length,
+    /// `slab_track.spans` spans about the contact, as the 3-D chain's periodic track).
+    mean_square_velocity: [f64; 2],
+    half_length: f64,
+    window: Option<SpanWindow>,
+}
+
+/// What the periodic track's span window did in one band.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SpanWindow {
+    spans: usize,
+    energy_beyond: f64,
+    capped: bool,
+    /// The rail's energy in the outermost spans ±N relative to span 0's (the larger).
+    edge: f64,
+}
+
+/// Each side's ∫|v_n|² dS beyond its last span, from the geometric decay of the last spans
+/// (`side`: span 0 and the side's spans 1, 2, … N outwards, N ≥ 1): E_N r/(1 − r), r the
+/// decay per span over the last two spans ((E_N/E_{N−2})^{1/2}; E_N/E_{N−1} for N = 1);
+/// infinite if the side does not decay.
+fn energy_beyond(side: &[f64]) -> f64 {
+    let n = side.len().saturating_sub(1);
+    let last = side.get(n).copied().unwrap_or(0.0);
+    if n == 0 || last <= 0.0 {
+        return 0.0;
+    }
+    let r = if n >= 2 {
+        (last / side[n - 2]).sqrt()
+    } else {
+        last / side[n - 1]
+    };
+    if r < 1.0 {
+        last * r / (1.0 - r)
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The periodic track's source for the contact force `force` (N, the track's: −F): span
+/// 0's full displacement per newton `u0` and the solution `sol` at `f` Hz; the window
+/// −N..=N grown span by span until the rail's energy in spans ±N is below
+/// `o.tolerance` of span 0's, at most `o.max_spans` (see [`SpanWindowOptions`]).
+fn span_window(
+    p: &PeriodicChainTrack,
+    sol: &PeriodicSolution,
+    u0: Vec<c64>,
+    f: f64,
+    force: c64,
+    o: &SpanWindowOptions,
+) -> Result<TrackSource, FeChainError> {
+    let space = &p.track.model.space;
+    let half_model = p.half_length();
+    let (mut rail, mut slab) = (Vec::new(), Vec::new());
+    // (Σ|v_n|²A, ΣA) of rail and slab over the finite model's length
+    let mut msq = [(0.0, 0.0); 2];
+    // span n: its profiles appended, the rail's energy returned
+    let mut add = |n: i64, mut u: Vec<c64>| -> Result<f64, FeChainError> {
+        u.iter_mut().for_each(|v| *v *= force);
+        let dx = p.shift(n);
+        let coord = move |c: [f64; 3]| c[0] + dx;
+        let section = |c: [f64; 3]| [c[1].abs(), c[2]];
+        let r = face_profiles_by(space, RAIL_FACES, f, &u, coord, None, section)?;
+        let e: f64 = r.iter().map(FaceProfile::energy).sum();
+        rail.extend(r);
+        slab.extend(face_profiles_by(
+            space, SLAB_FACES, f, &u, coord, None, section,
+        )?);
+        if p.model_spans.contains(&n) {
+            for (k, set) in [RAIL_FACES, SLAB_FACES].into_iter().enumerate() {
+                for fv in railnoise_structure::seed::face_normal_velocities(space, set, f, &u)? {
+                    if (fv.centroid[0] + dx).abs() <= half_model + 1e-9 {
+                        msq[k].0 += fv.normal_velocity.norm_sqr() * fv.area;
+                        msq[k].1 += fv.area;
+                    }
+                }
+            }
+        }
+        Ok(e)
+    };
+    let e0 = add(0, u0)?;
+    let (mut plus, mut minus) = (vec![e0], vec![e0]);
+    let limit = o.tolerance * e0;
+    let mut n = 0usize;
+    let converged = loop {
+        if n >= o.max_spans {
+            break false;
+        }
+        n += 1;
+        let k = n as i64;
+        plus.push(add(k, p.track.span_displacement(sol, 0, k)?)?);
+        minus.push(add(-k, p.track.span_displacement(sol, 0, -k)?)?);
+        if plus[n] <= limit && minus[n] <= limit {
+            break true;
+        }
+    };
+    let inside: f64 = plus.iter().chain(&minus[1..]).sum();
+    let beyond = energy_beyond(&plus) + energy_beyond(&minus);
+    let energy_beyond = if beyond == 0.0 {
+        0.0
+    } else if beyond.is_finite() {
+        beyond / (inside + beyond)
+    } else {
+        1.0
+    };
+    let edge = if e0 > 0.0 {
+        plus[n].max(minus[n]) / e0
+    } else {
+        0.0
+    };
+    let ms = |(e, a): (f64, f64)| if a > 0.0 { e / a } else { 0.0 };
+    Ok(TrackSource {
+        profiles: vec![("rail".into(), rail), ("slab".into(), slab)],
+        mean_square_velocity: [ms(msq[0]), ms(msq[1])],
+        // span n covers [nL − x_load − L/2, nL − x_load + L/2]
+        half_length: (n as f64 + 0.5) * p.track.length() + p.shift(0).abs(),
+        window: Some(SpanWindow {
+            spans: n,
+            energy_beyond,
+            capped: !converged,
+            edge,
+        }),
+    })
 }
 
 /// Run the FE chain with the reduced radiation on scenario `s` (`base_dir` resolves
@@ -246,14 +476,7 @@ pub fn run_reduced(
 ) -> Result<FeResults, FeChainError> {
     let start = Instant::now();
     s.validate().map_err(PipelineError::from)?;
-    if s.track.model != crate::scenario::FeTrackModel::Fe8Span {
-        // the 2.5D sources are Fourier transforms of the finite FE track's response
-        return Err(FeChainError::Option {
-            option: "track.model (with acoustic_domain.radiation = \"2.5d\")".into(),
-            value: "periodic".into(),
-            allowed: "fe-8-span (the periodic track is not yet a 2.5D source)".into(),
-        });
-    }
+    o.window.validate()?;
     let (bands, r_ms, keys) = reduced_keys(s, base_dir, o)?;
     let receivers: Vec<(String, Receiver)> = s.named_receivers();
     let points: Vec<[f64; 3]> = receivers.iter().map(|(_, r)| r.position()).collect();
@@ -337,25 +560,57 @@ fn solve_band(
     points: &[[f64; 3]],
     o: &ReducedOptions,
 ) -> Result<StoredBand, FeChainError> {
-    let (wheel, track) = (&st.wheel, &st.track);
+    let wheel = &st.wheel;
     let c = s.air.speed_of_sound;
     let epw = o.track.elements_per_wavelength;
     let f = b.centre_hz;
     let t0 = Instant::now();
     // one solve per structure: the receptance and the displacement per newton
     let (aw, mut uw) = wheel.unit_response(f)?;
-    let (ar, mut ut) = track.unit_response(f)?;
-    let force = r_ms.sqrt() * railnoise_rolling::contact_force(aw, ar, s.contact.receptance).norm();
-    uw.iter_mut().for_each(|u| *u *= force);
-    ut.iter_mut().for_each(|u| *u *= -force);
+    let force_for = |ar: c64| {
+        r_ms.sqrt() * railnoise_rolling::contact_force(aw, ar, s.contact.receptance).norm()
+    };
     let ms = |st: &SeedStructure, set: &str, u: &[c64]| {
         super::surface_mean_square_velocity(st, set, f, u)
     };
+    // the track is loaded by −F (the wheel by +F)
+    let (ar, force, source) = match &st.track {
+        TrackStructure::Finite(track) => {
+            let (ar, mut ut) = track.unit_response(f)?;
+            let force = force_for(ar);
+            ut.iter_mut().for_each(|u| *u *= -force);
+            let source = TrackSource {
+                mean_square_velocity: [ms(track, RAIL_FACES, &ut)?, ms(track, SLAB_FACES, &ut)?],
+                profiles: track_profiles(track, f, &ut)?,
+                half_length: spec.length() / 2.0,
+                window: None,
+            };
+            (ar, force, source)
+        }
+        TrackStructure::Periodic(p) => {
+            let (sol, ar, u0) = p.unit_solution(f)?;
+            let force = force_for(ar);
+            let source = span_window(p, &sol, u0, f, c64::new(-force, 0.0), &o.window)?;
+            (ar, force, source)
+        }
+    };
+    uw.iter_mut().for_each(|u| *u *= force);
     let mean_square_velocity = [
         ms(wheel, "wheel_surface", &uw)?,
-        ms(track, "rail_surface", &ut)?,
-        ms(track, "track_surface", &ut)?,
+        source.mean_square_velocity[0],
+        source.mean_square_velocity[1],
     ];
+    let window = source.window;
+    if let Some(w) = window.filter(|w| w.capped) {
+        tracing::warn!(
+            "2.5D band {} Hz: the periodic track's span window stopped at its cap of {} spans              per side with the rail's energy in the outermost spans at {:.1e} of span 0's              (tolerance {:.1e}); about {:.1e} of the rail's energy lies beyond the window:              the band is flagged unresolved (raise window.max_spans)",
+            b.nominal_hz,
+            w.spans,
+            w.edge,
+            o.window.tolerance,
+            w.energy_beyond
+        );
+    }
     let structure_s = t0.elapsed().as_secs_f64();
     // the section's element size at the band's upper edge
     let to = TrackRadiationOptions {
@@ -366,7 +621,7 @@ fn solve_band(
         elements_per_wavelength: epw * b.upper_hz / f,
         ..o.wheel.clone()
     };
-    let tr = track_pressure_from(track, spec, f, &ut, points, &to)?;
+    let tr = track_pressure_profiles(spec, source.half_length, f, source.profiles, points, &to)?;
     let wr = wheel_pressure_from(wheel, spec, f, &uw, points, &wo)?;
     let comp = |name: &str| {
         tr.components
@@ -401,7 +656,7 @@ fn solve_band(
         elements_per_wavelength: achieved,
         elements_per_wavelength_near: achieved,
         expected_rel_error: expected,
-        resolved: expected <= accuracy::RESOLVED_ERROR,
+        resolved: expected <= accuracy::RESOLVED_ERROR && !window.is_some_and(|w| w.capped),
         wheel_receptance: phasor(aw),
         rail_receptance: phasor(ar),
         track_models: None,
@@ -427,7 +682,20 @@ fn solve_band(
         wheel_energy_left_out: wr.energy_left_out,
         track_s: tr.solve_s,
         wheel_s: wr.solve_s,
+        window_spans: window.map_or(0, |w| w.spans),
+        window_energy_beyond: window.map_or(0.0, |w| w.energy_beyond),
+        window_capped: window.is_some_and(|w| w.capped),
     };
+    if let Some(w) = window {
+        tracing::info!(
+            "2.5D band {} Hz: periodic track, source window ±{} spans ({:.1} m), {:.1e} of \
+             the rail's energy beyond it",
+            b.nominal_hz,
+            w.spans,
+            2.0 * source.half_length,
+            w.energy_beyond
+        );
+    }
     tracing::info!(
         "2.5D band {} Hz: track {} DOFs × {} κ in {:.1} s, wheel {} DOFs × {} n in {:.1} s",
         b.nominal_hz,
@@ -464,11 +732,22 @@ pub struct ReducedBandPlan {
     pub wheel_nodes: usize,
     /// P2 elements per wavelength at the band's upper edge (the coarser of the two meshes).
     pub elements_per_wavelength: f64,
+    /// The track sources' half-extent along x the κ counts are planned for, m: the finite
+    /// track's half-length, or the periodic track's span window at its cap
+    /// ([`SpanWindowOptions::max_spans`]).
+    #[serde(default)]
+    pub source_half_length_m: f64,
+    /// The κ counts are an upper bound, not the run's: the periodic track's window is
+    /// grown in the band's solve, usually to fewer spans than the cap.
+    #[serde(default)]
+    pub kappa_is_bound: bool,
 }
 
 /// What [`run_reduced`] on `s` into `out` would solve per band (meshes only: no structure,
 /// no solve), each band's key and whether `out/store` holds it (opened only if it exists,
-/// with a shared lock: a dry run writes nothing).
+/// with a shared lock: a dry run writes nothing). For the periodic track the κ counts are
+/// planned for the span window at its cap (an upper bound: the window is grown in the
+/// solve, [`ReducedBandPlan::kappa_is_bound`]).
 pub fn plan_reduced(
     s: &Scenario,
     base_dir: &Path,
@@ -476,10 +755,23 @@ pub fn plan_reduced(
     o: &ReducedOptions,
 ) -> Result<Vec<ReducedBandPlan>, FeChainError> {
     s.validate().map_err(PipelineError::from)?;
+    o.window.validate()?;
     let (bands, _, keys) = reduced_keys(s, base_dir, o)?;
     let store = super::existing_store(out)?;
     let c = s.air.speed_of_sound;
     let spec = seed_track_spec(s);
+    let periodic = s.track.model == FeTrackModel::Periodic;
+    let half_length = if periodic {
+        // the window −N..=N at its cap, as `span_window` lays it
+        let l = s.fastener.spacing;
+        let x_load = match s.track.contact {
+            crate::scenario::ContactPosition::MidSpan => 0.5 * l,
+            crate::scenario::ContactPosition::Support => 0.0,
+        };
+        (o.window.max_spans as f64 + 0.5) * l + x_load
+    } else {
+        spec.length() / 2.0
+    };
     let points: Vec<[f64; 3]> = s
         .receivers
         .iter()
@@ -494,7 +786,7 @@ pub fn plan_reduced(
             ..o.track.clone()
         };
         let (track_dofs, n_kappa, n_kappa_quadrature, h) =
-            crate::radiation_2p5d::track_band_plan(&spec, f, &points, &to)?;
+            crate::radiation_2p5d::track_band_plan(&spec, half_length, f, &points, &to)?;
         let k_air = 2.0 * std::f64::consts::PI * f / c;
         let hw = (2.0 * std::f64::consts::PI / k_air / epw).min(o.wheel.radius / 6.0);
         let wheel_nodes =
@@ -511,6 +803,8 @@ pub fn plan_reduced(
             n_kappa_quadrature,
             wheel_nodes,
             elements_per_wavelength: c / (b.upper_hz * h.max(hw)),
+            source_half_length_m: half_length,
+            kappa_is_bound: periodic,
         });
     }
     Ok(plan)
@@ -551,6 +845,26 @@ pub fn report_section(r: &FeResults) -> String {
         );
     }
     let _ = writeln!(m);
+    if r.reduced.iter().any(|b| b.window_spans > 0) {
+        let _ = writeln!(
+            m,
+            "Track: the infinite periodic track. Its source is the window of spans −N..=N \
+             about the contact, grown per band until the rail's energy in spans ±N fell below \
+             the tolerance relative to span 0's; the energy beyond it is extrapolated from the \
+             last spans' decay.\n\n| band Hz | spans N | rail energy beyond | capped |\n|---|---|---|---|"
+        );
+        for b in &r.reduced {
+            let _ = writeln!(
+                m,
+                "| {} | {} | {:.1e} | {} |",
+                b.band_hz,
+                b.window_spans,
+                b.window_energy_beyond,
+                if b.window_capped { "**yes**" } else { "no" }
+            );
+        }
+        let _ = writeln!(m);
+    }
     m
 }
 

@@ -262,20 +262,12 @@ impl TrackBand {
     }
 }
 
-impl ChainTrack {
-    /// The scenario's track model: rail element size `h` along x (default
-    /// [`crate::structures::RAIL_ELEMENT_SIZE`]); `air_length`: the air's length along x, m.
-    /// A periodic run builds the finite model too, for the comparison.
-    pub fn build(s: &Scenario, h: Option<f64>, air_length: f64) -> Result<Self, FeChainError> {
-        match s.track.model {
-            FeTrackModel::Fe8Span => Ok(ChainTrack::Finite(Box::new(FiniteTrack::new(s, h)?))),
-            FeTrackModel::Periodic => Self::periodic(s, h, air_length, true),
-        }
-    }
-
-    /// The periodic track of `s` (whatever its `track.model`), with the finite model beside
-    /// it when `compare`.
-    pub fn periodic(
+impl PeriodicChainTrack {
+    /// The periodic track of `s` (whatever its `track.model`): the contact as
+    /// `track.contact` says, rail element size `h` along x, `air_length` the 3-D air's
+    /// length (the spans laid under it; 0 for none), the finite model beside it when
+    /// `compare`.
+    pub fn new(
         s: &Scenario,
         h: Option<f64>,
         air_length: f64,
@@ -306,7 +298,7 @@ impl ChainTrack {
         } else {
             None
         };
-        Ok(ChainTrack::Periodic(Box::new(PeriodicChainTrack {
+        Ok(PeriodicChainTrack {
             track,
             x_load,
             load_dof,
@@ -314,7 +306,70 @@ impl ChainTrack {
             model_spans,
             half_length,
             finite,
-        })))
+        })
+    }
+
+    /// The full DOF of the contact (the rail top at `x_load` in the cell).
+    pub fn load_dof(&self) -> usize {
+        self.load_dof
+    }
+
+    /// Half the finite model's length (`slab_track.spans` spans), m: the stretch the
+    /// surface averages are taken over.
+    pub fn half_length(&self) -> f64 {
+        self.half_length
+    }
+
+    /// Where span n's cell coordinate x lands in the chain: x + `shift(n)`, shift(n) =
+    /// nL − x_load (the contact at chain x = 0).
+    pub fn shift(&self, n: i64) -> f64 {
+        n as f64 * self.track.length() - self.x_load
+    }
+
+    /// The infinite track at `f` Hz under a unit upward force at the contact, exact
+    /// semi-infinite condensation: (the solution, the point receptance a_r m/N, span 0's
+    /// full nodal displacement m/N).
+    pub fn unit_solution(
+        &self,
+        f: f64,
+    ) -> Result<(railnoise_structure::PeriodicSolution, c64, Vec<c64>), FeChainError> {
+        let sol = self
+            .track
+            .solve(f, &[self.load_dof], FloquetMethod::Exact)?;
+        let u0 = self.track.span_displacement(&sol, 0, 0)?;
+        let a_r = u0.get(self.load_dof).copied().ok_or(
+            railnoise_structure::StructureError::BadIndex {
+                what: "contact DOF of the periodic cell".into(),
+                index: self.load_dof,
+                count: u0.len(),
+            },
+        )?;
+        Ok((sol, a_r, u0))
+    }
+}
+
+impl ChainTrack {
+    /// The scenario's track model: rail element size `h` along x (default
+    /// [`crate::structures::RAIL_ELEMENT_SIZE`]); `air_length`: the air's length along x, m.
+    /// A periodic run builds the finite model too, for the comparison.
+    pub fn build(s: &Scenario, h: Option<f64>, air_length: f64) -> Result<Self, FeChainError> {
+        match s.track.model {
+            FeTrackModel::Fe8Span => Ok(ChainTrack::Finite(Box::new(FiniteTrack::new(s, h)?))),
+            FeTrackModel::Periodic => Self::periodic(s, h, air_length, true),
+        }
+    }
+
+    /// The periodic track of `s` (whatever its `track.model`), with the finite model beside
+    /// it when `compare`.
+    pub fn periodic(
+        s: &Scenario,
+        h: Option<f64>,
+        air_length: f64,
+        compare: bool,
+    ) -> Result<Self, FeChainError> {
+        Ok(ChainTrack::Periodic(Box::new(PeriodicChainTrack::new(
+            s, h, air_length, compare,
+        )?)))
     }
 
     /// The model's scenario name.
