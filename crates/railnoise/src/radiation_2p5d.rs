@@ -26,7 +26,10 @@
 //! 4. the amplitudes interpolated to the fine rule, the outgoing phase e^{−ik_eff μ} put
 //!    back, p(x) = (1/2π)Σ_j w_j [p̂(κ_j) e^{−iκ_j x} + p̂(−κ_j) e^{iκ_j x}].
 //!
-//! **κ count and the evanescent cut.** Quadrature (fine) propagating points:
+//! **κ count and the evanescent cut.** L is the source's extent along x, given to
+//! [`track_pressure_profiles`] as its half-length: the finite track's length, or the
+//! periodic track's span window ((2N + 1) spans, [`crate::fe_chain::radiation`]); the
+//! section is the seed's cross-section either way. Quadrature (fine) propagating points:
 //! `kappa_per_radian` × k(L/2 + s_max) (the integrand's phase: the source's extent along
 //! x and the receivers' distance), at least `min_kappa`; solved propagating points:
 //! `kappa_per_radian_solved` × k(L/2 + s_near), s_near the farthest receiver's distance to
@@ -69,6 +72,9 @@
 //! * The compact section's infinite slab-top baffle: the slab edges, the ground 0.53 m
 //!   lower and the slab faces outside the disc are missing.
 //! * The rail's end caps (the finite 8-span model's ends) do not radiate.
+//! * The κ rule is sized by the source's length (above): a long source (the periodic
+//!   track's window of ±N spans) needs proportionally more κ; no node is placed at the
+//!   rail's free-wave poles near the real κ axis.
 //! * No wheel in the track's section (see above).
 
 use std::time::Instant;

@@ -130,7 +130,83 @@ fn dry_run_lists_the_reduced_bands() {
     );
 }
 
-/// A folder removed at the end of the test.
+/// `--track periodic` is a 2.5D source (it was refused before): `--dry-run` lists its bands
+/// with the κ counts planned for the span window at its cap (an upper bound, said so), and
+/// the window's options enter the periodic bands' keys but not the finite track's.
+#[test]
+fn dry_run_plans_the_periodic_track_at_the_window_cap() {
+    let dir = TempDir::new("dry-periodic");
+    let plan = |extra: &[&str]| -> Vec<serde_json::Value> {
+        let o = railnoise()
+            .args([
+                "run",
+                "--model",
+                "fe",
+                "--radiation",
+                "2.5d",
+                "--dry-run",
+                "--json",
+            ])
+            .args(extra)
+            .arg("--out")
+            .arg(dir.path())
+            .output()
+            .expect("runs");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let j: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+        j["stages"].as_array().expect("stages").clone()
+    };
+    let finite = plan(&[]);
+    let periodic = plan(&["--track", "periodic"]);
+    assert_eq!(periodic.len(), 18);
+    for (p, f) in periodic.iter().zip(&finite) {
+        assert_eq!(p["kappa_is_bound"], true, "{p}");
+        assert_eq!(f["kappa_is_bound"], false, "{f}");
+        // the cap's window: (100 + ½) spans of 0.65 m and the mid-span contact's ½ span
+        let half = p["source_half_length_m"].as_f64().expect("half");
+        assert!((half - (100.5 * 0.65 + 0.325)).abs() < 1e-9, "{p}");
+        assert!((f["source_half_length_m"].as_f64().expect("half") - 2.6).abs() < 1e-9);
+        // the same section, many more κ for the window's length
+        assert_eq!(p["track_dofs"], f["track_dofs"]);
+        assert!(
+            p["n_kappa"].as_u64().expect("κ") > 5 * f["n_kappa"].as_u64().expect("κ"),
+            "{p} {f}"
+        );
+        assert_ne!(p["key"], f["key"]);
+    }
+    let key = |b: &Vec<serde_json::Value>| -> Vec<String> {
+        b.iter().map(|x| x["key"].to_string()).collect()
+    };
+    // the window's options: in the periodic keys, not in the finite track's
+    let periodic_5 = plan(&["--track", "periodic", "--max-spans", "5"]);
+    assert!(key(&periodic_5)
+        .iter()
+        .zip(key(&periodic))
+        .all(|(a, b)| *a != b));
+    let finite_5 = plan(&["--max-spans", "5", "--span-tolerance", "1e-3"]);
+    assert_eq!(key(&finite_5), key(&finite));
+    let text = railnoise()
+        .args([
+            "run",
+            "--model",
+            "fe",
+            "--radiation",
+            "2.5d",
+            "--track",
+            "periodic",
+        ])
+        .arg("--dry-run")
+        .arg("--out")
+        .arg(dir.path())
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("upper bound") && text.contains("reduced_band"),
+        "{text}"
+    );
+}
+
 /// The 2.5D run of the resume test: coarse FE wheel and rail (as the 3-D resume test).
 const REDUCED_ARGS: [&str; 9] = [
     "run",

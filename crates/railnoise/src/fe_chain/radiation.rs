@@ -8,6 +8,46 @@
 //! components); the tables are the 3-D path's ([`super::report::write_all`]): the same
 //! receivers, components, shares and `acoustic_bands` rows, with the number of κ and n.
 //!
+//! ## The track: finite or infinite periodic
+//!
+//! `track.model = "fe-8-span"` (default): the finite FE track of `slab_track.spans` spans
+//! and its Krylov model; the 2.5D source is its rail and slab over the model's length.
+//!
+//! `track.model = "periodic"`: the infinite track from one fastener span
+//! ([`PeriodicChainTrack`], built without the finite model beside it). Per band: the exact
+//! periodic solve at the band centre (semi-infinite condensation, one load at the contact:
+//! mid-span, cell x = −L/2, or above the support, x = 0, as `track.contact` says), a_r = u
+//! at the contact DOF for the contact force (the track loaded by −F, as the finite branch);
+//! then the source is the **window of spans −N..=N**, each span's full displacement
+//! (`span_displacement`) turned into face profiles of the cell's faces with x shifted to
+//! x + nL − x_load (the contact at x = 0, as in the finite model; one
+//! [`face_profiles_by`] for both models). N grows span by span until the rail's ∫|v_n|² dS
+//! in span N and in span −N are both at most [`SpanWindowOptions::tolerance`] (1e-4,
+//! 40 dB) of span 0's, at most [`SpanWindowOptions::max_spans`] (100) per side; the energy
+//! beyond the window is estimated by extending each side's decay over its last two spans
+//! geometrically ([`ReducedBand::window_energy_beyond`]). A band whose window reaches the
+//! cap is warned about and flagged ([`ReducedBand::window_capped`], `resolved` false). The
+//! κ rule sees the window's length ((N + ½)L + |x_load| each side of the contact), the
+//! section stays the seed's cross-section. The surface mean-square velocities are those of
+//! the spans over the finite model's length (as the 3-D chain's periodic track). The
+//! window's options enter the keys of the periodic bands only.
+//!
+//! Cost and accuracy (measured, see `docs/performance.md`): the rail of the seed track
+//! decays slowly (40 dB over 30–60 m), so the window is ±31–91 spans (42–120 m; ±60–91
+//! from 125 Hz to 2 kHz, shrinking to ±31 at 5 kHz) and the κ count is 14× the finite
+//! model's (propagating κ ∝ k(L/2 + s_near), evanescent ∝ (κ_max − k)(L/2 + |x|_max), L
+//! the window's length): `railnoise run --model fe --radiation 2.5d --track periodic --json
+//! --no-vtu` (release, seed, 18 bands, the 2-core machine shared) took **24 min 42 s**
+//! wall against the finite model's 1 min 50 s: 45 391 κ solved against 3 208, 2.5D track
+//! 1 293 s (5 kHz alone 442 s: 52 147 DOFs × 2 341 κ), the periodic solves and windows
+//! 4–16 s a band (177 s in all), no band capped. The window's
+//! truncation costs little: the rail's level at every receiver moves by less than 0.05 dB
+//! from tolerance 1e-3 to 1e-5 (`cargo test -p railnoise --test periodic_2p5d`, damped
+//! track); where the finite model's end reflections are damped (loss factors 1) the two
+//! tracks' rail levels at V1–V9 agree within 0.8 dB (the contact force and the rail beyond
+//! the finite model's ends, which only the window has); on the seed (0.02) they differ by
+//! several dB: the 8-span model is a resonator between its ends.
+//!
 //! Elements per wavelength: [`TrackRadiationOptions::elements_per_wavelength`] (8) at the
 //! band's upper edge in both reduced models, so every band is meshed to the same resolution
 //! (the scenario's `acoustic_domain.elements_per_wavelength` is the 3-D domain's); DOFs grow
@@ -62,9 +102,11 @@
 //!
 //! # Current limitations
 //!
-//! * The periodic track is not a 2.5D source (the run refuses `track.model = "periodic"`):
-//!   the infinite track's transform along x has the rail's free-wave poles close to the real
-//!   κ axis, which the κ rule here does not place nodes for.
+//! * The periodic track's window is a truncation of the infinite source, and its κ rule is
+//!   the finite model's for the window's length (no nodes placed at the rail's free-wave
+//!   poles near the real κ axis): the κ count grows with the window, so a periodic run costs
+//!   far more than a finite one; the dry run's periodic κ counts are planned for the window
+//!   at its cap (an upper bound).
 //! * The structural response is computed by this path itself: with `--compare-3d` the 3-D
 //!   run computes it again (once per band per path, not shared across the two paths).
 //! * Only the bands are stored: a rerun with a band missing builds the FE wheel and track
