@@ -173,6 +173,17 @@ fn a_window_cap_too_small_flags_the_band_and_warns() {
     assert_eq!(r["bands"][0]["resolved"], false);
     let summary: serde_json::Value = serde_json::from_slice(&o.stdout).expect("summary");
     assert_eq!(summary["unresolved_bands_hz"][0], 400.0, "{summary}");
+    // the band is stored under its window's options: the same cap finds it, another not
+    let cached = |max_spans: &str| -> serde_json::Value {
+        let p = common::fe_plan(
+            &scenario,
+            &out,
+            &["--radiation", "2.5d", "--max-spans", max_spans],
+        );
+        p[0]["cached"].clone()
+    };
+    assert_eq!(cached("2"), true);
+    assert_eq!(cached("3"), false);
 }
 
 /// The window's options out of range: the run stops before any structure, naming the
