@@ -84,9 +84,10 @@
 //! ## The seed case, measured (untuned)
 //!
 //! The README's first command, `railnoise run --json --no-vtu` (the full chain: 2.5D rolling
-//! and this stage with `aero.acoustics = "image-integral"`), release build, the 2-core machine
-//! shared with another job (84 % of a core for this run): whole run 6 min 17 s wall, peak RSS
-//! 2.2 GB; aero stage 130 s (LES 118 s: 2 036 steps on 277 200 cells with the wheel, rail and
+//! and this stage with `aero.acoustics = "image-integral"`), release build, alone on the
+//! 2-core machine (182 % of the two cores): whole run 3 min 30 s wall, peak RSS 2.2 GB; 2.5D
+//! rolling 118 s; aero stage 92 s (LES 85 s = 6.7·10⁶ cell-steps/s). Shared with another job
+//! (84 % of a core): 6 min 17 s; aero stage 130 s (LES 118 s: 2 036 steps on 277 200 cells with the wheel, rail and
 //! axle immersed, 4.8·10⁶ cell-steps/s; the image integral 11.4 s over the 12 bands with bins,
 //! 0.14–2.6 s per band, ∝ region cells × receivers × images × bins × blocks). The LES grows
 //! with its cells × steps; the acoustics with the bins (∝ the bands' widths) per band.

@@ -18,7 +18,7 @@ use super::CliResult;
 #[derive(Args)]
 #[command(
     after_help = "Without a scenario file and without --model this runs the seed's full chain \
-                  (4–6 min on 2 cores): the FE rolling chain with the 2.5D track and \
+                  (3.5 min on 2 cores): the FE rolling chain with the 2.5D track and \
                   axisymmetric wheel radiation to 5 kHz, and the aerodynamic noise (LES at the \
                   train speed → Lighthill sources, in the 3-D FE air where it resolves a band, \
                   else by the image integral), summed by energy at the receivers. --model \
