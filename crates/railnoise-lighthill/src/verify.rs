@@ -94,6 +94,26 @@ fn far_directions() -> Vec<[f64; 3]> {
     d
 }
 
+/// max |p − e| / max |e|, and max |20 log10(|p|/|e|)| over the receivers within 20 dB of
+/// the maximum: the far-field and directivity errors of a computed field `p` against the
+/// exact `e`.
+fn far_field_errors(p: &[c64], e: &[c64]) -> (f64, f64) {
+    let emax = e.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let rel = p
+        .iter()
+        .zip(e)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max)
+        / emax;
+    let db = p
+        .iter()
+        .zip(e)
+        .filter(|(_, b)| b.norm() >= 0.1 * emax)
+        .map(|(a, b)| (20.0 * (a.norm() / b.norm()).log10()).abs())
+        .fold(0.0, f64::max);
+    (rel, db)
+}
+
 fn ball_points(radius: f64, h0: f64) -> Vec<f64> {
     graded_points(radius, 0.6 * radius, h0, 1.25, 2.0 * h0, false)
 }
@@ -169,27 +189,9 @@ pub fn quadrupole(o: &QuadrupoleOptions) -> Result<QuadrupoleReport, LighthillEr
         Ok((p, e))
     };
     let (p, e) = err(50.0 * s)?;
-    let emax = e.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let rel_error_far_field = p
-        .iter()
-        .zip(&e)
-        .map(|(a, b)| (a - b).norm())
-        .fold(0.0, f64::max)
-        / emax;
-    let directivity_max_error_db = p
-        .iter()
-        .zip(&e)
-        .filter(|(_, b)| b.norm() >= 0.1 * emax)
-        .map(|(a, b)| (20.0 * (a.norm() / b.norm()).log10()).abs())
-        .fold(0.0, f64::max);
+    let (rel_error_far_field, directivity_max_error_db) = far_field_errors(&p, &e);
     let (pn, en) = err(5.0 * s)?;
-    let enmax = en.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let rel_error_near = pn
-        .iter()
-        .zip(&en)
-        .map(|(a, b)| (a - b).norm())
-        .fold(0.0, f64::max)
-        / enmax;
+    let rel_error_near = far_field_errors(&pn, &en).0;
     Ok(QuadrupoleReport {
         rel_error_far_field,
         directivity_max_error_db,
@@ -283,19 +285,7 @@ pub fn quadrupole_images(
                 + gaussian_quadrupole(QUADRUPOLE_A, s, k, [x[0], x[1], x[2] + z0])
         })
         .collect();
-    let emax = e.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let rel_error_far_field = p
-        .iter()
-        .zip(&e)
-        .map(|(a, b)| (a - b).norm())
-        .fold(0.0, f64::max)
-        / emax;
-    let directivity_max_error_db = p
-        .iter()
-        .zip(&e)
-        .filter(|(_, b)| b.norm() >= 0.1 * emax)
-        .map(|(a, b)| (20.0 * (a.norm() / b.norm()).log10()).abs())
-        .fold(0.0, f64::max);
+    let (rel_error_far_field, directivity_max_error_db) = far_field_errors(&p, &e);
     Ok(ImageQuadrupoleReport {
         grid_cells_per_sigma,
         rel_error_far_field,
