@@ -1169,14 +1169,7 @@ pub fn run_aero(
             let mut omegas = Vec::with_capacity(sources.capacity());
             for blk in blocks {
                 for &k in idx {
-                    let spec = blk
-                        .spectra
-                        .get(k)
-                        .ok_or_else(|| LighthillError::Inconsistent {
-                            field: "accumulator".into(),
-                            message: format!("block without bin {k}"),
-                        })?;
-                    sources.push(map.source(spec)?);
+                    sources.push(map.source(bin_spectrum(blk, k)?)?);
                     omegas.push(
                         2.0 * std::f64::consts::PI * setup.plan.frequency(setup.plan.bins[k]),
                     );
@@ -1239,6 +1232,20 @@ pub fn run_aero(
     })
 }
 
+/// Block `blk`'s tensor spectrum at kept bin index `k`.
+fn bin_spectrum(
+    blk: &railnoise_lighthill::BlockSpectrum,
+    k: usize,
+) -> Result<&[railnoise_lighthill::Tensor6<railnoise_core::c64>], LighthillError> {
+    blk.spectra
+        .get(k)
+        .map(Vec::as_slice)
+        .ok_or_else(|| LighthillError::Inconsistent {
+            field: "accumulator".into(),
+            message: format!("block without bin {k}"),
+        })
+}
+
 /// The image integral's band mean square per receiver: every bin `idx` of every block, as
 /// the FE path averages them (mean over blocks of Σ_bins |p̂|²/2), each bin at its own k.
 fn image_mean_square(
@@ -1252,13 +1259,7 @@ fn image_mean_square(
     let mut ms = vec![0.0; points.len()];
     for blk in blocks {
         for &k in idx {
-            let spec = blk
-                .spectra
-                .get(k)
-                .ok_or_else(|| LighthillError::Inconsistent {
-                    field: "accumulator".into(),
-                    message: format!("block without bin {k}"),
-                })?;
+            let spec = bin_spectrum(blk, k)?;
             let kw = 2.0 * std::f64::consts::PI * setup.plan.frequency(setup.plan.bins[k]) / c;
             let p = images.pressures(spec, kw, points)?;
             for (m, v) in ms.iter_mut().zip(&p) {
