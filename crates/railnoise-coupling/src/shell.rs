@@ -488,57 +488,65 @@ fn setup(o: &ShellOptions) -> Result<Case, CouplingError> {
 /// Run the shell case.
 pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
     let t0 = Instant::now();
-    let Case {
-        s_space,
-        assembled,
-        acoustic,
-        load,
-        rho_f,
-        c_f,
-        omega,
-        frequency_hz,
-        a,
-        b,
-        steel,
-        p_in,
-    } = setup(o)?;
-    let coupled = StrongCoupling::new(&s_space, &assembled, "outer", &acoustic, "inner", rho_f)?;
+    let c = setup(o)?;
+    let coupled = StrongCoupling::new(
+        &c.s_space,
+        &c.assembled,
+        "outer",
+        &c.acoustic,
+        "inner",
+        c.rho_f,
+    )?;
     let mode = o.mode;
     let angular = move |x: [f64; 3]| Case::angular(mode, x);
     let assemble_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let mut solver = coupled.analysed_solver(Par::rayon(0))?;
-    let sol = coupled.solve(&acoustic, &assembled, frequency_hz, &load, &[], &mut solver)?;
+    let sol = coupled.solve(
+        &c.acoustic,
+        &c.assembled,
+        c.frequency_hz,
+        &c.load,
+        &[],
+        &mut solver,
+    )?;
     let solve_s = t1.elapsed().as_secs_f64();
-    let (ua, p_a, exact_p) = exact(&steel, [a, b], omega, [rho_f, c_f], p_in, o.mode)?;
+    let (ua, p_a, exact_p) = exact(
+        &c.steel,
+        [c.a, c.b],
+        c.omega,
+        [c.rho_f, c.c_f],
+        c.p_in,
+        o.mode,
+    )?;
     let mut err_u: f64 = 0.0;
-    for n in s_space.face_set_nodes("outer")? {
-        let x = s_space.nodes()[n];
+    for n in c.s_space.face_set_nodes("outer")? {
+        let x = c.s_space.nodes()[n];
         let r = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
         let ur: c64 = (0..3)
-            .map(|d| sol.displacement[s_space.dof(n, d)] * (x[d] / r))
+            .map(|d| sol.displacement[c.s_space.dof(n, d)] * (x[d] / r))
             .sum();
         // normalised by the mode's amplitude (u_r vanishes where cos θ does)
         err_u = err_u.max((ur - ua * angular(x)).norm() / ua.norm());
     }
     // one-way: the shell in vacuo, its motion transferred onto the fluid
-    let hs = railnoise_structure::HarmonicSystem::new(&assembled.matrices)?;
-    let mut u_red = assembled.reduction.restrict(&load);
-    hs.solve_in_place(frequency_hz, &mut u_red, Par::rayon(0))?;
-    let u_vacuo = assembled.reduction.expand(&u_red);
-    let transfer = OneWayTransfer::new(&s_space, "outer", acoustic.space(), "inner", rho_f)?;
-    let src = transfer.source(omega, SurfaceMotion::Displacement(&u_vacuo))?;
-    let mut a_solver = acoustic.analysed_solver(Par::rayon(0))?;
-    let one_way = acoustic.solve(frequency_hz, &[&src], &mut a_solver)?;
+    let hs = railnoise_structure::HarmonicSystem::new(&c.assembled.matrices)?;
+    let mut u_red = c.assembled.reduction.restrict(&c.load);
+    hs.solve_in_place(c.frequency_hz, &mut u_red, Par::rayon(0))?;
+    let u_vacuo = c.assembled.reduction.expand(&u_red);
+    let transfer = OneWayTransfer::new(&c.s_space, "outer", c.acoustic.space(), "inner", c.rho_f)?;
+    let src = transfer.source(c.omega, SurfaceMotion::Displacement(&u_vacuo))?;
+    let mut a_solver = c.acoustic.analysed_solver(Par::rayon(0))?;
+    let one_way = c.acoustic.solve(c.frequency_hz, &[&src], &mut a_solver)?;
     let mut err_p: f64 = 0.0;
     let mut db: f64 = 0.0;
-    let receivers = [1.25 * a, 10.0 * a, 50.0 * a];
-    let points = receiver_points(a);
+    let receivers = [1.25 * c.a, 10.0 * c.a, 50.0 * c.a];
+    let points = receiver_points(c.a);
     for (&r, &x) in receivers.iter().zip(&points) {
-        let p = acoustic.evaluate(&sol.pressure, x)?;
+        let p = c.acoustic.evaluate(&sol.pressure, x)?;
         let pe = exact_p(r) * angular(x);
         err_p = err_p.max((p - pe).norm() / pe.norm());
-        let p1 = acoustic.evaluate(&one_way, x)?;
+        let p1 = c.acoustic.evaluate(&one_way, x)?;
         db = db.max((20.0 * (p1.norm() / p.norm()).log10()).abs());
     }
     Ok(ShellReport {
@@ -546,8 +554,8 @@ pub fn run(o: &ShellOptions) -> Result<ShellReport, CouplingError> {
         rel_error_displacement: err_u,
         rel_error_pressure: err_p,
         one_way_minus_strong_db: db,
-        fluid_loading: p_a.norm() / p_in,
-        frequency_hz,
+        fluid_loading: p_a.norm() / c.p_in,
+        frequency_hz: c.frequency_hz,
         dofs: coupled.n_dofs(),
         assemble_s,
         solve_s,
