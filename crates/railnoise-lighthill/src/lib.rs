@@ -252,7 +252,7 @@ pub use mapping::{divergence, LighthillSource, SourceMapping};
 pub use openfoam::OpenFoamCase;
 pub use region::{tukey, SourceRegion};
 pub use vtk_series::{Association, VtuSeries};
-pub use welch::WelchPlan;
+pub use welch::{band_mean_square, WelchPlan};
 
 /// The README's code sample, compiled and run as a doctest.
 #[cfg(doctest)]

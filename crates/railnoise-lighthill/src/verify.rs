@@ -491,16 +491,11 @@ pub fn mean_square(spectra: &[Vec<Vec<c64>>]) -> Vec<f64> {
         .first()
         .and_then(|b| b.first())
         .map_or(0, |v| v.len());
-    let mut ms = vec![0.0; nr];
-    for blk in spectra {
-        for bin in blk {
-            for (m, p) in ms.iter_mut().zip(bin) {
-                *m += 0.5 * p.norm_sqr();
-            }
-        }
-    }
-    let nb = spectra.len().max(1) as f64;
-    ms.iter().map(|m| m / nb).collect()
+    crate::welch::band_mean_square(
+        spectra.iter().flatten().map(Vec::as_slice),
+        nr,
+        spectra.len(),
+    )
 }
 
 /// The co-rotating Lamb–Oseen pair sampled on a grid, through the accumulator, the mapping

@@ -149,3 +149,21 @@ impl WelchPlan {
         self.block_len.div_ceil(self.hop).min(self.max_blocks)
     }
 }
+
+/// The Welch band mean square per receiver, Pa²: the mean over `blocks` Welch blocks of
+/// Σ_bins |p̂|²/2, from the `receivers` pressures of every (block, bin) right-hand side (p̂
+/// of the power-amplitude spectrum, [`WelchPlan::power_scale`]).
+pub fn band_mean_square<'a>(
+    pressures: impl IntoIterator<Item = &'a [c64]>,
+    receivers: usize,
+    blocks: usize,
+) -> Vec<f64> {
+    let mut ms = vec![0.0; receivers];
+    for p in pressures {
+        for (m, v) in ms.iter_mut().zip(p) {
+            *m += 0.5 * v.norm_sqr();
+        }
+    }
+    let nb = blocks.max(1) as f64;
+    ms.into_iter().map(|m| m / nb).collect()
+}

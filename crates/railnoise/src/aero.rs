@@ -38,7 +38,7 @@
 //! 4. **Levels**: the aero band mean square at receiver r is
 //!    p²_aero = (1/B) Σ_blocks Σ_bins |p̂|²/2, with p̂ the pressure of the *power-amplitude*
 //!    spectrum T̂ = 2X/√(NΣw²) of the accumulator (so Σ_bins |T̂|²/2 is the band's mean square:
-//!    the convention of `railnoise verify vortex-pair`, `verify::mean_square`). The rolling
+//!    [`railnoise_lighthill::band_mean_square`], as `railnoise verify vortex-pair`). The rolling
 //!    phasors of the FE chain are rms, |p|² is their mean square: the two add as energies,
 //!    p²_total = p²_rolling + p²_aero (uncorrelated sources), and the rolling share at a
 //!    receiver is Σ_bands A·p²_rolling / Σ_bands A·p²_total (A the A-weighting gain).
@@ -441,6 +441,11 @@ impl AeroSetup {
                 at: self.les_box.0[2],
             },
         ]
+    }
+
+    /// Angular frequency of kept bin index `k` (into `plan.bins`), rad/s.
+    fn bin_omega(&self, k: usize) -> f64 {
+        2.0 * std::f64::consts::PI * self.plan.frequency(self.plan.bins[k])
     }
 
     /// Bin spacing, Hz.
@@ -1123,77 +1128,14 @@ pub fn run_aero(
                 image_mean_square(&setup, s.air.speed_of_sound, &images, blocks, idx, &points)?;
             row.image_s = t.elapsed().as_secs_f64();
             row.blocks = blocks.len();
-            if !fe_resolved {
+            if fe_resolved {
+                row.acoustics = AeroAcoustics::FeDomain;
+                row.mean_square =
+                    fe_mean_square(&setup, domains, i, b, blocks, idx, &mut mapping, &mut row)?;
+            } else {
                 row.acoustics = AeroAcoustics::ImageIntegral;
                 row.mean_square = row.image_mean_square.clone();
-                if let Some(st) = &store {
-                    st.put(&keys[i], &row)?;
-                }
-                rows[i] = Some(row);
-                computed += 1;
-                progress(AeroProgress {
-                    done: setup.total_steps + i as u64 + 1,
-                    total: total_units,
-                    message: "aero: band solved",
-                });
-                continue;
             }
-            row.acoustics = AeroAcoustics::FeDomain;
-            let dkey = domains.key(i);
-            let d = domains.domain(i)?;
-            if !d.encloses(lo, hi) {
-                return Err(AeroError::SourceOutsideDomain {
-                    lo,
-                    hi,
-                    band_hz: b.nominal_hz,
-                });
-            }
-            let map = match &mapping {
-                Some((k, m)) if *k == dkey => m.clone(),
-                _ => {
-                    let t = Instant::now();
-                    let m = Arc::new(SourceMapping::new(
-                        d.fe_space(),
-                        setup.region.clone(),
-                        None,
-                    )?);
-                    row.mapping_s = t.elapsed().as_secs_f64();
-                    mapping = Some((dkey, m.clone()));
-                    m
-                }
-            };
-            row.mapped_cells = map.n_cells();
-            row.mapped_points = map.n_points();
-            let t = Instant::now();
-            let mut sources = Vec::with_capacity(blocks.len() * idx.len());
-            let mut omegas = Vec::with_capacity(sources.capacity());
-            for blk in blocks {
-                for &k in idx {
-                    sources.push(map.source(bin_spectrum(blk, k)?)?);
-                    omegas.push(
-                        2.0 * std::f64::consts::PI * setup.plan.frequency(setup.plan.bins[k]),
-                    );
-                }
-            }
-            row.sources_s = t.elapsed().as_secs_f64();
-            let rhs: Vec<BandRhs<'_>> = sources
-                .iter()
-                .zip(&omegas)
-                .map(|(src, &omega)| BandRhs { omega, source: src })
-                .collect();
-            let t = Instant::now();
-            let p = d.solve_band(b.centre_hz, &rhs)?;
-            row.solve_s = t.elapsed().as_secs_f64();
-            let nr = d.receivers().len();
-            let mut ms = vec![0.0; nr];
-            for pr in &p {
-                for (m, v) in ms.iter_mut().zip(pr) {
-                    *m += 0.5 * v.norm_sqr();
-                }
-            }
-            let nb = blocks.len().max(1) as f64;
-            row.mean_square = ms.into_iter().map(|m| m / nb).collect();
-            row.blocks = blocks.len();
         }
         if let Some(st) = &store {
             st.put(&keys[i], &row)?;
@@ -1232,6 +1174,72 @@ pub fn run_aero(
     })
 }
 
+/// One band's aero mean square per receiver through its FE domain (`domains`' band `i`):
+/// the source mapping (reused from `mapping` while the domain's key is the same), every bin
+/// `idx` of every block as a right-hand side of one factorisation at the band centre; the
+/// costs and mapping sizes go into `row`.
+fn fe_mean_square(
+    setup: &AeroSetup,
+    domains: &mut dyn BandDomains,
+    i: usize,
+    b: &Band,
+    blocks: &[railnoise_lighthill::BlockSpectrum],
+    idx: &[usize],
+    mapping: &mut Option<(String, Arc<SourceMapping>)>,
+    row: &mut AeroBand,
+) -> Result<Vec<f64>, AeroError> {
+    let sup = setup.region.support;
+    let (lo, hi) = (sup.map(|a| a[0]), sup.map(|a| a[1]));
+    let dkey = domains.key(i);
+    let d = domains.domain(i)?;
+    if !d.encloses(lo, hi) {
+        return Err(AeroError::SourceOutsideDomain {
+            lo,
+            hi,
+            band_hz: b.nominal_hz,
+        });
+    }
+    let map = match &mapping {
+        Some((k, m)) if *k == dkey => m.clone(),
+        _ => {
+            let t = Instant::now();
+            let m = Arc::new(SourceMapping::new(
+                d.fe_space(),
+                setup.region.clone(),
+                None,
+            )?);
+            row.mapping_s = t.elapsed().as_secs_f64();
+            *mapping = Some((dkey, m.clone()));
+            m
+        }
+    };
+    row.mapped_cells = map.n_cells();
+    row.mapped_points = map.n_points();
+    let t = Instant::now();
+    let mut sources = Vec::with_capacity(blocks.len() * idx.len());
+    let mut omegas = Vec::with_capacity(sources.capacity());
+    for blk in blocks {
+        for &k in idx {
+            sources.push(map.source(bin_spectrum(blk, k)?)?);
+            omegas.push(setup.bin_omega(k));
+        }
+    }
+    row.sources_s = t.elapsed().as_secs_f64();
+    let rhs: Vec<BandRhs<'_>> = sources
+        .iter()
+        .zip(&omegas)
+        .map(|(src, &omega)| BandRhs { omega, source: src })
+        .collect();
+    let t = Instant::now();
+    let p = d.solve_band(b.centre_hz, &rhs)?;
+    row.solve_s = t.elapsed().as_secs_f64();
+    Ok(railnoise_lighthill::band_mean_square(
+        p.iter().map(Vec::as_slice),
+        d.receivers().len(),
+        blocks.len(),
+    ))
+}
+
 /// Block `blk`'s tensor spectrum at kept bin index `k`.
 fn bin_spectrum(
     blk: &railnoise_lighthill::BlockSpectrum,
@@ -1256,19 +1264,17 @@ fn image_mean_square(
     idx: &[usize],
     points: &[[f64; 3]],
 ) -> Result<Vec<f64>, AeroError> {
-    let mut ms = vec![0.0; points.len()];
+    let mut p = Vec::with_capacity(blocks.len() * idx.len());
     for blk in blocks {
         for &k in idx {
-            let spec = bin_spectrum(blk, k)?;
-            let kw = 2.0 * std::f64::consts::PI * setup.plan.frequency(setup.plan.bins[k]) / c;
-            let p = images.pressures(spec, kw, points)?;
-            for (m, v) in ms.iter_mut().zip(&p) {
-                *m += 0.5 * v.norm_sqr();
-            }
+            p.push(images.pressures(bin_spectrum(blk, k)?, setup.bin_omega(k) / c, points)?);
         }
     }
-    let nb = blocks.len().max(1) as f64;
-    Ok(ms.into_iter().map(|m| m / nb).collect())
+    Ok(railnoise_lighthill::band_mean_square(
+        p.iter().map(Vec::as_slice),
+        points.len(),
+        blocks.len(),
+    ))
 }
 
 /// The rolling mean squares of an FE run, per receiver and band, Pa²: |p_rail + p_wheel +
