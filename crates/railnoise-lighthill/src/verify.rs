@@ -12,7 +12,7 @@ use railnoise_flow::Grid;
 use railnoise_helmholtz::infinite::Envelope;
 use serde::Serialize;
 
-use crate::accumulator::LighthillAccumulator;
+use crate::accumulator::{LighthillAccumulator, Tensor6};
 use crate::domain::{ball_octant, disk_slab, graded_points, AcousticDomain};
 use crate::error::{check_range, LighthillError};
 use crate::exact::{corotating_pair, gaussian_quadrupole, lamb_oseen};
@@ -94,6 +94,30 @@ fn far_directions() -> Vec<[f64; 3]> {
     d
 }
 
+/// T̂_ij = A_ij exp(−|x − centre|²/σ²) ([`QUADRUPOLE_A`]) at the cell centres of `r`.
+fn gaussian_tensor(r: &SourceRegion, sigma: f64, centre: [f64; 3]) -> Vec<Tensor6<c64>> {
+    let zero = c64::new(0.0, 0.0);
+    let mut t = vec![[zero; 6]; r.len()];
+    for c in 0..r.n[2] {
+        for b in 0..r.n[1] {
+            for a in 0..r.n[0] {
+                let x = r.centre(a, b, c);
+                let d2: f64 = (0..3).map(|k| (x[k] - centre[k]).powi(2)).sum();
+                let g = (-d2 / (sigma * sigma)).exp();
+                t[r.index(a, b, c)] = [
+                    c64::new(QUADRUPOLE_A[0][0] * g, 0.0),
+                    c64::new(QUADRUPOLE_A[1][1] * g, 0.0),
+                    c64::new(QUADRUPOLE_A[2][2] * g, 0.0),
+                    zero,
+                    zero,
+                    zero,
+                ];
+            }
+        }
+    }
+    t
+}
+
 /// max |p − e| / max |e|, and max |20 log10(|p|/|e|)| over the receivers within 20 dB of
 /// the maximum: the far-field and directivity errors of a computed field `p` against the
 /// exact `e`.
@@ -151,23 +175,7 @@ pub fn quadrupole(o: &QuadrupoleOptions) -> Result<QuadrupoleReport, LighthillEr
     let mapping = Arc::new(SourceMapping::new(dom.model().space(), region, None)?);
     let mapping_s = t0.elapsed().as_secs_f64();
     let r = mapping.region();
-    let mut t = vec![[c64::new(0.0, 0.0); 6]; r.len()];
-    for c in 0..r.n[2] {
-        for b in 0..r.n[1] {
-            for a in 0..r.n[0] {
-                let x = r.centre(a, b, c);
-                let g = (-(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / (s * s)).exp();
-                t[r.index(a, b, c)] = [
-                    c64::new(QUADRUPOLE_A[0][0] * g, 0.0),
-                    c64::new(QUADRUPOLE_A[1][1] * g, 0.0),
-                    c64::new(QUADRUPOLE_A[2][2] * g, 0.0),
-                    c64::new(0.0, 0.0),
-                    c64::new(0.0, 0.0),
-                    c64::new(0.0, 0.0),
-                ];
-            }
-        }
-    }
+    let t = gaussian_tensor(r, s, [0.0; 3]);
     let t1 = Instant::now();
     let src = mapping.source(&t)?;
     let rhs_s = t1.elapsed().as_secs_f64();
@@ -245,24 +253,7 @@ pub fn quadrupole_images(
     )?;
     let region =
         SourceRegion::from_box(&grid, [-half, -half, 0.0], [half, half, nz as f64 * h], 0.0)?;
-    let mut t = vec![[c64::new(0.0, 0.0); 6]; region.len()];
-    for c in 0..region.n[2] {
-        for b in 0..region.n[1] {
-            for a in 0..region.n[0] {
-                let x = region.centre(a, b, c);
-                let dz = x[2] - z0;
-                let g = (-(x[0] * x[0] + x[1] * x[1] + dz * dz) / (s * s)).exp();
-                t[region.index(a, b, c)] = [
-                    c64::new(QUADRUPOLE_A[0][0] * g, 0.0),
-                    c64::new(QUADRUPOLE_A[1][1] * g, 0.0),
-                    c64::new(QUADRUPOLE_A[2][2] * g, 0.0),
-                    c64::new(0.0, 0.0),
-                    c64::new(0.0, 0.0),
-                    c64::new(0.0, 0.0),
-                ];
-            }
-        }
-    }
+    let t = gaussian_tensor(&region, s, [0.0, 0.0, z0]);
     let integral = ImageIntegral::new(&region, &[RigidPlane { axis: 2, at: 0.0 }])?;
     let xs: Vec<[f64; 3]> = far_directions()
         .into_iter()
