@@ -93,17 +93,35 @@ fn plan_aero_bands(
         return Ok(Vec::new());
     }
     let domains = railnoise::aero::FeDomains::new(scenario, &a.fe.options(), Some(&a.out))?;
-    let store_dir = a.out.join("store");
-    let store = if store_dir.is_dir() {
-        Some(ArtifactStore::open_shared(&store_dir)?)
-    } else {
-        None
-    };
+    let store = listing_store(&a.out.join("store"))?;
     Ok(railnoise::aero::plan_aero(
         scenario,
         &domains,
         store.as_ref(),
     )?)
+}
+
+/// A dry run's view of the store `dir`: opened only if it exists, with a shared lock (so the
+/// listing is not raced by a merge, and shards may be writing beside it); `None` otherwise.
+fn listing_store(dir: &std::path::Path) -> Result<Option<ArtifactStore>, super::CliError> {
+    Ok(if dir.is_dir() {
+        Some(ArtifactStore::open_shared(dir)?)
+    } else {
+        None
+    })
+}
+
+/// A dry run's JSON of the FE chain: its rolling bands (3-D or reduced), then the aero bands.
+fn print_fe_plan<R: Serialize>(
+    bands: Vec<R>,
+    aero: Vec<railnoise::aero::AeroBandStatus>,
+) -> CliResult {
+    let stages = bands
+        .into_iter()
+        .map(FeDryRunBand::Rolling)
+        .chain(aero.into_iter().map(FeDryRunBand::Aero))
+        .collect();
+    super::print_json(&DryRun::<FeDryRunBand<R>> { stages })
 }
 
 /// The dry run's aero lines.
@@ -203,13 +221,7 @@ fn run_stages_as(a: &RunArgs, shard: Option<Shard>, quiet: bool) -> CliResult {
     }
     let store_dir = a.out.join("store");
     if a.dry_run {
-        // Read-only: open the store only if it exists, with a shared lock (so the listing is
-        // not raced by a merge, and shards may be writing beside it).
-        let store = if store_dir.is_dir() {
-            Some(ArtifactStore::open_shared(&store_dir)?)
-        } else {
-            None
-        };
+        let store = listing_store(&store_dir)?;
         let mut stages = plan(&scenario, &base, store.as_ref())?;
         if shard.is_some_and(|sh| sh.index() != 0) {
             stages.clear(); // the analytic stages are shard 0's
@@ -310,12 +322,7 @@ fn dry_run_reduced(scenario: &Scenario, base: &std::path::Path, a: &RunArgs) -> 
     )?;
     let aero = plan_aero_bands(scenario, a, None)?;
     if a.json {
-        let stages = bands
-            .into_iter()
-            .map(FeDryRunBand::Rolling)
-            .chain(aero.into_iter().map(FeDryRunBand::Aero))
-            .collect();
-        return super::print_json(&DryRun::<FeDryRunBand<_>> { stages });
+        return print_fe_plan(bands, aero);
     }
     let mut text = String::new();
     if bands.iter().any(|b| b.kappa_is_bound) {
@@ -367,12 +374,7 @@ fn dry_run_fe(
     }
     let aero = plan_aero_bands(scenario, a, shard)?;
     if a.json {
-        let stages = bands
-            .into_iter()
-            .map(FeDryRunBand::Rolling)
-            .chain(aero.into_iter().map(FeDryRunBand::Aero))
-            .collect();
-        return super::print_json(&DryRun::<FeDryRunBand<_>> { stages });
+        return print_fe_plan(bands, aero);
     }
     let mut text = String::new();
     for b in &bands {
