@@ -48,15 +48,8 @@ fn a_sharded_reduced_run_is_refused_not_run_as_3d() {
     let dir = std::env::temp_dir().join(format!("railnoise-shard-2p5d-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let o = railnoise()
-        .args([
-            "run",
-            "--model",
-            "fe",
-            "--radiation",
-            "2.5d",
-            "--shard",
-            "0/2",
-        ])
+        .args(common::REDUCED_RUN)
+        .args(["--shard", "0/2"])
         .arg("--out")
         .arg(&dir)
         .output()
@@ -80,15 +73,8 @@ fn dry_run_lists_the_reduced_bands() {
     let dir = std::env::temp_dir().join(format!("railnoise-dry-2p5d-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let o = railnoise()
-        .args([
-            "run",
-            "--model",
-            "fe",
-            "--radiation",
-            "2.5d",
-            "--dry-run",
-            "--json",
-        ])
+        .args(common::REDUCED_RUN)
+        .args(["--dry-run", "--json"])
         .arg("--out")
         .arg(&dir)
         .output()
@@ -118,7 +104,8 @@ fn dry_run_lists_the_reduced_bands() {
     // nothing was computed or stored
     assert!(!dir.join("store").exists());
     let text = railnoise()
-        .args(["run", "--model", "fe", "--radiation", "2.5d", "--dry-run"])
+        .args(common::REDUCED_RUN)
+        .arg("--dry-run")
         .arg("--out")
         .arg(&dir)
         .output()
@@ -138,15 +125,8 @@ fn dry_run_plans_the_periodic_track_at_the_window_cap() {
     let dir = TempDir::new("dry-periodic");
     let plan = |extra: &[&str]| -> Vec<serde_json::Value> {
         let o = railnoise()
-            .args([
-                "run",
-                "--model",
-                "fe",
-                "--radiation",
-                "2.5d",
-                "--dry-run",
-                "--json",
-            ])
+            .args(common::REDUCED_RUN)
+            .args(["--dry-run", "--json"])
             .args(extra)
             .arg("--out")
             .arg(dir.path())
@@ -186,15 +166,8 @@ fn dry_run_plans_the_periodic_track_at_the_window_cap() {
     let finite_5 = plan(&["--max-spans", "5", "--span-tolerance", "1e-3"]);
     assert_eq!(key(&finite_5), key(&finite));
     let text = railnoise()
-        .args([
-            "run",
-            "--model",
-            "fe",
-            "--radiation",
-            "2.5d",
-            "--track",
-            "periodic",
-        ])
+        .args(common::REDUCED_RUN)
+        .args(["--track", "periodic"])
         .arg("--dry-run")
         .arg("--out")
         .arg(dir.path())

@@ -209,15 +209,8 @@ fn window_options_out_of_range_name_the_option() {
         }
     }
     let o = railnoise()
-        .args([
-            "run",
-            "--model",
-            "fe",
-            "--radiation",
-            "2.5d",
-            "--track",
-            "periodic",
-        ])
+        .args(common::REDUCED_RUN)
+        .args(["--track", "periodic"])
         .args(["--span-tolerance", "2", "--dry-run", "--out"])
         .arg(std::env::temp_dir().join("railnoise-periodic-2p5d-none"))
         .output()

@@ -305,19 +305,11 @@ fn three_fe_shards_and_a_merge_equal_an_unsharded_run() {
     s.acoustic_domain.infinite_element_order = 2;
     let file = dir.join("fe.toml");
     std::fs::write(&file, s.to_toml_string()).unwrap();
-    let fe = [
-        "--model",
-        "fe",
-        "--level",
-        "0",
-        "--wheel-h",
-        "0.08",
-        "--rail-h",
-        "0.2",
-        "--no-vtu",
-    ];
+    // the coarse FE chain without `run` (`run` here adds it)
     let with = |extra: &[&str]| -> Vec<String> {
-        fe.iter()
+        common::FE_ARGS[1..]
+            .iter()
+            .chain(&["--no-vtu"])
             .chain(extra)
             .map(|x| x.to_string())
             .collect::<Vec<_>>()

@@ -58,6 +58,9 @@ pub const FE_ARGS: [&str; 9] = [
     "0.2",
 ];
 
+/// `run` of the FE chain with the reduced (2.5D + axisymmetric) radiation.
+pub const REDUCED_RUN: [&str; 5] = ["run", "--model", "fe", "--radiation", "2.5d"];
+
 /// The seed scenario from 100 Hz to `to_hz` with infinite elements of order 2, written to
 /// `dir/small.toml`.
 pub fn small_fe_scenario(dir: &std::path::Path, to_hz: f64) -> std::path::PathBuf {
