@@ -515,14 +515,7 @@ impl FeDomains {
     pub fn new(s: &Scenario, o: &FeOptions, work: Option<&Path>) -> Result<FeDomains, AeroError> {
         let (mesh0, geometry, levels) = crate::fe_chain::band_levels(s, o, work)?;
         let mesh_hash = content_hash(&mesh0)?;
-        // the FE chain's measure: the median edge of level 0, halved per level
-        let (h0, _) = crate::fe_chain::domain::edge_sizes(&mesh0, 0.5)?;
-        let bands = s.bands.band_set().map_err(crate::ScenarioError::from)?;
-        let epw = bands
-            .iter()
-            .zip(&levels)
-            .map(|(b, &l)| s.air.speed_of_sound / (b.upper_hz * h0 / 2f64.powi(l as i32)))
-            .collect();
+        let epw = crate::fe_chain::level_elements_per_wavelength(s, &mesh0, &levels)?;
         Ok(FeDomains {
             mesh0,
             geometry,

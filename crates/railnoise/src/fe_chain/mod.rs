@@ -568,13 +568,24 @@ pub fn planned_elements_per_wavelength(
     o: &FeOptions,
 ) -> Result<Vec<(f64, f64)>, FeChainError> {
     let bands = s.bands.band_set().map_err(PipelineError::from)?;
-    let c = s.air.speed_of_sound;
     let (mesh0, _, levels, _) = air_levels(s, o, None)?;
-    let (h0, _) = domain::edge_sizes(&mesh0, 0.5)?;
+    let epw = level_elements_per_wavelength(s, &mesh0, &levels)?;
+    Ok(bands.iter().map(|b| b.nominal_hz).zip(epw).collect())
+}
+
+/// P2 elements per wavelength at each band's upper edge on its mesh level `levels[band]` of
+/// the level-0 air `mesh0`: its median edge, halved per level.
+pub fn level_elements_per_wavelength(
+    s: &Scenario,
+    mesh0: &railnoise_mesh::Mesh,
+    levels: &[usize],
+) -> Result<Vec<f64>, FeChainError> {
+    let bands = s.bands.band_set().map_err(PipelineError::from)?;
+    let (h0, _) = domain::edge_sizes(mesh0, 0.5)?;
     Ok(bands
         .iter()
-        .zip(&levels)
-        .map(|(b, &l)| (b.nominal_hz, c / (b.upper_hz * h0 / 2f64.powi(l as i32))))
+        .zip(levels)
+        .map(|(b, &l)| s.air.speed_of_sound / (b.upper_hz * h0 / 2f64.powi(l as i32)))
         .collect())
 }
 
